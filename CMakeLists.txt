@@ -1,0 +1,66 @@
+cmake_minimum_required(VERSION 3.22)
+project(decobench VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+option(DECOBENCH_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(DECOBENCH_BUILD_BENCH "Build the benchmark programs" ON)
+
+# Every dependency comes from a Debian 12 package (scripts/setup.sh installs them).
+find_package(mujoco REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(ompl REQUIRED)
+find_package(fcl REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(fmt REQUIRED)
+find_package(PNG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+
+# Paths baked into the binaries so that the CLI and tests find the shipped assets and tasks.
+set(DECOBENCH_ASSET_DIR "${CMAKE_SOURCE_DIR}/assets")
+set(DECOBENCH_TASK_DIR "${CMAKE_SOURCE_DIR}/tasks")
+configure_file(include/decobench/config.h.in "${CMAKE_BINARY_DIR}/generated/decobench/config.h")
+
+# One static library per room (src/<room>), each globbing its own sources.
+function(decobench_room name)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/${name}/*.cc")
+  if(sources)
+    add_library(decobench_${name} STATIC ${sources})
+    set(scope PUBLIC)
+  else()  # a room whose sources are still to come
+    add_library(decobench_${name} INTERFACE)
+    set(scope INTERFACE)
+  endif()
+  target_include_directories(decobench_${name} ${scope}
+    "${CMAKE_SOURCE_DIR}/include" "${CMAKE_BINARY_DIR}/generated")
+  target_link_libraries(decobench_${name} ${scope} ${ARG_DEPS})
+endfunction()
+
+decobench_room(sim DEPS mujoco::mujoco Eigen3::Eigen fmt::fmt)
+decobench_room(render DEPS decobench_sim PkgConfig::OSMESA PNG::PNG)
+decobench_room(robot DEPS decobench_sim)
+decobench_room(motion DEPS decobench_robot fcl ${OMPL_LIBRARIES})
+target_include_directories(decobench_motion SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
+decobench_room(cli DEPS decobench_motion decobench_render CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+add_executable(decobench src/cli_main/main.cc)
+target_link_libraries(decobench PRIVATE decobench_cli)
+
+if(DECOBENCH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(DECOBENCH_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

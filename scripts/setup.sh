@@ -1,0 +1,42 @@
+#!/usr/bin/env bash
+# Installs every build and test dependency of DeCoBench from Debian 12 packages.
+# Non-interactive and idempotent: a second run only checks that the packages are present.
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config git
+  libmujoco-dev libqhull-dev
+  libeigen3-dev
+  libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
+  libboost-program-options-dev libode-dev
+  libfcl-dev liboctomap-dev libccd-dev
+  libassimp-dev
+  libosmesa6-dev
+  libyaml-cpp-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libhdf5-dev
+  libpng-dev zlib1g-dev
+  nlohmann-json3-dev libcli11-dev libfmt-dev
+  libmsgpack-cxx-dev libwebsocketpp-dev libasio-dev libboost-dev libcurl4-openssl-dev
+  python3 python3-numpy python3-h5py python3-msgpack python3-websockets
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup.sh: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+
+echo "setup.sh: installing ${#missing[@]} packages: ${missing[*]}"
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+echo "setup.sh: done"
