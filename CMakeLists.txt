@@ -50,8 +50,10 @@ endfunction()
 decobench_room(sim DEPS mujoco::mujoco Eigen3::Eigen fmt::fmt)
 decobench_room(render DEPS decobench_sim PkgConfig::OSMESA PNG::PNG)
 decobench_room(robot DEPS decobench_sim)
-decobench_room(motion DEPS decobench_robot fcl ${OMPL_LIBRARIES})
-target_include_directories(decobench_motion SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
+add_library(decobench_ompl INTERFACE)  # OMPL 1.5 ships variables, not a target
+target_include_directories(decobench_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(decobench_ompl INTERFACE ${OMPL_LIBRARIES})
+decobench_room(motion DEPS decobench_robot fcl decobench_ompl)
 decobench_room(cli DEPS decobench_motion decobench_render CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(decobench src/cli_main/main.cc)

@@ -2,7 +2,8 @@
 <mujoco>
   <compiler angle="radian" autolimits="true" inertiafromgeom="true"/>
   <option timestep="0.002" integrator="implicit" cone="elliptic" impratio="10" noslip_iterations="0"/>
-  <size nconmax="500" njmax="2000"/>
+  <!-- Contact/constraint buffers: larger values cost start-up time (njmax=2000 took 0.2 s). -->
+  <size nconmax="200" njmax="800"/>
   <visual>
     <global offwidth="640" offheight="640"/>
     <quality shadowsize="0" offsamples="0"/>

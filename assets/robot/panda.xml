@@ -91,13 +91,15 @@
   </equality>
 
   <actuator>
-    <general name="panda_act1" class="panda" joint="panda_joint1" gainprm="4500" biasprm="0 -4500 -450" ctrlrange="-2.8973 2.8973" forcerange="-87 87" forcelimited="true" ctrllimited="true"/>
-    <general name="panda_act2" class="panda" joint="panda_joint2" gainprm="4500" biasprm="0 -4500 -450" ctrlrange="-1.7628 1.7628" forcerange="-87 87" forcelimited="true" ctrllimited="true"/>
-    <general name="panda_act3" class="panda" joint="panda_joint3" gainprm="3500" biasprm="0 -3500 -350" ctrlrange="-2.8973 2.8973" forcerange="-87 87" forcelimited="true" ctrllimited="true"/>
-    <general name="panda_act4" class="panda" joint="panda_joint4" gainprm="3500" biasprm="0 -3500 -350" ctrlrange="-3.0718 -0.0698" forcerange="-87 87" forcelimited="true" ctrllimited="true"/>
-    <general name="panda_act5" class="panda" joint="panda_joint5" gainprm="2000" biasprm="0 -2000 -200" ctrlrange="-2.8973 2.8973" forcerange="-12 12" forcelimited="true" ctrllimited="true"/>
-    <general name="panda_act6" class="panda" joint="panda_joint6" gainprm="2000" biasprm="0 -2000 -200" ctrlrange="-0.0175 3.7525" forcerange="-12 12" forcelimited="true" ctrllimited="true"/>
-    <general name="panda_act7" class="panda" joint="panda_joint7" gainprm="2000" biasprm="0 -2000 -200" ctrlrange="-2.8973 2.8973" forcerange="-12 12" forcelimited="true" ctrllimited="true"/>
+    <general name="panda_act1" class="panda" joint="panda_joint1" gainprm="4500" biasprm="0 -4500 -450" forcerange="-87 87" forcelimited="true" ctrllimited="false"/>
+    <general name="panda_act2" class="panda" joint="panda_joint2" gainprm="4500" biasprm="0 -4500 -450" forcerange="-87 87" forcelimited="true" ctrllimited="false"/>
+    <general name="panda_act3" class="panda" joint="panda_joint3" gainprm="3500" biasprm="0 -3500 -350" forcerange="-87 87" forcelimited="true" ctrllimited="false"/>
+    <general name="panda_act4" class="panda" joint="panda_joint4" gainprm="3500" biasprm="0 -3500 -350" forcerange="-87 87" forcelimited="true" ctrllimited="false"/>
+    <general name="panda_act5" class="panda" joint="panda_joint5" gainprm="2000" biasprm="0 -2000 -200" forcerange="-12 12" forcelimited="true" ctrllimited="false"/>
+    <general name="panda_act6" class="panda" joint="panda_joint6" gainprm="2000" biasprm="0 -2000 -200" forcerange="-12 12" forcelimited="true" ctrllimited="false"/>
+    <general name="panda_act7" class="panda" joint="panda_joint7" gainprm="2000" biasprm="0 -2000 -200" forcerange="-12 12" forcelimited="true" ctrllimited="false"/>
+    <!-- Arm set-points are not ctrl-limited: the controller clamps positions to the joint limits and
+         adds (kv/kp) * desired velocity, so a set-point may lie slightly beyond a limit. -->
     <!-- Each finger is its own force-limited PD servo; the controller commands both with one value.
          A set-point below 0 squeezes: the joint limit stops the finger, the force limit caps the grip. -->
     <general name="panda_finger_act1" class="panda" joint="panda_finger_joint1" gainprm="300" biasprm="0 -300 -20" ctrlrange="-0.05 0.04" forcerange="-15 15" forcelimited="true" ctrllimited="true"/>

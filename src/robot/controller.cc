@@ -9,13 +9,22 @@ Controller::Controller(sim::Simulation& sim, ControllerOptions options)
   arm_target_ = handles_.ArmQpos(sim_.d());
   finger_setpoint_ = handles_.FingerOpening(sim_.d());
   gripper_open_ = finger_setpoint_ > kGripperOpenFraction * kFingerOpen;
+  const mjModel* m = sim_.m();
+  for (int i = 0; i < kArmDof; ++i) {
+    const int a = handles_.arm_actuator[i];
+    kv_over_kp_[i] = -m->actuator_biasprm[a * mjNBIAS + 2] / m->actuator_gainprm[a * mjNGAIN];
+  }
 }
 
-void Controller::SetArmTarget(const ArmConfig& q) {
+void Controller::SetArmTarget(const ArmConfig& q, const ArmConfig& velocity) {
   arm_target_ = q.cwiseMax(PandaLimits::Lower()).cwiseMin(PandaLimits::Upper());
+  arm_velocity_ = velocity;
 }
 
-void Controller::HoldCurrent() { arm_target_ = handles_.ArmQpos(sim_.d()); }
+void Controller::HoldCurrent() {
+  arm_target_ = handles_.ArmQpos(sim_.d());
+  arm_velocity_.setZero();
+}
 
 void Controller::SetGripperOpen(bool open) { gripper_open_ = open; }
 
@@ -25,7 +34,9 @@ void Controller::Step(const StepObserver& observer) {
   finger_setpoint_ += std::clamp(goal - finger_setpoint_, -max_move, max_move);
 
   mjData* d = sim_.d();
-  for (int i = 0; i < kArmDof; ++i) d->ctrl[handles_.arm_actuator[i]] = arm_target_[i];
+  for (int i = 0; i < kArmDof; ++i) {
+    d->ctrl[handles_.arm_actuator[i]] = arm_target_[i] + kv_over_kp_[i] * arm_velocity_[i];
+  }
   for (int i = 0; i < 2; ++i) d->ctrl[handles_.finger_actuator[i]] = finger_setpoint_;
 
   // Gravity and Coriolis compensation: qfrc_bias is current between mj_step1 and mj_step2.

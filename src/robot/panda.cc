@@ -14,6 +14,9 @@ ArmConfig PandaLimits::Upper() {
 ArmConfig PandaLimits::Velocity() {
   return (ArmConfig() << 2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61).finished();
 }
+ArmConfig PandaLimits::Acceleration() {
+  return (ArmConfig() << 15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0).finished();
+}
 ArmConfig PandaLimits::Home() {
   return (ArmConfig() << 0.0, 0.1745, 0.0, -0.8727, 0.0, 1.2217, 0.7854).finished();
 }

@@ -21,8 +21,9 @@ class Controller {
   // Resolves the Panda in `sim`'s model and holds the current configuration.
   explicit Controller(sim::Simulation& sim, ControllerOptions options = {});
 
-  // Sets the arm joint set-point (clamped to the joint limits).
-  void SetArmTarget(const ArmConfig& q);
+  // Sets the arm joint set-point (clamped to the joint limits) and the desired joint velocity,
+  // which is fed forward so that the servos track a moving set-point without lag.
+  void SetArmTarget(const ArmConfig& q, const ArmConfig& velocity = ArmConfig::Zero());
   // Sets the arm set-point to the current configuration.
   void HoldCurrent();
   // Commands the gripper open (fingers to 0.04 m) or closed (squeezing at the force limit).
@@ -42,6 +43,8 @@ class Controller {
   ControllerOptions options_;
   PandaHandles handles_;
   ArmConfig arm_target_;
+  ArmConfig arm_velocity_ = ArmConfig::Zero();
+  ArmConfig kv_over_kp_;  // from the actuators' gains: ctrl = q + (kv/kp) * qdot_desired
   bool gripper_open_ = true;
   double finger_setpoint_ = kFingerOpen;
 };

@@ -19,6 +19,8 @@ struct PandaLimits {
   static ArmConfig Upper();
   // Joint velocity limits in rad/s.
   static ArmConfig Velocity();
+  // Joint acceleration limits in rad/s^2.
+  static ArmConfig Acceleration();
   // The RLBench-style start pose.
   static ArmConfig Home();
 };
