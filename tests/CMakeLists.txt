@@ -14,5 +14,5 @@ foreach(source ${test_sources})
     DECOBENCH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     DECOBENCH_CLI_PATH="$<TARGET_FILE:decobench>")
   add_dependencies(${target} decobench)
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${target} TEST_PREFIX "${room}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endforeach()

@@ -1,4 +1,5 @@
 #include <decobench/cli/cli.h>
+#include <decobench/cli/render_command.h>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -11,12 +12,18 @@ namespace decobench::cli {
 int Run(int argc, char** argv) {
   CLI::App app{"DeCoBench: compositional long-horizon manipulation benchmark on MuJoCo"};
   app.require_subcommand(1);
+  int exit_code = 0;
+  AddRenderCommand(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  } catch (const std::exception& e) {
+    // Subcommand callbacks run inside parse(); their errors end here with a clear message.
+    std::cerr << "decobench: error: " << e.what() << "\n";
+    return 1;
   }
-  return 0;
+  return exit_code;
 }
 
 }  // namespace decobench::cli
