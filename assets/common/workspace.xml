@@ -11,9 +11,10 @@
     <geom name="floor" type="plane" size="3 3 0.1" material="floor_mat"/>
     <body name="table">
       <geom name="table_top" type="box" size="0.65 0.8 0.025" pos="0.2 0 0.727" material="table_mat"/>
+      <site name="table_region" type="box" pos="0.25 0 0.777" size="0.25 0.4 0.025" group="5" rgba="1 1 0 0.15"/>
       <geom name="table_leg_base" type="box" size="0.5 0.6 0.35" pos="0.2 0 0.35" rgba="0.45 0.36 0.27 1"/>
     </body>
-    <camera name="front" pos="1.25 0 1.55" xyaxes="0 1 0 -0.5369 0 0.8437" fovy="45"/>
+    <camera name="front" pos="1.35 0 1.58" xyaxes="0 1 0 -0.4527 0 0.8917" fovy="50"/>
     <camera name="left_shoulder" pos="-0.15 0.6 1.6" xyaxes="-0.7926 -0.6097 0 0.4258 -0.5535 0.7158" fovy="45"/>
     <camera name="right_shoulder" pos="-0.15 -0.6 1.6" xyaxes="0.7926 -0.6097 0 0.4258 0.5535 0.7158" fovy="45"/>
   </worldbody>

@@ -44,7 +44,13 @@ KeyframeExecutor::KeyframeExecutor(sim::Simulation& sim, ExecutorOptions options
       options_(std::move(options)),
       controller_(sim),
       world_(sim.model_ptr(), options_.collision),
-      planner_(world_) {
+      planner_(world_),
+      padded_world_(sim.model_ptr(), [this] {
+        CollisionWorldOptions padded = options_.collision;
+        padded.padding += options_.planning_clearance;
+        return padded;
+      }()),
+      padded_planner_(padded_world_) {
   // IK runs on the robot-only model: its base must be where the scene put the robot.
   Pose ik_base = kinematics_.ForwardBody(robot::PandaLimits::Home(), "panda_link0");
   Pose scene_base = controller_.handles().BasePose(sim_.d());
@@ -109,10 +115,11 @@ std::optional<ExecutionResult> KeyframeExecutor::CheckAction(const KeyframeActio
 }
 
 void KeyframeExecutor::SyncWorld() {
-  world_.DetachAll();
-  world_.SyncScene(sim_.d());
-  if (!GripperOpen()) {
-    for (int body : GraspedBodies()) world_.AttachBody(body);
+  const std::vector<int> grasped = GripperOpen() ? std::vector<int>{} : GraspedBodies();
+  for (CollisionWorld* w : {&world_, &padded_world_}) {
+    w->DetachAll();
+    w->SyncScene(sim_.d());
+    for (int body : grasped) w->AttachBody(body);
   }
 }
 
@@ -130,6 +137,14 @@ bool KeyframeExecutor::LinearPath(const Pose& from, const Pose& to, bool check_c
   for (int i = 1; i <= n; ++i) {
     Pose p = Interpolate(from, to, static_cast<double>(i) / n);
     robot::IkResult r = kinematics_.Solve(p, q, ik);
+    if (!r.ok()) {
+      // Near joint limits the plain DLS step can stall; retry with the null-space pull, which
+      // moves the redundant joint away from the limit while staying on the line.
+      robot::IkOptions retry;
+      retry.max_attempts = 1;
+      retry.max_iterations = 400;
+      r = kinematics_.Solve(p, q, retry);
+    }
     if (!r.ok() || (r.q - q).cwiseAbs().maxCoeff() > 0.3) {
       why = fmt::format("Cartesian line breaks at {:.0f}% ({})", 100.0 * i / n,
                         r.ok() ? "joint jump" : robot::IkStatusName(r.status));
@@ -204,7 +219,10 @@ ExecutionResult KeyframeExecutor::PlanPath(const KeyframeAction& a, Path& path) 
   PlanRequest request;
   request.timeout_s = options_.planning_timeout_s;
   request.seed = options_.seed;
-  PlanResult plan = planner_.Plan(q0, goal.q, request);
+  PlanResult plan = padded_planner_.Plan(q0, goal.q, request);
+  if (plan.status == PlanStatus::kInvalidStart || plan.status == PlanStatus::kInvalidGoal) {
+    plan = planner_.Plan(q0, goal.q, request);  // start or goal is close to contact
+  }
   switch (plan.status) {
     case PlanStatus::kSolved:
       path.waypoints = std::move(plan.waypoints);

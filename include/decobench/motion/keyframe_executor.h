@@ -69,6 +69,9 @@ struct ExecutorOptions {
   double gripper_budget_s = 1.5;  // time allowed for the fingers to open/close
   std::uint64_t seed = 1;         // planner seed; reused every call, so results are reproducible
   CollisionWorldOptions collision;
+  // Clearance kept from the scene by planned (RRT) paths, so that tracking error cannot graze an
+  // obstacle; a planned move whose start or goal lies within it falls back to zero clearance.
+  double planning_clearance = 0.01;
 };
 
 // Executes keyframe actions on one Simulation. Not thread-safe; one per simulation.
@@ -119,6 +122,8 @@ class KeyframeExecutor {
   robot::Kinematics kinematics_;
   CollisionWorld world_;
   JointPlanner planner_;
+  CollisionWorld padded_world_;
+  JointPlanner padded_planner_;
 };
 
 }  // namespace decobench::motion

@@ -1,0 +1,232 @@
+// Writes results/perf.md: the foundation's performance figures on this machine.
+//   build/bench/perf_report --out results/perf.md
+// Every figure is measured here, in this process; ratios compare runs of the same process.
+#include <decobench/config.h>
+#include <decobench/motion/collision_world.h>
+#include <decobench/motion/joint_planner.h>
+#include <decobench/render/renderer.h>
+#include <decobench/robot/controller.h>
+#include <decobench/robot/kinematics.h>
+#include <decobench/sim/simulation.h>
+
+#include <fmt/format.h>
+#include <sys/utsname.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <sstream>
+#include <thread>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace decobench;
+using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+double Percentile(std::vector<double> v, double p) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[std::min(v.size() - 1, static_cast<size_t>(p * v.size()))];
+}
+
+std::string ReadFirstMatch(const std::string& path, const std::string& key) {
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind(key, 0) == 0) {
+      auto pos = line.find(':');
+      return pos == std::string::npos ? line : line.substr(pos + 2);
+    }
+  }
+  return "unknown";
+}
+
+std::string MachineDescription() {
+  utsname u{};
+  uname(&u);
+  std::ostringstream s;
+  s << "- CPU: " << ReadFirstMatch("/proc/cpuinfo", "model name") << " ("
+    << std::thread::hardware_concurrency() << " hardware threads)\n";
+  s << "- Memory: " << ReadFirstMatch("/proc/meminfo", "MemTotal") << "\n";
+  s << "- OS: " << u.sysname << " " << u.release << " " << u.machine << "\n";
+  s << "- Compiler: GCC " << __VERSION__ << ", C++" << __cplusplus / 100 % 100 << "\n";
+  s << "- MuJoCo " << mj_versionString() << "; rendering: OSMesa (llvmpipe, software)\n";
+  return s.str();
+}
+
+struct Row {
+  std::string what, value, target, verdict;
+};
+
+robot::ArmConfig RandomConfig(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(0, 1);
+  robot::ArmConfig q;
+  const auto lo = robot::PandaLimits::Lower(), hi = robot::PandaLimits::Upper();
+  for (int i = 0; i < 7; ++i) q[i] = lo[i] + u(rng) * (hi[i] - lo[i]);
+  return q;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::filesystem::path out = "results/perf.md";
+  for (int i = 1; i + 1 < argc; ++i) {
+    if (std::string(argv[i]) == "--out") out = argv[i + 1];
+  }
+  const std::string scene = std::string(kAssetDir) + "/scenes/workspace.xml";
+  auto model = sim::Model::FromFile(scene);
+  std::vector<Row> rows;
+
+  // 1. Raw mj_step versus the controller's step (gravity compensation, set-points) in one loop.
+  const int kSteps = 20000;
+  double raw_us, ctl_us;
+  {
+    sim::Simulation s(model);
+    s.Reset(model->Id(mjOBJ_KEY, "home"));
+    robot::Controller warm(s);
+    for (int i = 0; i < 500; ++i) warm.Step();
+    sim::State start = s.SaveState();
+    std::vector<double> raw, ctl;
+    for (int rep = 0; rep < 5; ++rep) {  // interleaved repetitions, median of each
+      s.RestoreState(start);
+      auto t0 = Clock::now();
+      for (int i = 0; i < kSteps; ++i) mj_step(s.m(), s.d());
+      raw.push_back(Since(t0) / kSteps * 1e6);
+      s.RestoreState(start);
+      robot::Controller c(s);
+      t0 = Clock::now();
+      for (int i = 0; i < kSteps; ++i) c.Step();
+      ctl.push_back(Since(t0) / kSteps * 1e6);
+    }
+    raw_us = Median(raw);
+    ctl_us = Median(ctl);
+  }
+  rows.push_back({"mj_step, Panda + table, 2 ms implicit", fmt::format("{:.1f} µs", raw_us), "", ""});
+  double ratio = ctl_us / raw_us;
+  rows.push_back({"controller step (servos + gravity compensation)",
+                  fmt::format("{:.1f} µs ({:.2f} × mj_step)", ctl_us, ratio), "≤ 1.3 × mj_step",
+                  ratio <= 1.3 ? "met" : "NOT met"});
+
+  // 2. Four-camera observation: RGB + depth + segmentation at 128 x 128.
+  {
+    auto grasp_model = sim::Model::FromFile(std::string(kAssetDir) + "/../tests/data/robot/grasp_objects.xml");
+    sim::Simulation s(grasp_model);
+    s.Reset(0);
+    render::Renderer renderer(grasp_model);
+    auto cams = render::RlbenchCameras(128, 128);
+    for (int i = 0; i < 5; ++i) renderer.RenderAll(s.d(), cams);
+    std::vector<double> ms;
+    for (int i = 0; i < 60; ++i) {
+      auto t0 = Clock::now();
+      renderer.RenderAll(s.d(), cams);
+      ms.push_back(Since(t0) * 1e3);
+    }
+    double med = Median(ms);
+    rows.push_back({"observation: 4 cameras × (RGB + depth + segmentation), 128 × 128",
+                    fmt::format("{:.1f} ms (p90 {:.1f})", med, Percentile(ms, 0.9)), "≤ 25 ms",
+                    med <= 25 ? "met" : "NOT met"});
+  }
+
+  // 3. IK: local targets (the executor's case) and global targets from the home seed.
+  {
+    robot::Kinematics kin;
+    std::mt19937 rng(1);
+    std::normal_distribution<double> n(0, 1);
+    std::vector<double> local, global;
+    int local_ok = 0, global_ok = 0;
+    for (int k = 0; k < 1000; ++k) {
+      robot::ArmConfig q = RandomConfig(rng);
+      Pose p = kin.ForwardTcp(q);
+      Pose near = p;
+      near.position += 0.03 * Eigen::Vector3d(n(rng), n(rng), n(rng));
+      near.orientation = (p.orientation * Eigen::AngleAxisd(0.1 * n(rng), Eigen::Vector3d::UnitX())).normalized();
+      // local: from the configuration that reaches a nearby pose
+      robot::ArmConfig seed = kin.Solve(near, q).q;
+      auto t0 = Clock::now();
+      auto r = kin.Solve(p, seed);
+      local.push_back(Since(t0) * 1e6);
+      local_ok += r.ok();
+      t0 = Clock::now();
+      auto g = kin.Solve(p, robot::PandaLimits::Home());
+      global.push_back(Since(t0) * 1e6);
+      global_ok += g.ok();
+    }
+    double med = Median(local);
+    rows.push_back({"IK solve, target ≤ ~5 cm from the seed (executor use)",
+                    fmt::format("{:.0f} µs median, p90 {:.0f} µs; {}/1000 solved", med,
+                                Percentile(local, 0.9), local_ok),
+                    "median ≤ 100 µs", med <= 100 ? "met" : "NOT met"});
+    rows.push_back({"IK solve, random reachable target from the home seed",
+                    fmt::format("{:.0f} µs median, p90 {:.0f} µs; {}/1000 solved", Median(global),
+                                Percentile(global, 0.9), global_ok),
+                    "", ""});
+  }
+
+  // 4. Collision checks and RRT-Connect plans between random collision-free configurations.
+  {
+    motion::CollisionWorld world(model);
+    sim::Simulation s(model);
+    s.Reset(model->Id(mjOBJ_KEY, "home"));
+    world.SyncScene(s.d());
+    motion::JointPlanner planner(world);
+    std::mt19937 rng(2);
+    std::vector<robot::ArmConfig> free;
+    std::vector<double> check_us;
+    while (free.size() < 101) {
+      robot::ArmConfig q = RandomConfig(rng);
+      auto t0 = Clock::now();
+      bool hit = world.InCollision(q);
+      check_us.push_back(Since(t0) * 1e6);
+      if (!hit) free.push_back(q);
+    }
+    std::vector<double> plan_ms;
+    int solved = 0;
+    for (int i = 0; i < 50; ++i) {
+      motion::PlanRequest req;
+      req.seed = i + 1;
+      auto r = planner.Plan(free[2 * i], free[2 * i + 1], req);
+      plan_ms.push_back(r.planning_time_s * 1e3);
+      solved += r.status == motion::PlanStatus::kSolved;
+    }
+    rows.push_back({"FCL collision check, one Panda configuration",
+                    fmt::format("{:.1f} µs median", Median(check_us)), "", ""});
+    double med = Median(plan_ms);
+    rows.push_back({"RRT-Connect plan + shortcutting, random collision-free pair",
+                    fmt::format("{:.1f} ms median, p90 {:.1f} ms; {}/50 solved", med,
+                                Percentile(plan_ms, 0.9), solved),
+                    "median ≤ 20 ms", med <= 20 ? "met" : "NOT met"});
+  }
+
+  std::ostringstream md;
+  md << "# DeCoBench performance\n\n";
+  md << "Produced by `build/bench/perf_report --out results/perf.md` (see README, \"Benchmarks\"). "
+        "Do not edit by hand; re-run after changing the code it measures.\n\n";
+  md << "## Machine\n\n" << MachineDescription() << "\n";
+  md << "## Foundation: simulation, rendering, kinematics, planning\n\n";
+  md << "| measurement | value | target | verdict |\n|---|---|---|---|\n";
+  for (const auto& r : rows) md << "| " << r.what << " | " << r.value << " | " << r.target << " | " << r.verdict << " |\n";
+  md << "\nScene: `assets/scenes/workspace.xml` (Panda + table) for stepping, IK and planning; "
+        "`tests/data/robot/grasp_objects.xml` (two objects) for rendering. Medians over "
+        "repeated runs; the controller ratio compares interleaved runs of the same loop.\n";
+
+  std::filesystem::create_directories(out.parent_path().empty() ? "." : out.parent_path());
+  std::filesystem::path tmp = out;
+  tmp += ".tmp";
+  {
+    std::ofstream f(tmp);
+    f << md.str();
+  }
+  std::filesystem::rename(tmp, out);
+  std::cout << md.str();
+  return 0;
+}
