@@ -207,6 +207,33 @@ int main(int argc, char** argv) {
                     "median ≤ 20 ms", med <= 20 ? "met" : "NOT met"});
   }
 
+  // 5. Plans that really search: pairs whose straight joint segment collides, in the drawer scene.
+  {
+    auto drawer = sim::Model::FromFile(std::string(kAssetDir) + "/scenes/drawer.xml");
+    motion::CollisionWorld world(drawer);
+    sim::Simulation s(drawer);
+    s.Reset(drawer->Id(mjOBJ_KEY, "home"));
+    world.SyncScene(s.d());
+    motion::JointPlanner planner(world);
+    std::mt19937 rng(4);
+    std::vector<double> plan_ms;
+    int solved = 0, attempts = 0;
+    while (plan_ms.size() < 30 && attempts < 5000) {
+      ++attempts;
+      robot::ArmConfig a = RandomConfig(rng), b = RandomConfig(rng);
+      if (world.InCollision(a) || world.InCollision(b) || planner.SegmentValid(a, b)) continue;
+      motion::PlanRequest req;
+      req.seed = plan_ms.size() + 1;
+      auto r = planner.Plan(a, b, req);
+      plan_ms.push_back(r.planning_time_s * 1e3);
+      solved += r.status == motion::PlanStatus::kSolved;
+    }
+    rows.push_back({"RRT-Connect plan + shortcutting, drawer scene, straight segment blocked",
+                    fmt::format("{:.1f} ms median, p90 {:.1f} ms; {}/{} solved", Median(plan_ms),
+                                Percentile(plan_ms, 0.9), solved, plan_ms.size()),
+                    "(context)", ""});
+  }
+
   std::ostringstream md;
   md << "# DeCoBench performance\n\n";
   md << "Produced by `build/bench/perf_report --out results/perf.md` (see README, \"Benchmarks\"). "

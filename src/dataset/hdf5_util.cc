@@ -1,0 +1,553 @@
+#include <decobench/dataset/hdf5_util.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstring>
+#include <numeric>
+
+namespace decobench::dataset::h5 {
+
+Handle& Handle::operator=(Handle&& other) noexcept {
+  if (this != &other) {
+    Reset();
+    id_ = std::exchange(other.id_, H5I_INVALID_HID);
+  }
+  return *this;
+}
+
+void Handle::Reset() {
+  if (id_ >= 0) H5Idec_ref(id_);
+  id_ = H5I_INVALID_HID;
+}
+
+QuietErrors::QuietErrors() {
+  H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+}
+
+QuietErrors::~QuietErrors() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
+
+namespace {
+
+herr_t CollectError(unsigned /*n*/, const H5E_error2_t* err, void* client) {
+  auto* out = static_cast<std::vector<std::string>*>(client);
+  if (err->desc != nullptr && err->desc[0] != '\0') out->emplace_back(err->desc);
+  return 0;
+}
+
+}  // namespace
+
+std::string TakeErrorStack() {
+  std::vector<std::string> messages;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, CollectError, &messages);
+  H5Eclear2(H5E_DEFAULT);
+  // Downward: the API function's message first, the innermost cause last.
+  messages.erase(std::unique(messages.begin(), messages.end()), messages.end());
+  if (messages.empty()) return "";
+  if (messages.size() == 1) return messages.front();
+  return messages.front() + ": " + messages.back();
+}
+
+Error::Error(const std::string& file, const std::string& path, const std::string& what)
+    : std::runtime_error(path.empty() ? fmt::format("{}: {}", file, what)
+                                      : fmt::format("{}: {}: {}", file, path, what)) {}
+
+herr_t Check(herr_t status, const std::string& file, const std::string& path,
+             const std::string& what) {
+  if (status < 0) {
+    std::string cause = TakeErrorStack();
+    throw Error(file, path, cause.empty() ? what : fmt::format("{} ({})", what, cause));
+  }
+  return status;
+}
+
+Handle CheckId(hid_t id, const std::string& file, const std::string& path,
+               const std::string& what) {
+  if (id < 0) Check(-1, file, path, what);
+  return Handle(id);
+}
+
+std::string Loc::Child(const std::string& name) const {
+  if (path.empty() || path == "/") return "/" + name;
+  return path + "/" + name;
+}
+
+Handle GroupCreationProps(const Loc& loc) {
+  Handle gcpl = CheckId(H5Pcreate(H5P_GROUP_CREATE), loc.file, loc.path, "H5Pcreate failed");
+  Check(H5Pset_obj_track_times(gcpl.get(), false), loc.file, loc.path,
+        "cannot disable time tracking");
+  return gcpl;
+}
+
+Handle CreateGroup(const Loc& loc, const std::string& name) {
+  Handle gcpl = GroupCreationProps(loc);
+  return CheckId(H5Gcreate2(loc.id, name.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), loc.file,
+                 loc.Child(name), "cannot create group");
+}
+
+bool Exists(const Loc& loc, const std::string& name) {
+  htri_t r = H5Lexists(loc.id, name.c_str(), H5P_DEFAULT);
+  if (r < 0) TakeErrorStack();
+  return r > 0;
+}
+
+Handle OpenGroup(const Loc& loc, const std::string& name) {
+  if (!Exists(loc, name)) throw Error(loc.file, loc.Child(name), "missing");
+  return CheckId(H5Gopen2(loc.id, name.c_str(), H5P_DEFAULT), loc.file, loc.Child(name),
+                 "cannot open group");
+}
+
+namespace {
+
+herr_t CollectLink(hid_t /*group*/, const char* name, const H5L_info_t* /*info*/, void* client) {
+  static_cast<std::vector<std::string>*>(client)->emplace_back(name);
+  return 0;
+}
+
+herr_t CollectAttr(hid_t /*loc*/, const char* name, const H5A_info_t* /*info*/, void* client) {
+  static_cast<std::vector<std::string>*>(client)->emplace_back(name);
+  return 0;
+}
+
+hsize_t Product(const std::vector<hsize_t>& dims, size_t from = 0) {
+  hsize_t n = 1;
+  for (size_t i = from; i < dims.size(); ++i) n *= dims[i];
+  return n;
+}
+
+}  // namespace
+
+std::vector<std::string> ListChildren(const Loc& loc) {
+  std::vector<std::string> names;
+  hsize_t idx = 0;
+  Check(H5Literate(loc.id, H5_INDEX_NAME, H5_ITER_INC, &idx, CollectLink, &names), loc.file,
+        loc.path, "cannot list members");
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// --- Attributes -----------------------------------------------------------------------------
+
+Handle VarStringType() {
+  Handle t(H5Tcopy(H5T_C_S1));
+  H5Tset_size(t.get(), H5T_VARIABLE);
+  H5Tset_cset(t.get(), H5T_CSET_UTF8);
+  H5Tset_strpad(t.get(), H5T_STR_NULLTERM);
+  return t;
+}
+
+Handle BoolType() {
+  Handle t(H5Tenum_create(H5T_NATIVE_INT8));
+  std::int8_t v = 0;
+  H5Tenum_insert(t.get(), "FALSE", &v);
+  v = 1;
+  H5Tenum_insert(t.get(), "TRUE", &v);
+  return t;
+}
+
+namespace {
+
+void WriteAttrRaw(const Loc& loc, const std::string& name, hid_t file_type, hid_t mem_type,
+                  hid_t space, const void* data) {
+  const std::string where = loc.path.empty() ? "/" : loc.path;
+  if (H5Aexists(loc.id, name.c_str()) > 0) H5Adelete(loc.id, name.c_str());
+  Handle attr =
+      CheckId(H5Acreate2(loc.id, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT),
+              loc.file, where, fmt::format("cannot create attribute '{}'", name));
+  Check(H5Awrite(attr.get(), mem_type, data), loc.file, where,
+        fmt::format("cannot write attribute '{}'", name));
+}
+
+Handle OpenAttr(const Loc& loc, const std::string& name) {
+  const std::string where = loc.path.empty() ? "/" : loc.path;
+  htri_t exists = H5Aexists(loc.id, name.c_str());
+  if (exists <= 0) {
+    TakeErrorStack();
+    throw Error(loc.file, where, fmt::format("attribute '{}' missing", name));
+  }
+  return CheckId(H5Aopen(loc.id, name.c_str(), H5P_DEFAULT), loc.file, where,
+                 fmt::format("cannot open attribute '{}'", name));
+}
+
+hssize_t AttrNumPoints(const Loc& loc, const std::string& name, hid_t attr) {
+  Handle space(H5Aget_space(attr));
+  hssize_t n = H5Sget_simple_extent_npoints(space.get());
+  if (n < 0) Check(-1, loc.file, loc.path, fmt::format("attribute '{}': bad dataspace", name));
+  return n;
+}
+
+[[noreturn]] void AttrTypeError(const Loc& loc, const std::string& name,
+                                const std::string& expected) {
+  throw Error(loc.file, loc.path.empty() ? "/" : loc.path,
+              fmt::format("attribute '{}' is not {}", name, expected));
+}
+
+}  // namespace
+
+void WriteAttr(const Loc& loc, const std::string& name, const std::string& value) {
+  Handle type = VarStringType();
+  Handle space(H5Screate(H5S_SCALAR));
+  const char* ptr = value.c_str();
+  WriteAttrRaw(loc, name, type.get(), type.get(), space.get(), &ptr);
+}
+
+void WriteAttr(const Loc& loc, const std::string& name, const std::vector<std::string>& value) {
+  Handle type = VarStringType();
+  hsize_t n = value.size();
+  Handle space(H5Screate_simple(1, &n, nullptr));
+  std::vector<const char*> ptrs;
+  for (const auto& s : value) ptrs.push_back(s.c_str());
+  const char* none = nullptr;  // H5Awrite refuses a null buffer even for zero elements
+  WriteAttrRaw(loc, name, type.get(), type.get(), space.get(),
+               ptrs.empty() ? static_cast<const void*>(&none) : ptrs.data());
+}
+
+void WriteNumericAttr(const Loc& loc, const std::string& name, hid_t file_type, hid_t mem_type,
+                      const void* value) {
+  Handle space(H5Screate(H5S_SCALAR));
+  WriteAttrRaw(loc, name, file_type, mem_type, space.get(), value);
+}
+
+void WriteBoolAttr(const Loc& loc, const std::string& name, bool value) {
+  Handle type = BoolType();
+  Handle space(H5Screate(H5S_SCALAR));
+  std::int8_t v = value ? 1 : 0;
+  WriteAttrRaw(loc, name, type.get(), type.get(), space.get(), &v);
+}
+
+void WriteDoubleArrayAttr(const Loc& loc, const std::string& name, const std::vector<hsize_t>& dims,
+                          const double* data) {
+  Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr));
+  WriteAttrRaw(loc, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, space.get(), data);
+}
+
+bool HasAttr(const Loc& loc, const std::string& name) {
+  htri_t r = H5Aexists(loc.id, name.c_str());
+  if (r < 0) TakeErrorStack();
+  return r > 0;
+}
+
+std::vector<std::string> ListAttrs(const Loc& loc) {
+  std::vector<std::string> names;
+  hsize_t idx = 0;
+  Check(H5Aiterate2(loc.id, H5_INDEX_NAME, H5_ITER_INC, &idx, CollectAttr, &names), loc.file,
+        loc.path, "cannot list attributes");
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+bool AttrIsString(const Loc& loc, const std::string& name) {
+  Handle attr = OpenAttr(loc, name);
+  Handle type(H5Aget_type(attr.get()));
+  return H5Tget_class(type.get()) == H5T_STRING;
+}
+
+namespace {
+
+// Reads a string attribute with `n` elements (fixed or variable length).
+std::vector<std::string> ReadStrings(const Loc& loc, const std::string& name, hid_t attr,
+                                     size_t n) {
+  const std::string where = loc.path.empty() ? "/" : loc.path;
+  Handle type(H5Aget_type(attr));
+  if (H5Tget_class(type.get()) != H5T_STRING) AttrTypeError(loc, name, "a string");
+  std::vector<std::string> out;
+  if (n == 0) return out;
+  if (H5Tis_variable_str(type.get()) > 0) {
+    Handle mem(H5Tcopy(H5T_C_S1));
+    H5Tset_size(mem.get(), H5T_VARIABLE);
+    H5Tset_cset(mem.get(), H5Tget_cset(type.get()));
+    std::vector<char*> ptrs(n, nullptr);
+    Check(H5Aread(attr, mem.get(), ptrs.data()), loc.file, where,
+          fmt::format("cannot read attribute '{}'", name));
+    for (char* p : ptrs) {
+      out.emplace_back(p != nullptr ? p : "");
+      if (p != nullptr) H5free_memory(p);
+    }
+  } else {
+    size_t size = H5Tget_size(type.get());
+    Handle mem(H5Tcopy(H5T_C_S1));
+    H5Tset_size(mem.get(), size);
+    H5Tset_cset(mem.get(), H5Tget_cset(type.get()));
+    H5Tset_strpad(mem.get(), H5T_STR_NULLPAD);
+    std::vector<char> buffer(size * n + 1, '\0');
+    Check(H5Aread(attr, mem.get(), buffer.data()), loc.file, where,
+          fmt::format("cannot read attribute '{}'", name));
+    for (size_t i = 0; i < n; ++i) {
+      const char* begin = buffer.data() + i * size;
+      out.emplace_back(begin, strnlen(begin, size));
+    }
+  }
+  return out;
+}
+
+// Reads a scalar integer/enum/float attribute converted to `mem_type` (an 8-byte native type).
+void ReadNumber(const Loc& loc, const std::string& name, hid_t mem_type, void* out,
+                const std::string& expected) {
+  const std::string where = loc.path.empty() ? "/" : loc.path;
+  Handle attr = OpenAttr(loc, name);
+  if (AttrNumPoints(loc, name, attr.get()) != 1) AttrTypeError(loc, name, expected);
+  Handle type(H5Aget_type(attr.get()));
+  H5T_class_t cls = H5Tget_class(type.get());
+  if (cls == H5T_ENUM) {
+    // Enums (e.g. h5py booleans) do not convert to integers directly: read the raw base value.
+    Handle native(H5Tget_native_type(type.get(), H5T_DIR_ASCEND));
+    Handle base(H5Tget_super(native.get()));
+    alignas(8) unsigned char buffer[16] = {};
+    Check(H5Aread(attr.get(), native.get(), buffer), loc.file, where,
+          fmt::format("cannot read attribute '{}'", name));
+    Check(H5Tconvert(base.get(), mem_type, 1, buffer, nullptr, H5P_DEFAULT), loc.file, where,
+          fmt::format("cannot convert attribute '{}'", name));
+    std::memcpy(out, buffer, H5Tget_size(mem_type));
+    return;
+  }
+  if (cls != H5T_INTEGER && cls != H5T_FLOAT) AttrTypeError(loc, name, expected);
+  if (cls == H5T_FLOAT && H5Tget_class(mem_type) == H5T_INTEGER) {
+    AttrTypeError(loc, name, expected);
+  }
+  Check(H5Aread(attr.get(), mem_type, out), loc.file, where,
+        fmt::format("cannot read attribute '{}'", name));
+}
+
+}  // namespace
+
+std::string ReadStringAttr(const Loc& loc, const std::string& name) {
+  Handle attr = OpenAttr(loc, name);
+  if (AttrNumPoints(loc, name, attr.get()) != 1) AttrTypeError(loc, name, "a scalar string");
+  return ReadStrings(loc, name, attr.get(), 1).front();
+}
+
+std::vector<std::string> ReadStringArrayAttr(const Loc& loc, const std::string& name) {
+  Handle attr = OpenAttr(loc, name);
+  hssize_t n = AttrNumPoints(loc, name, attr.get());
+  return ReadStrings(loc, name, attr.get(), static_cast<size_t>(n));
+}
+
+std::int64_t ReadIntAttr(const Loc& loc, const std::string& name) {
+  std::int64_t v = 0;
+  ReadNumber(loc, name, H5T_NATIVE_INT64, &v, "an integer");
+  return v;
+}
+
+std::uint64_t ReadUintAttr(const Loc& loc, const std::string& name) {
+  std::uint64_t v = 0;
+  ReadNumber(loc, name, H5T_NATIVE_UINT64, &v, "an unsigned integer");
+  return v;
+}
+
+double ReadDoubleAttr(const Loc& loc, const std::string& name) {
+  double v = 0;
+  ReadNumber(loc, name, H5T_NATIVE_DOUBLE, &v, "a number");
+  return v;
+}
+
+bool ReadBoolAttr(const Loc& loc, const std::string& name) { return ReadIntAttr(loc, name) != 0; }
+
+std::vector<double> ReadDoubleArrayAttr(const Loc& loc, const std::string& name,
+                                        const std::vector<hsize_t>& dims) {
+  const std::string where = loc.path.empty() ? "/" : loc.path;
+  Handle attr = OpenAttr(loc, name);
+  Handle space(H5Aget_space(attr.get()));
+  int rank = H5Sget_simple_extent_ndims(space.get());
+  std::vector<hsize_t> got(rank > 0 ? rank : 0);
+  if (rank > 0) H5Sget_simple_extent_dims(space.get(), got.data(), nullptr);
+  if (got != dims) {
+    throw Error(loc.file, where,
+                fmt::format("attribute '{}': expected shape {}, got {}", name, ShapeString(dims),
+                            ShapeString(got)));
+  }
+  Handle type(H5Aget_type(attr.get()));
+  H5T_class_t cls = H5Tget_class(type.get());
+  if (cls != H5T_FLOAT && cls != H5T_INTEGER) AttrTypeError(loc, name, "numeric");
+  std::vector<double> out(Product(dims));
+  Check(H5Aread(attr.get(), H5T_NATIVE_DOUBLE, out.data()), loc.file, where,
+        fmt::format("cannot read attribute '{}'", name));
+  return out;
+}
+
+// --- Datasets -------------------------------------------------------------------------------
+
+namespace {
+
+Handle DatasetCreationProps(const Loc& loc, const std::string& name,
+                            const std::vector<hsize_t>& dims, const Layout& layout) {
+  const std::string path = loc.Child(name);
+  Handle dcpl = CheckId(H5Pcreate(H5P_DATASET_CREATE), loc.file, path, "H5Pcreate failed");
+  Check(H5Pset_obj_track_times(dcpl.get(), false), loc.file, path, "cannot disable time tracking");
+  Check(H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_NEVER), loc.file, path, "cannot set fill time");
+  // Chunking needs a non-empty extent (chunk dims may not exceed fixed dims).
+  const bool chunk = layout.chunk_rows && !dims.empty() && Product(dims) > 0;
+  if (chunk) {
+    std::vector<hsize_t> chunk_dims = dims;
+    chunk_dims[0] = 1;
+    Check(H5Pset_chunk(dcpl.get(), static_cast<int>(chunk_dims.size()), chunk_dims.data()),
+          loc.file, path, "cannot set chunking");
+    if (layout.deflate_level > 0) {
+      Check(H5Pset_shuffle(dcpl.get()), loc.file, path, "cannot set the shuffle filter");
+      Check(H5Pset_deflate(dcpl.get(), static_cast<unsigned>(layout.deflate_level)), loc.file, path,
+            "cannot set the deflate filter");
+    }
+  }
+  return dcpl;
+}
+
+Handle CreateDataset(const Loc& loc, const std::string& name, hid_t file_type,
+                     const std::vector<hsize_t>& dims, const Layout& layout) {
+  Handle space = CheckId(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
+                         loc.file, loc.Child(name), "cannot create dataspace");
+  Handle dcpl = DatasetCreationProps(loc, name, dims, layout);
+  return CheckId(H5Dcreate2(loc.id, name.c_str(), file_type, space.get(), H5P_DEFAULT, dcpl.get(),
+                            H5P_DEFAULT),
+                 loc.file, loc.Child(name), "cannot create dataset");
+}
+
+}  // namespace
+
+void WriteDataset(const Loc& loc, const std::string& name, hid_t file_type, hid_t mem_type,
+                  const std::vector<hsize_t>& dims, const void* data, const Layout& layout) {
+  Handle dataset = CreateDataset(loc, name, file_type, dims, layout);
+  if (Product(dims) == 0) return;
+  Check(H5Dwrite(dataset.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), loc.file,
+        loc.Child(name), "cannot write dataset");
+}
+
+RowWriter::RowWriter(const Loc& loc, const std::string& name, hid_t file_type, hid_t mem_type,
+                     const std::vector<hsize_t>& dims, const Layout& layout)
+    : file_(loc.file), path_(loc.Child(name)), mem_type_(mem_type), dims_(dims) {
+  dataset_ = CreateDataset(loc, name, file_type, dims, layout);
+  file_space_ = CheckId(H5Dget_space(dataset_.get()), file_, path_, "cannot get dataspace");
+  // A memory space of the same rank as the row lets HDF5 take its fast same-shape path.
+  std::vector<hsize_t> row_dims = dims;
+  if (!row_dims.empty()) row_dims[0] = 1;
+  mem_space_ =
+      CheckId(H5Screate_simple(static_cast<int>(row_dims.size()), row_dims.data(), nullptr), file_,
+              path_, "cannot create dataspace");
+}
+
+void RowWriter::Write(hsize_t row, const void* data) {
+  if (Product(dims_, 1) == 0) return;
+  std::vector<hsize_t> start(dims_.size(), 0), count = dims_;
+  start[0] = row;
+  count[0] = 1;
+  Check(H5Sselect_hyperslab(file_space_.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
+                            nullptr),
+        file_, path_, "cannot select a row");
+  Check(H5Dwrite(dataset_.get(), mem_type_, mem_space_.get(), file_space_.get(), H5P_DEFAULT, data),
+        file_, path_, fmt::format("cannot write row {}", row));
+}
+
+DatasetIn::DatasetIn(const Loc& loc, const std::string& name)
+    : file_(loc.file), path_(loc.Child(name)) {
+  // Walk the path so that a missing intermediate group is reported precisely.
+  hid_t parent = loc.id;
+  Handle group;
+  std::string parent_path = loc.path;
+  std::string rest = name;
+  for (size_t slash; (slash = rest.find('/')) != std::string::npos;) {
+    std::string part = rest.substr(0, slash);
+    rest = rest.substr(slash + 1);
+    group = OpenGroup(Loc{parent, file_, parent_path}, part);
+    parent = group.get();
+    parent_path = Loc{parent, file_, parent_path}.Child(part);
+  }
+  Loc parent_loc{parent, file_, parent_path};
+  if (!Exists(parent_loc, rest)) throw Error(file_, path_, "missing");
+  H5O_info_t info;
+  Check(H5Oget_info_by_name(parent, rest.c_str(), &info, H5P_DEFAULT), file_, path_,
+        "cannot inspect object");
+  if (info.type != H5O_TYPE_DATASET) throw Error(file_, path_, "is not a dataset");
+  dataset_ =
+      CheckId(H5Dopen2(parent, rest.c_str(), H5P_DEFAULT), file_, path_, "cannot open dataset");
+  Handle space = CheckId(H5Dget_space(dataset_.get()), file_, path_, "cannot get dataspace");
+  int rank = H5Sget_simple_extent_ndims(space.get());
+  if (rank < 0) Check(-1, file_, path_, "bad dataspace");
+  dims_.resize(rank);
+  if (rank > 0) H5Sget_simple_extent_dims(space.get(), dims_.data(), nullptr);
+}
+
+void DatasetIn::ExpectShape(const std::vector<hsize_t>& expected) const {
+  if (dims_ != expected) {
+    throw Error(
+        file_, path_,
+        fmt::format("expected shape {}, got {}", ShapeString(expected), ShapeString(dims_)));
+  }
+}
+
+void DatasetIn::ExpectClass(H5T_class_t type_class, const std::string& description) const {
+  Handle type(H5Dget_type(dataset_.get()));
+  H5T_class_t cls = H5Tget_class(type.get());
+  bool ok = cls == type_class || (type_class == H5T_INTEGER && cls == H5T_ENUM);
+  if (!ok) throw Error(file_, path_, fmt::format("expected {} data", description));
+}
+
+hsize_t DatasetIn::NumElements() const { return Product(dims_); }
+
+void DatasetIn::ReadAll(hid_t mem_type, void* out) const {
+  if (NumElements() == 0) return;
+  Check(H5Dread(dataset_.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out), file_, path_,
+        "cannot read dataset");
+}
+
+void DatasetIn::ReadRow(hsize_t row, hid_t mem_type, void* out) const {
+  hsize_t row_elements = Product(dims_, 1);
+  if (row_elements == 0) return;
+  if (dims_.empty() || row >= dims_[0]) {
+    throw Error(file_, path_, fmt::format("row {} out of range", row));
+  }
+  Handle file_space(H5Dget_space(dataset_.get()));
+  std::vector<hsize_t> start(dims_.size(), 0), count = dims_;
+  start[0] = row;
+  count[0] = 1;
+  Check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
+                            nullptr),
+        file_, path_, "cannot select a row");
+  std::vector<hsize_t> row_dims = dims_;
+  row_dims[0] = 1;
+  Handle mem_space(H5Screate_simple(static_cast<int>(row_dims.size()), row_dims.data(), nullptr));
+  Check(H5Dread(dataset_.get(), mem_type, mem_space.get(), file_space.get(), H5P_DEFAULT, out),
+        file_, path_, fmt::format("cannot read row {}", row));
+}
+
+std::vector<H5Z_filter_t> DatasetIn::Filters() const {
+  Handle dcpl(H5Dget_create_plist(dataset_.get()));
+  std::vector<H5Z_filter_t> filters;
+  int n = H5Pget_nfilters(dcpl.get());
+  for (int i = 0; i < n; ++i) {
+    unsigned flags = 0;
+    size_t nelmts = 0;
+    unsigned filter_config = 0;
+    char name[64];
+    filters.push_back(H5Pget_filter2(dcpl.get(), static_cast<unsigned>(i), &flags, &nelmts, nullptr,
+                                     sizeof(name), name, &filter_config));
+  }
+  return filters;
+}
+
+std::string ShapeString(const std::vector<hsize_t>& dims) {
+  std::string s = "[";
+  for (size_t i = 0; i < dims.size(); ++i) {
+    if (i > 0) s += ", ";
+    s += std::to_string(dims[i]);
+  }
+  return s + "]";
+}
+
+}  // namespace decobench::dataset::h5
+
+namespace decobench::dataset::h5 {
+
+std::string DemoGroupName(int index) { return "demo_" + std::to_string(index); }
+
+std::optional<int> ParseDemoGroupName(const std::string& name) {
+  constexpr std::string_view kPrefix = "demo_";
+  if (name.size() <= kPrefix.size() || name.compare(0, kPrefix.size(), kPrefix) != 0) {
+    return std::nullopt;
+  }
+  std::string digits = name.substr(kPrefix.size());
+  if (digits.size() > 9 || (digits.size() > 1 && digits[0] == '0')) return std::nullopt;
+  if (!std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    return std::nullopt;
+  }
+  return std::stoi(digits);
+}
+
+}  // namespace decobench::dataset::h5
