@@ -1,0 +1,77 @@
+// The `decobench render` command end to end, run as a separate process like a user would.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace {
+
+struct CliRun {
+  int exit_code;
+  std::string output;  // stdout and stderr
+};
+
+CliRun Decobench(const std::string& args) {
+  std::string command = std::string(DECOBENCH_CLI_PATH) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buffer;
+  while (size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
+  int status = pclose(pipe);
+  return {WEXITSTATUS(status), out};
+}
+
+std::filesystem::path FreshDir(const std::string& name) {
+  auto dir = std::filesystem::path(testing::TempDir()) / name;
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+TEST(RenderCommandTest, WritesEveryCameraChannel) {
+  auto dir = FreshDir("render_ok");
+  CliRun r = Decobench("render --scene workspace --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* cam : {"front", "left_shoulder", "right_shoulder", "wrist"}) {
+    for (const char* kind : {"rgb", "depth", "mask"}) {
+      auto file = dir / (std::string(cam) + "_" + kind + ".png");
+      EXPECT_TRUE(std::filesystem::exists(file)) << file;
+      EXPECT_GT(std::filesystem::file_size(file), 100u) << file;
+    }
+  }
+}
+
+TEST(RenderCommandTest, UnknownSceneFailsListingShippedScenes) {
+  CliRun r = Decobench("render --scene no_such_scene --out " + FreshDir("render_bad_scene").string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("no_such_scene"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("workspace"), std::string::npos) << r.output;
+}
+
+TEST(RenderCommandTest, MalformedSceneFileNamesFileAndProblem) {
+  auto file = std::filesystem::path(testing::TempDir()) / "broken_scene.xml";
+  std::ofstream(file) << "<mujoco><worldbody><geom type='box' size='1 1 1'></worldbody></mujoco>";
+  CliRun r = Decobench("render --scene " + file.string() + " --out " + FreshDir("render_broken").string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find(file.string()), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("Segmentation fault"), std::string::npos);
+}
+
+TEST(RenderCommandTest, UnknownCameraFailsBeforeWritingAnything) {
+  auto dir = FreshDir("render_bad_camera");
+  CliRun r = Decobench("render --scene workspace --cameras front,bogus --out " + dir.string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("bogus"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("left_shoulder"), std::string::npos) << "should list the cameras: " << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "front_rgb.png"));
+}
+
+TEST(RenderCommandTest, MissingRequiredOptionIsAUsageError) {
+  CliRun r = Decobench("render --scene workspace");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--out"), std::string::npos) << r.output;
+}
+
+}  // namespace
