@@ -57,7 +57,7 @@ target_link_libraries(decobench_ompl INTERFACE ${OMPL_LIBRARIES})
 decobench_room(motion DEPS decobench_robot fcl decobench_ompl)
 pkg_check_modules(HDF5_C REQUIRED IMPORTED_TARGET hdf5)  # Debian's serial HDF5 (C API)
 decobench_room(dataset DEPS decobench_sim PkgConfig::HDF5_C nlohmann_json::nlohmann_json)
-decobench_room(demo DEPS decobench_motion)
+decobench_room(demo DEPS decobench_motion decobench_render decobench_dataset decobench_task)
 decobench_room(cli DEPS decobench_demo decobench_motion decobench_render decobench_dataset decobench_task CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(decobench src/cli_main/main.cc)

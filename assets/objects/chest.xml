@@ -9,6 +9,8 @@
   sideways so that the hand above one tab clears the tab of the drawer above.
   Regions (sites, group 5): drawer_<o>_region is the 0.24 x 0.24 x 0.06 m in-drawer success
   region (moves with the drawer); chest_top_region is the same size on the chest top.
+  drawer_<o>_front and chest_top_front are the placement areas inside them that the hand can
+  reach once the drawer is open (the rest lies under the drawer above or beyond the arm's reach).
 -->
 <mujoco>
   <asset>
@@ -31,6 +33,8 @@
       <geom name="chest_leg_bl" type="box" size="0.015 0.015 0.0365" pos="-0.13 0.15 0.0365" material="chest_mat"/>
       <geom name="chest_leg_br" type="box" size="0.015 0.015 0.0365" pos="-0.13 -0.15 0.0365" material="chest_mat"/>
       <site name="chest_top_region" type="box" pos="0 0 0.411" size="0.12 0.12 0.03" group="5" rgba="0 0 1 0.2"/>
+      <!-- Placement area on the chest top: its front half, within the arm's top-down reach. -->
+      <site name="chest_top_front" type="box" pos="0.04 0 0.411" size="0.06 0.12 0.03" group="5" rgba="0 0 1 0.2"/>
       <body name="drawer_bottom" pos="0 0 0.131">
         <joint name="drawer_bottom_joint" type="slide" axis="1 0 0" range="0 0.24" damping="3" frictionloss="0.3" armature="0.05"/>
         <geom name="drawer_bottom_floor" type="box" size="0.13 0.146 0.005" pos="-0.005 0 -0.035" mass="0.06" material="drawer_mat"/>
@@ -41,6 +45,7 @@
         <geom name="drawer_bottom_handle" type="box" size="0.035 0.006 0.015" pos="0.185 0.110 0" mass="0.01" material="handle_mat" friction="1.2 0.02 0.002"/>
         <site name="drawer_bottom_handle_site" pos="0.202 0.110 0" size="0.005" group="5"/>
         <site name="drawer_bottom_region" type="box" pos="-0.005 0 0" size="0.12 0.12 0.03" group="5" rgba="0 1 0 0.2"/>
+        <site name="drawer_bottom_front" type="box" pos="0.06 0 0" size="0.035 0.09 0.03" group="5" rgba="0 1 0 0.2"/>
       </body>
       <body name="drawer_middle" pos="0 0 0.227">
         <joint name="drawer_middle_joint" type="slide" axis="1 0 0" range="0 0.24" damping="3" frictionloss="0.3" armature="0.05"/>
@@ -52,6 +57,7 @@
         <geom name="drawer_middle_handle" type="box" size="0.035 0.006 0.015" pos="0.185 0.000 0" mass="0.01" material="handle_mat" friction="1.2 0.02 0.002"/>
         <site name="drawer_middle_handle_site" pos="0.202 0.000 0" size="0.005" group="5"/>
         <site name="drawer_middle_region" type="box" pos="-0.005 0 0" size="0.12 0.12 0.03" group="5" rgba="0 1 0 0.2"/>
+        <site name="drawer_middle_front" type="box" pos="0.06 0 0" size="0.035 0.09 0.03" group="5" rgba="0 1 0 0.2"/>
       </body>
       <body name="drawer_top" pos="0 0 0.323">
         <joint name="drawer_top_joint" type="slide" axis="1 0 0" range="0 0.24" damping="3" frictionloss="0.3" armature="0.05"/>
@@ -63,6 +69,7 @@
         <geom name="drawer_top_handle" type="box" size="0.035 0.006 0.015" pos="0.185 -0.110 0" mass="0.01" material="handle_mat" friction="1.2 0.02 0.002"/>
         <site name="drawer_top_handle_site" pos="0.202 -0.110 0" size="0.005" group="5"/>
         <site name="drawer_top_region" type="box" pos="-0.005 0 0" size="0.12 0.12 0.03" group="5" rgba="0 1 0 0.2"/>
+        <site name="drawer_top_front" type="box" pos="0.06 0 0" size="0.035 0.09 0.03" group="5" rgba="0 1 0 0.2"/>
       </body>
     </body>
   </worldbody>

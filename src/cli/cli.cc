@@ -1,4 +1,5 @@
 #include <decobench/cli/cli.h>
+#include <decobench/cli/generate_command.h>
 #include <decobench/cli/render_command.h>
 
 #include <CLI/CLI.hpp>
@@ -14,6 +15,7 @@ int Run(int argc, char** argv) {
   app.require_subcommand(1);
   int exit_code = 0;
   AddRenderCommand(app, exit_code);
+  AddGenerateCommands(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

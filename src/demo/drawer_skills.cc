@@ -40,7 +40,7 @@ SkillResult OpenDrawer(SkillContext& ctx) {
   const Eigen::Vector3d tab = d.tab.position;
   const Eigen::Vector3d open = tab + (kDrawerTravel - d.opening) * d.pull;
   run.Run("approach handle", {{tab + kAbove * kUp, d.grasp}, true}) &&
-      run.Run("grasp handle", {{tab, d.grasp}, false, false, motion::MotionMode::kLinear}) &&
+      run.Run("grasp handle", {{tab, d.grasp}, false, false, motion::MotionMode::kAuto}) &&
       run.Run("pull open", {{open, d.grasp}, true, true, motion::MotionMode::kLinear}) &&
       run.Run("retreat", {{open + kAbove * kUp, d.grasp}, true, true, motion::MotionMode::kLinear});
   return run.Result();
@@ -52,7 +52,7 @@ SkillResult CloseDrawer(SkillContext& ctx) {
   const Eigen::Vector3d front = d.tab.position + 0.036 * d.pull;
   const Eigen::Vector3d closed = d.tab.position - d.opening * d.pull + (kTabToPadContact - 0.002) * d.pull;
   run.Run("approach handle", {{front + kAbove * kUp, d.grasp}, true}) &&
-      run.Run("move close to handle", {{front, d.grasp}, false, false, motion::MotionMode::kLinear}) &&
+      run.Run("move close to handle", {{front, d.grasp}, false, false, motion::MotionMode::kAuto}) &&
       run.Run("push shut", {{closed, d.grasp}, false, true, motion::MotionMode::kLinear}) &&
       run.Run("back off", {{closed + 0.01 * d.pull, d.grasp}, true, true, motion::MotionMode::kLinear}) &&
       run.Run("retreat", {{closed + 0.01 * d.pull + kAbove * kUp, d.grasp}, true, true, motion::MotionMode::kLinear});
@@ -68,13 +68,27 @@ Eigen::Vector3d RestingIn(const SkillContext& ctx, const std::string& region, do
   return site.position + shift + Eigen::Vector3d(0, 0, -half_z + h + 0.003);
 }
 
+// Lateral offsets (along the chest's width) tried for a place target, centre first: a second
+// object goes beside the first instead of onto it.
+constexpr double kSideSlots[] = {0.0, 0.08, -0.08, 0.1, -0.1};
+
+Eigen::Vector3d FreeSlot(const SkillContext& ctx, const Eigen::Vector3d& centre,
+                         const std::string& held) {
+  const Eigen::Vector3d side = BodyPose(ctx.sim, "chest").orientation * Eigen::Vector3d::UnitY();
+  for (double s : kSideSlots) {
+    const Eigen::Vector3d candidate = centre + s * side;
+    if (ClearOfFreeBodies(ctx.sim, candidate, 0.075, held)) return candidate;
+  }
+  return centre;
+}
+
 SkillResult PutInOpenedDrawer(SkillContext& ctx, const std::string& object) {
   KeyframeRunner run(ctx);
   Drawer d = Locate(ctx);
   const double h = HalfHeight(ctx.sim, object);
   // Beyond the region centre, so that the wrist clears the tab of the drawer above.
-  const Eigen::Vector3d target =
-      RestingIn(ctx, fmt::format("drawer_{}_region", ctx.Field("o")), h, 0.045 * d.pull);
+  const Eigen::Vector3d target = FreeSlot(
+      ctx, RestingIn(ctx, fmt::format("drawer_{}_region", ctx.Field("o")), h, 0.045 * d.pull), object);
   Pick(run, ctx, object) && PlaceAt(run, ctx, object, target, Yaw(BodyPose(ctx.sim, "chest")) + M_PI / 2);
   return run.Result();
 }
@@ -82,8 +96,10 @@ SkillResult PutInOpenedDrawer(SkillContext& ctx, const std::string& object) {
 SkillResult TakeOutOfOpenedDrawer(SkillContext& ctx, const std::string& object) {
   KeyframeRunner run(ctx);
   const double h = HalfHeight(ctx.sim, object);
-  const Eigen::Vector3d target = RestingIn(ctx, "chest_top_region", h);
-  Pick(run, ctx, object) && PlaceAt(run, ctx, object, target, Yaw(BodyPose(ctx.sim, "chest")) + M_PI / 2);
+  const Eigen::Vector3d target = FreeSlot(ctx, RestingIn(ctx, "chest_top_front", h), object);
+  // Inside the drawer the hand has room only along the drawer's width: fingers across it.
+  const double along_drawer = Yaw(BodyPose(ctx.sim, "chest")) + M_PI / 2;
+  Pick(run, ctx, object, 0.12, along_drawer) && PlaceAt(run, ctx, object, target, along_drawer);
   return run.Result();
 }
 

@@ -63,12 +63,27 @@ double HalfHeight(const sim::Simulation& sim, const std::string& body) {
   }
 }
 
+bool ClearOfFreeBodies(const sim::Simulation& sim, const Eigen::Vector3d& point, double radius,
+                       const std::string& except) {
+  const mjModel* m = sim.m();
+  const int skip = sim.model().FindId(mjOBJ_BODY, except);
+  for (int j = 0; j < m->njnt; ++j) {
+    if (m->jnt_type[j] != mjJNT_FREE || m->jnt_bodyid[j] == skip) continue;
+    const double* p = sim.d()->xpos + 3 * m->jnt_bodyid[j];
+    if (std::hypot(p[0] - point.x(), p[1] - point.y()) < radius && std::abs(p[2] - point.z()) < 0.05) {
+      return false;
+    }
+  }
+  return true;
+}
+
 bool KeyframeRunner::Run(const std::string& label, const motion::KeyframeAction& action) {
   if (!result_.ok) return false;
   motion::ExecutionResult r = ctx_.executor.Execute(action, ctx_.observer);
   ++result_.keyframes;
   result_.last = r;
-  if (ctx_.on_keyframe) ctx_.on_keyframe(action, label);
+  // Only executed keyframes are demonstration keyframes; a refused one moved nothing.
+  if (ctx_.on_keyframe && r.ok()) ctx_.on_keyframe(action, label);
   if (!r.ok()) {
     result_.ok = false;
     result_.failed_keyframe = label;
@@ -94,8 +109,13 @@ Approach Reachable(SkillContext& ctx, double yaw, double preferred,
     const Eigen::Quaterniond q = TopDown(yaw, tilt);
     const Eigen::Vector3d p = at(tilt);
     if (!kin.Solve({p, q}, seed).ok()) continue;
+    // 1.5 cm beyond the approach pose must be reachable too: poses at the very edge of the
+    // workspace solve from one seed and not from another.
+    const Eigen::Vector3d axis = q * Eigen::Vector3d::UnitZ();
     for (double h : {preferred, 0.75 * preferred, 0.5 * preferred, 0.04}) {
-      if (kin.Solve({p - h * (q * Eigen::Vector3d::UnitZ()), q}, seed).ok()) return {q, tilt, h};
+      if (kin.Solve({p - h * axis, q}, seed).ok() && kin.Solve({p - (h + 0.015) * axis, q}, seed).ok()) {
+        return {q, tilt, h};
+      }
     }
   }
   return {TopDown(yaw), 0.0, preferred};  // let the executor report why it is unreachable
@@ -108,18 +128,19 @@ double GraspLift(double half_height, double tilt) {
 
 }  // namespace
 
-bool Pick(KeyframeRunner& run, SkillContext& ctx, const std::string& body, double lift) {
+bool Pick(KeyframeRunner& run, SkillContext& ctx, const std::string& body, double lift,
+          std::optional<double> preferred_yaw) {
   const Pose object = BodyPose(ctx.sim, body);
   const double h = HalfHeight(ctx.sim, body);
   // Grasp across the body's narrow horizontal side (its y axis for boxes longer in x).
   const int geom = ctx.sim.m()->body_geomadr[ctx.sim.model().BodyId(body)];
   const double* size = ctx.sim.m()->geom_size + 3 * geom;
   double yaw = Yaw(object) + (size[0] > size[1] + 1e-6 ? M_PI / 2 : 0.0);
-  if (std::abs(size[0] - size[1]) < 1e-6) {
-    // A square footprint can be grasped across either pair of faces: take the one nearest home.
-    double a = WrapToPi(yaw - kHomeFingerYaw);
-    yaw = kHomeFingerYaw + a - (M_PI / 2) * std::round(a / (M_PI / 2));
-  }
+  // The gripper is symmetric (period pi); a square footprint also allows the other face pair.
+  const double period = std::abs(size[0] - size[1]) < 1e-6 ? M_PI / 2 : M_PI;
+  const double reference = preferred_yaw.value_or(kHomeFingerYaw);
+  const double offset = WrapToPi(yaw - reference);
+  yaw = reference + offset - period * std::round(offset / period);
   const Approach a = Reachable(ctx, yaw, lift, [&](double tilt) {
     return object.position + Eigen::Vector3d(0, 0, GraspLift(h, tilt));
   });
@@ -127,7 +148,7 @@ bool Pick(KeyframeRunner& run, SkillContext& ctx, const std::string& body, doubl
   // Approach and lift along the (possibly tilted) approach axis: that is the pose checked above.
   const Eigen::Vector3d back = -a.height * (a.q * Eigen::Vector3d::UnitZ());
   return run.Run("approach " + body, {{grasp + back, a.q}, true, false, motion::MotionMode::kAuto}) &&
-         run.Run("grasp " + body, {{grasp, a.q}, false, false, motion::MotionMode::kLinear}) &&
+         run.Run("grasp " + body, {{grasp, a.q}, false, false, motion::MotionMode::kAuto}) &&
          run.Run("lift " + body, {{grasp + back, a.q}, false, true, motion::MotionMode::kLinear});
 }
 

@@ -6,7 +6,10 @@
 
 namespace decobench::demo {
 
-void RegisterDrawerSkills(SkillRegistry& registry);  // drawer_skills.cc
+// Each domain registers its skills from its own file.
+void RegisterDrawerSkills(SkillRegistry& registry);    // drawer_skills.cc
+void RegisterCupboardSkills(SkillRegistry& registry);  // cupboard_skills.cc
+void RegisterRubbishSkills(SkillRegistry& registry);   // rubbish_skills.cc
 
 const std::string& SkillContext::Field(const std::string& name) const {
   auto it = fields.find(name);
@@ -29,6 +32,8 @@ const SkillRegistry& SkillRegistry::BuiltIn() {
   static const SkillRegistry registry = [] {
     SkillRegistry r;
     RegisterDrawerSkills(r);
+    RegisterCupboardSkills(r);
+    RegisterRubbishSkills(r);
     return r;
   }();
   return registry;

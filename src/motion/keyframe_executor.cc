@@ -65,10 +65,7 @@ KeyframeExecutor::KeyframeExecutor(sim::Simulation& sim, ExecutorOptions options
 
 KeyframeExecutor::~KeyframeExecutor() = default;
 
-void KeyframeExecutor::ResetToSimulation() {
-  controller_.HoldCurrent();
-  controller_.SetGripperOpen(GripperOpen());
-}
+void KeyframeExecutor::ResetToSimulation() { controller_.ResetToSimulation(); }
 
 Pose KeyframeExecutor::TcpPose() const { return controller_.handles().TcpPose(sim_.d()); }
 
@@ -192,6 +189,10 @@ ExecutionResult KeyframeExecutor::PlanPath(const KeyframeAction& a, Path& path) 
   if (check) accept = [this](const ArmConfig& q) { return !world_.InCollision(q); };
   robot::IkOptions ik;
   ik.seed = static_cast<unsigned>(options_.seed);
+  // Goals need a fifth of the reach tolerance, not IK's default precision: at the edge of the
+  // workspace damped least squares converges slowly, and 1 mm is far inside 5 mm.
+  ik.position_tolerance = options_.position_tolerance / 5;
+  ik.rotation_tolerance = options_.rotation_tolerance / 5;
   robot::IkResult goal = kinematics_.Solve(a.tcp_pose, q0, ik, accept);
   switch (goal.status) {
     case robot::IkStatus::kSolved: break;
@@ -270,12 +271,16 @@ bool KeyframeExecutor::Settle(const ArmConfig& goal, const robot::StepObserver& 
                               int& steps) {
   controller_.SetArmTarget(goal);
   const int budget = static_cast<int>(options_.settle_budget_s / sim_.timestep());
+  int stalled = 0;
   for (int i = 0; i < budget; ++i) {
     const auto& h = controller_.handles();
-    if ((h.ArmQpos(sim_.d()) - goal).cwiseAbs().maxCoeff() < 2e-3 &&
-        h.ArmQvel(sim_.d()).cwiseAbs().maxCoeff() < 0.05) {
-      return true;
-    }
+    const double error = (h.ArmQpos(sim_.d()) - goal).cwiseAbs().maxCoeff();
+    const double speed = h.ArmQvel(sim_.d()).cwiseAbs().maxCoeff();
+    if (error < 2e-3 && speed < 0.05) return true;
+    // A joint held off its set-point (by a limit or a contact) stops moving: that is settled
+    // too, and the final TCP check decides whether the pose was reached.
+    stalled = speed < 0.005 ? stalled + 1 : 0;
+    if (stalled >= 100 && error < 2e-2) return true;
     controller_.Step(observer);
     ++steps;
   }

@@ -6,9 +6,7 @@ namespace decobench::robot {
 
 Controller::Controller(sim::Simulation& sim, ControllerOptions options)
     : sim_(sim), options_(options), handles_(PandaHandles::Resolve(sim.model())) {
-  arm_target_ = handles_.ArmQpos(sim_.d());
-  finger_setpoint_ = handles_.FingerOpening(sim_.d());
-  gripper_open_ = finger_setpoint_ > kGripperOpenFraction * kFingerOpen;
+  ResetToSimulation();
   const mjModel* m = sim_.m();
   for (int i = 0; i < kArmDof; ++i) {
     const int a = handles_.arm_actuator[i];
@@ -24,6 +22,12 @@ void Controller::SetArmTarget(const ArmConfig& q, const ArmConfig& velocity) {
 void Controller::HoldCurrent() {
   arm_target_ = handles_.ArmQpos(sim_.d());
   arm_velocity_.setZero();
+}
+
+void Controller::ResetToSimulation() {
+  HoldCurrent();
+  finger_setpoint_ = handles_.FingerOpening(sim_.d());
+  gripper_open_ = finger_setpoint_ > kGripperOpenFraction * kFingerOpen;
 }
 
 void Controller::SetGripperOpen(bool open) { gripper_open_ = open; }

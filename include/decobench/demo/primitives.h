@@ -5,6 +5,7 @@
 #include <decobench/demo/skill.h>
 #include <decobench/sim/pose.h>
 
+#include <optional>
 #include <string>
 
 namespace decobench::demo {
@@ -22,6 +23,10 @@ double Yaw(const Pose& pose);
 // Half-height of a free body's first geom (box/sphere/capsule/cylinder), for grasp heights.
 double HalfHeight(const sim::Simulation& sim, const std::string& body);
 
+// True when no free body other than `except` has its origin within `radius` of `point` (xy).
+bool ClearOfFreeBodies(const sim::Simulation& sim, const Eigen::Vector3d& point, double radius,
+                       const std::string& except);
+
 // Runs skill keyframes in order, stopping at the first failure; reports through ctx.on_keyframe.
 class KeyframeRunner {
  public:
@@ -36,8 +41,11 @@ class KeyframeRunner {
   SkillResult result_{true};
 };
 
-// Picks up free body `body` top-down (pre-grasp above, descend, close, lift by `lift`).
-bool Pick(KeyframeRunner& run, SkillContext& ctx, const std::string& body, double lift = 0.12);
+// Picks up free body `body` top-down (pre-grasp above, descend, close, lift by `lift`). Among the
+// body's equivalent grasps, the finger axis nearest `preferred_yaw` is used (default: nearest the
+// home pose's); in confined spaces pass the direction along which the hand has room.
+bool Pick(KeyframeRunner& run, SkillContext& ctx, const std::string& body, double lift = 0.12,
+          std::optional<double> preferred_yaw = std::nullopt);
 // Places the held body so that its centre ends at `target` (world), releases and retreats up.
 bool PlaceAt(KeyframeRunner& run, SkillContext& ctx, const std::string& body,
              const Eigen::Vector3d& target, double yaw, double approach_height = 0.12);

@@ -26,6 +26,9 @@ class Controller {
   void SetArmTarget(const ArmConfig& q, const ArmConfig& velocity = ArmConfig::Zero());
   // Sets the arm set-point to the current configuration.
   void HoldCurrent();
+  // Re-reads the whole controller state (arm set-point, gripper command and finger set-point)
+  // from the simulation, e.g. after a state was restored: the next step depends on nothing else.
+  void ResetToSimulation();
   // Commands the gripper open (fingers to 0.04 m) or closed (squeezing at the force limit).
   void SetGripperOpen(bool open);
   // Advances one physics step: gravity compensation, servo set-points, optional observer.

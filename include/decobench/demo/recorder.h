@@ -1,0 +1,66 @@
+// Records a demonstration while skills run: low-dimensional state at a fixed rate, camera images
+// at that rate or only at keyframes, and the keyframe actions.
+#pragma once
+
+#include <decobench/dataset/episode.h>
+#include <decobench/motion/keyframe_executor.h>
+#include <decobench/render/renderer.h>
+#include <decobench/sim/simulation.h>
+
+#include <string>
+#include <vector>
+
+namespace decobench::demo {
+
+enum class ImageMode {
+  kEveryFrame,  // images at every recorded frame
+  kKeyframes,   // images only at the first frame and at keyframes (keyframe-based learners)
+  kNone,        // low-dimensional data only
+};
+
+// Parses "all", "keyframes" or "none"; throws std::invalid_argument naming the accepted values.
+ImageMode ParseImageMode(const std::string& text);
+
+struct RecorderOptions {
+  double rate_hz = 20.0;  // as RLBench
+  ImageMode images = ImageMode::kEveryFrame;
+  std::vector<render::CameraSpec> cameras = render::RlbenchCameras();
+};
+
+// Dataset camera descriptions (intrinsics, near/far) of `cameras` in `renderer`'s model.
+std::vector<dataset::CameraSpec> DescribeCameras(render::Renderer& renderer, const mjData* data,
+                                                 const std::vector<render::CameraSpec>& cameras);
+
+// Not thread-safe; one per simulation. `renderer` may be null when images are kNone.
+class Recorder {
+ public:
+  Recorder(sim::Simulation& sim, render::Renderer* renderer, RecorderOptions options);
+
+  // Starts a new episode and records its first frame.
+  void Start();
+  // Physics-step observer: records a frame whenever the next sample time is reached.
+  void OnStep(const sim::Simulation& sim);
+  // Records the frame at which a keyframe finished and the keyframe's action.
+  void OnKeyframe(const motion::KeyframeAction& action, int skill_index);
+  // Marks the end of the current skill (MimicGen-style subtask boundary) at the latest frame.
+  void EndSkill();
+  // Which skill of the chain is active (stored per frame).
+  void SetSkillIndex(int index) { skill_index_ = index; }
+  // The recorded frames and keyframes (moved out).
+  dataset::Episode TakeEpisode();
+
+  const RecorderOptions& options() const { return options_; }
+
+ private:
+  void RecordFrame(bool with_images);
+
+  sim::Simulation& sim_;
+  render::Renderer* renderer_;
+  RecorderOptions options_;
+  robot::PandaHandles handles_;
+  dataset::Episode episode_;
+  double next_sample_time_ = 0.0;
+  int skill_index_ = 0;
+};
+
+}  // namespace decobench::demo

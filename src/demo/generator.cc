@@ -1,0 +1,160 @@
+#include <decobench/config.h>
+#include <decobench/demo/generator.h>
+
+#include <fmt/format.h>
+
+#include <chrono>
+
+namespace decobench::demo {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// SplitMix64: decorrelates (seed, k) into a well-mixed initial-state seed.
+std::uint64_t Mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+}  // namespace
+
+std::vector<DemoStep> DemoSteps(const task::TaskRegistry& registry, const task::TaskSpec& spec, int v) {
+  auto step_of = [](const task::TaskSpec& atomic, const task::Fields& fields) {
+    if (atomic.skill.empty()) {
+      throw task::TaskSpecError(atomic.file, 0, 0, "skill",
+                                fmt::format("atomic task '{}' names no scripted skill; add `skill: <id>`", atomic.id));
+    }
+    auto instructions = atomic.InstructionsFor(fields);
+    return DemoStep{atomic.id, atomic.skill, fields, instructions.empty() ? "" : instructions[0]};
+  };
+  if (spec.kind == task::TaskKind::kAtomic) return {step_of(spec, spec.FieldsOf(v))};
+  std::vector<DemoStep> steps;
+  for (const task::AtomicStep& s : registry.Steps(spec, v)) {
+    steps.push_back(step_of(registry.Get(s.task), s.fields));
+  }
+  return steps;
+}
+
+EpisodePlan PlanEpisode(const task::TaskSpec& spec, int k, std::uint64_t seed) {
+  const int variations = std::max(1, spec.num_variations());
+  const int paraphrases = std::max<int>(1, spec.instructions.size());
+  EpisodePlan p;
+  p.variation = k % variations;
+  p.init_seed = Mix(seed ^ Mix(static_cast<std::uint64_t>(k)));
+  p.instruction_index = (k / variations) % paraphrases;
+  return p;
+}
+
+DemoGenerator::DemoGenerator(const task::TaskRegistry& registry, const task::TaskSpec& spec,
+                             GeneratorOptions options)
+    : registry_(registry), spec_(spec), options_(std::move(options)) {
+  sim::ModelPtr model = task::LoadSceneModel(spec_, kAssetDir);
+  bound_ = std::make_unique<task::BoundTask>(spec_, model);
+  sim_ = std::make_unique<sim::Simulation>(model);
+  if (options_.record && options_.recorder.images != ImageMode::kNone) {
+    renderer_ = std::make_unique<render::Renderer>(model);
+  }
+  executor_ = std::make_unique<motion::KeyframeExecutor>(*sim_);
+  recorder_ = std::make_unique<Recorder>(*sim_, renderer_.get(),
+                                         options_.record ? options_.recorder
+                                                         : RecorderOptions{20.0, ImageMode::kNone, {}});
+}
+
+DemoGenerator::~DemoGenerator() = default;
+
+dataset::DatasetInfo DemoGenerator::Info(const std::string& created_by) {
+  dataset::DatasetInfo info;
+  info.task_id = spec_.id;
+  info.scene_xml = sim_->model().xml();
+  info.control_rate_hz = options_.recorder.rate_hz;
+  info.images_at_keyframes_only = options_.recorder.images == ImageMode::kKeyframes;
+  info.created_by = created_by;
+  if (renderer_) info.cameras = DescribeCameras(*renderer_, sim_->d(), options_.recorder.cameras);
+  return info;
+}
+
+EpisodeOutcome DemoGenerator::Run(int k, std::uint64_t seed, dataset::Episode* episode) {
+  const auto t0 = Clock::now();
+  const EpisodePlan plan = PlanEpisode(spec_, k, seed);
+  EpisodeOutcome out;
+  out.index = k;
+  out.variation = plan.variation;
+
+  bound_->ApplyInitialState(*sim_, plan.variation, plan.init_seed);
+  executor_->ResetToSimulation();
+  executor_->Idle(options_.settle_steps);
+  if (bound_->Succeeded(*sim_, plan.variation)) {
+    out.failure = "success predicates already hold in the initial state: " +
+                  bound_->ExplainSuccess(*sim_, plan.variation);
+    return out;
+  }
+
+  const std::vector<DemoStep> steps = DemoSteps(registry_, spec_, plan.variation);
+  const double sim_start = sim_->time();
+  double step_seconds = 0.0;
+  auto last_step_end = Clock::now();
+  // Physics time is measured between observer calls; rendering inside the recorder is
+  // subtracted, so the two add up to the time spent in stepping and recording.
+  double render_seconds = 0.0;
+  auto observer = [&](const sim::Simulation& s) {
+    const auto now = Clock::now();
+    step_seconds += std::chrono::duration<double>(now - last_step_end).count();
+    const auto before = Clock::now();
+    recorder_->OnStep(s);
+    last_step_end = Clock::now();
+    render_seconds += std::chrono::duration<double>(last_step_end - before).count();
+  };
+  recorder_->Start();
+  int skill_index = 0;
+  for (const DemoStep& step : steps) {
+    recorder_->SetSkillIndex(skill_index);
+    SkillContext ctx{*sim_, *executor_, step.fields, observer,
+                     [&](const motion::KeyframeAction& a, const std::string&) {
+                       recorder_->OnKeyframe(a, skill_index);
+                       last_step_end = Clock::now();
+                     }};
+    last_step_end = Clock::now();
+    SkillResult r = SkillRegistry::BuiltIn().Get(step.skill)(ctx);
+    recorder_->EndSkill();
+    out.keyframes += r.keyframes;
+    if (!r.ok) {
+      out.failure = fmt::format("skill {} ({}): {}", skill_index, step.skill, r.Describe());
+      break;
+    }
+    ++skill_index;
+  }
+  if (out.failure.empty()) {
+    executor_->Idle(100, observer);  // let released objects come to rest before judging
+    out.success = bound_->Succeeded(*sim_, plan.variation);
+    if (!out.success) out.failure = "predicates false: " + bound_->ExplainSuccess(*sim_, plan.variation);
+  }
+  out.sim_seconds = sim_->time() - sim_start;
+  out.step_seconds = step_seconds;
+  out.render_seconds = render_seconds;
+
+  dataset::Episode ep = recorder_->TakeEpisode();
+  out.frames = static_cast<int>(ep.frames.size());
+  if (episode) {
+    ep.index = k;
+    ep.task_id = spec_.id;
+    ep.variation = plan.variation;
+    ep.variation_name = spec_.variations.empty() ? "" : spec_.variations[plan.variation].name;
+    ep.seed = plan.init_seed;
+    const auto instructions = spec_.Instructions(plan.variation);
+    ep.instruction = instructions.empty() ? "" : instructions[plan.instruction_index % instructions.size()];
+    for (const DemoStep& s : steps) {
+      ep.skill_chain.push_back(s.atomic_task);
+      ep.skill_instructions.push_back(s.instruction);
+    }
+    ep.success = out.success;
+    if (!out.failure.empty()) ep.extra_attributes["failure"] = out.failure;
+    *episode = std::move(ep);
+  }
+  out.wall_seconds = Since(t0);
+  return out;
+}
+
+}  // namespace decobench::demo

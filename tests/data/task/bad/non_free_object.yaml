@@ -1,0 +1,19 @@
+# bad: an object body without a free joint (found when binding)
+id: non_free_object
+kind: atomic
+domain: drawer
+scene: drawer
+skill: open_drawer
+variations:
+  - {name: bottom, o: bottom}
+  - {name: top, o: top}
+instructions:
+  - "open the {o} drawer"
+initial_state:
+  fixtures:
+    - {body: chest, x: [0.42, 0.48], y: [-0.08, 0.08], yaw: [2.7489, 3.5343]}
+  objects:
+    - {body: drawer_top, region: chest_top_region}
+  park: [block_a, block_b, jello]
+success:
+  - {predicate: joint_above, joint: "drawer_{o}_joint", value: 0.15}

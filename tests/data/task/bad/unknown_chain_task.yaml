@@ -1,0 +1,19 @@
+# bad: a chain step naming a task that does not exist
+id: unknown_chain_task
+kind: long_horizon
+domain: drawer
+scene: drawer
+variations:
+  - {name: bottom, o: bottom}
+  - {name: top, o: top}
+instructions:
+  - "open the {o} drawer"
+chain:
+  - {task: open_drawer, o: "{o}"}
+  - {task: close_drawr, o: "{o}"}
+initial_state:
+  fixtures:
+    - {body: chest, x: [0.42, 0.48], y: [-0.08, 0.08], yaw: [2.7489, 3.5343]}
+  park: [block_a, block_b, jello]
+success:
+  - {predicate: joint_above, joint: "drawer_{o}_joint", value: 0.15}

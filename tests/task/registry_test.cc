@@ -1,0 +1,177 @@
+// The shipped task files (tasks/**/*.yaml): they load, ids are unique and match their files,
+// chains resolve, instructions follow the benchmark's wording, and every task binds against its
+// scene. The tests loop over the registry, so a new task file is tested the day it is added.
+#include <decobench/config.h>
+#include <decobench/task/task_spec.h>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+#include <set>
+
+namespace decobench::task {
+namespace {
+
+namespace fs = std::filesystem;
+
+const TaskRegistry& Registry() {
+  static const TaskRegistry registry = TaskRegistry::Load(kTaskDir);
+  return registry;
+}
+
+sim::ModelPtr SceneOf(const TaskSpec& spec) {
+  static std::map<std::string, sim::ModelPtr> cache;
+  auto& model = cache[spec.scene];
+  if (!model) model = LoadSceneModel(spec, kAssetDir);
+  return model;
+}
+
+TEST(ShippedTasksTest, LoadsEveryFile) {
+  size_t files = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(kTaskDir)) {
+    if (entry.path().extension() == ".yaml") ++files;
+  }
+  EXPECT_EQ(Registry().tasks().size(), files);
+  const std::set<std::string> expected = {
+      "open_drawer", "close_drawer", "put_in_opened_drawer", "take_out_of_opened_drawer",
+      "box_out_of_opened_drawer", "put_item_in_drawer", "take_item_out_of_drawer",
+      "put_in_without_close", "put_in_and_close", "take_out_without_close",
+      "take_out_and_close", "put_two_in_same", "take_two_out_of_same", "put_two_in_different",
+      "take_two_out_of_different"};
+  for (const std::string& id : expected) EXPECT_NE(Registry().Find(id), nullptr) << id;
+  EXPECT_THROW(Registry().Get("open_drawr"), TaskSpecError);
+}
+
+TEST(ShippedTasksTest, IdsAreUniqueAndMatchFileAndKindFolder) {
+  std::set<std::string> ids;
+  for (const TaskSpec& spec : Registry().tasks()) {
+    EXPECT_TRUE(ids.insert(spec.id).second) << "duplicate id " << spec.id;
+    EXPECT_EQ(spec.file.stem().string(), spec.id);
+    EXPECT_EQ(spec.file.parent_path().filename().string(), TaskKindName(spec.kind)) << spec.id;
+  }
+}
+
+TEST(ShippedTasksTest, VariationCountsFollowTheBenchmark) {
+  std::map<std::string, int> expected = {{"put_two_in_different", 6},
+                                         {"take_two_out_of_different", 6}};
+  int long_horizon_variations = 0;
+  for (const TaskSpec& spec : Registry().tasks()) {
+    int want = expected.count(spec.id) ? expected[spec.id] : 3;
+    if (spec.id == "move_block_between_drawers") want = 6;
+    EXPECT_EQ(spec.num_variations(), want) << spec.id;
+    if (spec.kind == TaskKind::kAtomic || spec.num_variations() == 3) {
+      // Drawer variations are always ordered bottom, middle, top.
+      EXPECT_EQ(spec.variations[0].name, "bottom") << spec.id;
+      EXPECT_EQ(spec.variations[2].name, "top") << spec.id;
+    }
+    if (spec.kind == TaskKind::kLongHorizon && spec.id != "move_block_between_drawers") {
+      long_horizon_variations += spec.num_variations();
+    }
+  }
+  EXPECT_EQ(long_horizon_variations, 30);  // the drawer share of the 12 tasks' 36 variations
+}
+
+TEST(ShippedTasksTest, FirstInstructionIsTheBenchmarksWording) {
+  const std::map<std::string, std::string> wording = {
+      {"open_drawer", "open the bottom drawer"},
+      {"close_drawer", "close the bottom drawer"},
+      {"put_in_opened_drawer", "put the block in the bottom drawer"},
+      {"take_out_of_opened_drawer",
+       "take the block out of the bottom drawer and place the block on the drawer's surface"},
+      {"box_out_of_opened_drawer",
+       "take the strawberry jello out of the bottom drawer and place the strawberry jello on "
+       "the drawer's surface"},
+      {"put_in_and_close", "put the block in the bottom drawer and close it"},
+      {"put_two_in_same", "put two blocks in the bottom drawer"},
+      {"put_two_in_different",
+       "put one block in the bottom drawer and put the other block in the middle drawer"},
+      {"take_two_out_of_same",
+       "take two blocks out of the bottom drawer and place them on the drawer's surface"},
+      {"take_out_and_close",
+       "take the block out of the bottom drawer, place the block on the drawer's surface, and "
+       "then close the bottom drawer"},
+  };
+  for (const auto& [id, text] : wording) {
+    EXPECT_EQ(Registry().Get(id).Instructions(0).front(), text) << id;
+  }
+}
+
+TEST(ShippedTasksTest, EveryTaskHasParaphrasesAndAtomicTasksHaveHalves) {
+  for (const TaskSpec& spec : Registry().tasks()) {
+    EXPECT_GE(spec.instructions.size(), 3u) << spec.id;
+    for (int v = 0; v < spec.num_variations(); ++v) {
+      for (const std::string& text : spec.Instructions(v)) {
+        EXPECT_EQ(text.find('{'), std::string::npos) << spec.id << ": " << text;
+      }
+    }
+    if (spec.kind == TaskKind::kAtomic) {
+      EXPECT_EQ(spec.half_instructions.size(), 2u) << spec.id;
+      EXPECT_FALSE(spec.skill.empty());
+      EXPECT_TRUE(spec.chain.empty());
+    } else {
+      EXPECT_TRUE(spec.skill.empty());
+      EXPECT_FALSE(spec.chain.empty()) << spec.id;
+    }
+  }
+}
+
+TEST(ShippedTasksTest, EveryChainStepResolvesToAnAtomicVariationWithBoundFields) {
+  for (const TaskSpec& spec : Registry().tasks()) {
+    if (spec.kind == TaskKind::kAtomic) {
+      EXPECT_TRUE(Registry().Steps(spec, 0).empty());
+      continue;
+    }
+    sim::ModelPtr model = SceneOf(spec);
+    for (int v = 0; v < spec.num_variations(); ++v) {
+      SCOPED_TRACE(spec.id + "/" + spec.variations[v].name);
+      std::vector<AtomicStep> steps = Registry().Steps(spec, v);
+      ASSERT_EQ(steps.size(), spec.chain.size());
+      for (const AtomicStep& step : steps) {
+        const TaskSpec& atomic = Registry().Get(step.task);
+        EXPECT_EQ(atomic.kind, TaskKind::kAtomic);
+        ASSERT_GE(step.variation, 0);
+        for (const auto& [key, value] : atomic.variations[step.variation].fields) {
+          EXPECT_EQ(step.fields.at(key), value);
+        }
+        // Every template of the atomic task is bound by the step's fields.
+        EXPECT_NO_THROW(atomic.InstructionsFor(step.fields));
+        EXPECT_NO_THROW(atomic.HalfInstructionsFor(step.fields));
+        // The step's own success (a subtask signal) binds in the long-horizon task's scene.
+        BoundTask bound_atomic(atomic, model);
+        EXPECT_NO_THROW(bound_atomic.BindSuccess(step.fields));
+      }
+    }
+  }
+}
+
+TEST(ShippedTasksTest, ChainsNameTheirObjects) {
+  const TaskSpec& spec = Registry().Get("put_two_in_different");
+  std::vector<AtomicStep> steps = Registry().Steps(spec, spec.VariationIndex("bottom_top"));
+  ASSERT_EQ(steps.size(), 5u);
+  EXPECT_EQ(steps[0].task, "open_drawer");
+  EXPECT_EQ(steps[0].fields, (Fields{{"o", "bottom"}}));
+  EXPECT_EQ(steps[1].task, "put_in_opened_drawer");
+  EXPECT_EQ(steps[1].fields, (Fields{{"o", "bottom"}, {"object", "block_a"}}));
+  EXPECT_EQ(steps[2].task, "close_drawer");
+  EXPECT_EQ(steps[3].fields, (Fields{{"o", "top"}}));
+  EXPECT_EQ(steps[4].fields, (Fields{{"o", "top"}, {"object", "block_b"}}));
+  EXPECT_EQ(steps[4].variation, Registry().Get("put_in_opened_drawer").VariationIndex("top"));
+  // Defaults apply when a step does not override a param.
+  EXPECT_EQ(Registry().Get("put_in_opened_drawer").FieldsOf(0).at("object"), "block_a");
+}
+
+TEST(ShippedTasksTest, EveryTaskBindsAgainstItsScene) {
+  for (const TaskSpec& spec : Registry().tasks()) {
+    SCOPED_TRACE(spec.id);
+    sim::ModelPtr model = SceneOf(spec);
+    BoundTask bound(spec, model);
+    for (int v = 0; v < spec.num_variations(); ++v) {
+      EXPECT_FALSE(bound.Success(v).empty());
+    }
+  }
+}
+
+}  // namespace
+}  // namespace decobench::task
