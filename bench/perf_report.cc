@@ -7,6 +7,9 @@
 #include <decobench/render/renderer.h>
 #include <decobench/robot/controller.h>
 #include <decobench/robot/kinematics.h>
+#include <decobench/dataset/dataset_writer.h>
+#include <decobench/demo/generator.h>
+#include <decobench/task/task_spec.h>
 #include <decobench/sim/simulation.h>
 
 #include <fmt/format.h>
@@ -61,6 +64,11 @@ std::string MachineDescription() {
   s << "- OS: " << u.sysname << " " << u.release << " " << u.machine << "\n";
   s << "- Compiler: GCC " << __VERSION__ << ", C++" << __cplusplus / 100 % 100 << "\n";
   s << "- MuJoCo " << mj_versionString() << "; rendering: OSMesa (llvmpipe, software)\n";
+  std::ifstream load("/proc/loadavg");
+  std::string one, five;
+  load >> one >> five;
+  s << "- Load average when the run started: " << one << " (1 min), " << five
+    << " (5 min); figures taken on a busy machine are slower than on an idle one\n";
   return s.str();
 }
 
@@ -234,6 +242,46 @@ int main(int argc, char** argv) {
                     "(context)", ""});
   }
 
+  // 6. Scripted demonstrations of the source tasks: with and without four-camera recording.
+  struct DemoRow {
+    std::string task;
+    double wall_rec = 0, floor = 0, wall_plain = 0, sim = 0, bytes = 0;
+    int cycles = 0, n = 0;
+  };
+  std::vector<DemoRow> demo_rows;
+  {
+    auto registry = task::TaskRegistry::Load(kTaskDir);
+    auto out_dir = std::filesystem::temp_directory_path() / "decobench_perf_demos";
+    std::filesystem::remove_all(out_dir);
+    for (const auto& spec : registry.tasks()) {
+      if (spec.kind != task::TaskKind::kSource) continue;
+      DemoRow row;
+      row.task = spec.id;
+      row.cycles = 2 * static_cast<int>(demo::DemoSteps(registry, spec, 0).size());
+      demo::GeneratorOptions rec;  // four cameras, 128 x 128, RGB + depth + mask at 20 Hz
+      demo::DemoGenerator with_images(registry, spec, rec);
+      dataset::DatasetWriter writer(out_dir, with_images.Info("perf_report"));
+      demo::GeneratorOptions plain;
+      plain.record = false;
+      demo::DemoGenerator without(registry, spec, plain);
+      const int kEpisodes = 3;
+      for (int k = 0; k < kEpisodes; ++k) {
+        dataset::Episode ep;
+        auto t0 = Clock::now();
+        demo::EpisodeOutcome o = with_images.Run(k, 0, &ep);
+        writer.WriteEpisode(ep);
+        row.wall_rec += Since(t0);
+        row.floor += o.step_seconds + o.render_seconds;
+        row.sim += o.sim_seconds;
+        row.bytes += std::filesystem::file_size(writer.EpisodePath(k));
+        row.wall_plain += without.Run(k, 0, nullptr).wall_seconds;
+        ++row.n;
+      }
+      demo_rows.push_back(row);
+    }
+    std::filesystem::remove_all(out_dir);
+  }
+
   std::ostringstream md;
   md << "# DeCoBench performance\n\n";
   md << "Produced by `build/bench/perf_report --out results/perf.md` (see README, \"Benchmarks\"). "
@@ -245,6 +293,19 @@ int main(int argc, char** argv) {
   md << "\nScene: `assets/scenes/workspace.xml` (Panda + table) for stepping, IK and planning; "
         "`tests/data/robot/grasp_objects.xml` (two objects) for rendering. Medians over "
         "repeated runs; the controller ratio compares interleaved runs of the same loop.\n";
+
+  md << "\n## Scripted demonstrations (source tasks)\n\n"
+        "One core; 3 episodes each; four cameras (RGB + depth + mask, 128 × 128) at 20 Hz written "
+        "to HDF5, versus the same episodes without recording. The floor is the time spent inside "
+        "physics stepping plus rendering the recorded frames; target: generation ≤ 1.5 × floor, "
+        "and a 6-cycle source task ≤ 4 s.\n\n"
+        "| source task | cycles | sim s / demo | recorded: s / demo | floor s | ratio to floor | "
+        "without recording: s / demo | MB / demo |\n|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : demo_rows) {
+    md << fmt::format("| {} | {} | {:.1f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.1f} |\n", r.task,
+                      r.cycles, r.sim / r.n, r.wall_rec / r.n, r.floor / r.n, r.wall_rec / r.floor,
+                      r.wall_plain / r.n, r.bytes / r.n / 1e6);
+  }
 
   std::filesystem::create_directories(out.parent_path().empty() ? "." : out.parent_path());
   std::filesystem::path tmp = out;

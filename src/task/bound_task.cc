@@ -131,6 +131,7 @@ struct BoundTask::Impl {
       check_free(o.body, object.body, "objects");
       object.region = ctx.BoxSite(o.region);
       object.margin = o.margin;
+      object.min_distance = o.min_distance.value_or(init.min_distance);
       object.yaw = ToRange(o.yaw);
       object.bottom_offset = BottomOffset(m, object.body);
       const double* size = m->site_size + 3 * object.region;
@@ -348,7 +349,7 @@ void BoundTask::ApplyInitialState(sim::Simulation& sim, int v, std::uint64_t see
         }
         const Eigen::Vector3d xyz(pos[0], pos[1], pos[2]);
         bool clear = std::all_of(placed.begin(), placed.end(), [&](const Eigen::Vector3d& other) {
-          return (other - xyz).norm() >= init.min_distance;
+          return (other - xyz).norm() >= object.min_distance;
         });
         if (!clear) continue;
         double yaw = Uniform(rng, object.yaw);
@@ -373,7 +374,7 @@ void BoundTask::ApplyInitialState(sim::Simulation& sim, int v, std::uint64_t see
         "objects placed before it ({} rounds of {} attempts); enlarge the region or reduce "
         "margin or min_distance in {}",
         spec_.id, variation, seed, sim.model().Name(mjOBJ_BODY, object.body),
-        sim.model().Name(mjOBJ_SITE, object.region), init.min_distance, kPlacementRounds,
+        sim.model().Name(mjOBJ_SITE, object.region), object.min_distance, kPlacementRounds,
         kPlacementAttempts, spec_.file.string()));
   }
   for (size_t k = 0; k < init.park.size(); ++k) {

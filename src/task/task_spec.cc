@@ -327,7 +327,7 @@ class TaskParser {
       const YAML::Node& list = reader_.Sequence(*objects, "initial_state.objects");
       for (size_t i = 0; i < list.size(); ++i) {
         YamlMap o(reader_, list[i], fmt::format("initial_state.objects[{}]", i),
-                  {"body", "region", "margin", "yaw"});
+                  {"body", "region", "margin", "min_distance", "yaw"});
         InitialStateSpec::Object object;
         object.mark = o.mark();
         object.path = o.path();
@@ -337,6 +337,12 @@ class TaskParser {
           object.margin = reader_.Number(*margin, o.Path("margin"));
           if (object.margin < 0) {
             reader_.Fail(*margin, o.Path("margin"), "margin must be >= 0 (metres)");
+          }
+        }
+        if (auto distance = o.Find("min_distance")) {
+          object.min_distance = reader_.Number(*distance, o.Path("min_distance"));
+          if (*object.min_distance < 0) {
+            reader_.Fail(*distance, o.Path("min_distance"), "min_distance must be >= 0 (metres)");
           }
         }
         if (auto yaw = o.Find("yaw")) {

@@ -83,7 +83,7 @@ void ExpectPlacementRespected(const sim::Simulation& sim, const BoundInitialStat
       Eigen::Vector3d delta(d->xpos[3 * object.body] - d->xpos[3 * other],
                             d->xpos[3 * object.body + 1] - d->xpos[3 * other + 1],
                             d->xpos[3 * object.body + 2] - d->xpos[3 * other + 2]);
-      EXPECT_GE(delta.norm(), init.min_distance - 1e-12);
+      EXPECT_GE(delta.norm(), object.min_distance - 1e-12);
     }
   }
   for (int body : init.park) {

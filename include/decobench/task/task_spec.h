@@ -60,6 +60,7 @@ struct InitialStateSpec {
     LocatedString body;
     LocatedString region;
     double margin = 0.0;
+    std::optional<double> min_distance;  // overrides initial_state.min_distance for this object
     RangeSpec yaw;
     SourceMark mark;   // of the object's map
     std::string path;  // "initial_state.objects[0]"
@@ -144,6 +145,7 @@ struct BoundInitialState {
     int body = -1;
     int region = -1;  // box site
     double margin = 0.0;
+    double min_distance = 0.0;  // kept from every object placed before it
     Range yaw;
     double bottom_offset = 0.0;  // distance from the body origin down to its lowest point
   };
