@@ -120,7 +120,10 @@ int RunDatasets(const GenerateArgs& args, const task::TaskRegistry& registry,
                              id, args.episodes, file.string(), made, skipped, made - ok);
     failed += made - ok;
   }
-  return failed == 0 ? 0 : 3;
+  // Failed demonstrations are kept (success=false, with the reason) and reported above; the run
+  // itself succeeded.
+  if (failed > 0) std::cout << fmt::format("{} demonstration(s) failed; see the lines above\n", failed);
+  return 0;
 }
 
 }  // namespace
