@@ -122,13 +122,22 @@ TEST(InitialStateTest, InitialStatesSettleWithoutSolvingTheTask) {
             sim.d()->ctrl[a] = sim.d()->qpos[m->jnt_qposadr[m->actuator_trnid[2 * a]]];
           }
         }
+        std::vector<Eigen::Vector3d> placed_at;
+        for (const auto& object : task.InitialState(v).objects) {
+          placed_at.emplace_back(sim.d()->xpos[3 * object.body], sim.d()->xpos[3 * object.body + 1],
+                                 sim.d()->xpos[3 * object.body + 2]);
+        }
         for (int i = 0; i < 250; ++i) sim.Step();  // 0.5 s
         EXPECT_NO_THROW(sim.CheckWarnings());
         EXPECT_FALSE(task.Succeeded(sim, v)) << task.ExplainSuccess(sim, v);
+        int k = 0;
         for (const auto& object : task.InitialState(v).objects) {
           const std::string name = sim.model().Name(mjOBJ_BODY, object.body);
-          EXPECT_TRUE(InsideBoxSite(m, sim.d(), object.body, object.region))
-              << name << " left its region";
+          // Settling moves a placed object by millimetres at most (placement "spots" such as
+          // cupboard_spot_<g> are smaller than that, so the test is on the motion, not the site).
+          const Eigen::Vector3d now(sim.d()->xpos[3 * object.body], sim.d()->xpos[3 * object.body + 1],
+                                    sim.d()->xpos[3 * object.body + 2]);
+          EXPECT_LT((now - placed_at[k++]).norm(), 0.01) << name << " moved while settling";
           const double* qvel = sim.d()->qvel + m->jnt_dofadr[m->body_jntadr[object.body]];
           EXPECT_LT(std::sqrt(qvel[0] * qvel[0] + qvel[1] * qvel[1] + qvel[2] * qvel[2]), 0.01)
               << name << " is still moving";
