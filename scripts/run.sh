@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 bash scripts/build.sh
-for scene in workspace drawer rubbish; do
+for scene in workspace drawer cupboard rubbish; do
   ./build/decobench render --scene "$scene" --out "out/render/$scene" --width 256 --height 256
 done
 ./build/decobench generate --task source --episodes "${DECOBENCH_EPISODES:-4}" --seed 0 --out out/demos
