@@ -58,7 +58,11 @@ decobench_room(motion DEPS decobench_robot fcl decobench_ompl)
 pkg_check_modules(HDF5_C REQUIRED IMPORTED_TARGET hdf5)  # Debian's serial HDF5 (C API)
 decobench_room(dataset DEPS decobench_sim PkgConfig::HDF5_C nlohmann_json::nlohmann_json)
 decobench_room(demo DEPS decobench_motion decobench_render decobench_dataset decobench_task)
-decobench_room(cli DEPS decobench_demo decobench_motion decobench_render decobench_dataset decobench_task CLI11::CLI11 nlohmann_json::nlohmann_json)
+# Decomposition reads datasets and validates segments on the recorded simulator state.
+decobench_room(decompose DEPS decobench_demo decobench_dataset decobench_task)
+# DeCo at inference: planner backends, scheduler/monitor, spatially-aware chaining.
+decobench_room(deco DEPS decobench_motion decobench_render decobench_task)
+decobench_room(cli DEPS decobench_decompose decobench_deco decobench_demo decobench_motion decobench_render decobench_dataset decobench_task CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(decobench src/cli_main/main.cc)
 target_link_libraries(decobench PRIVATE decobench_cli)
