@@ -62,7 +62,11 @@ decobench_room(demo DEPS decobench_motion decobench_render decobench_dataset dec
 decobench_room(decompose DEPS decobench_demo decobench_dataset decobench_task)
 # DeCo at inference: planner backends, scheduler/monitor, spatially-aware chaining.
 decobench_room(deco DEPS decobench_motion decobench_render decobench_task)
-decobench_room(cli DEPS decobench_decompose decobench_deco decobench_demo decobench_motion decobench_render decobench_dataset decobench_task CLI11::CLI11 nlohmann_json::nlohmann_json)
+# Policies (oracle, remote, learned) behind one interface; the evaluator runs them with or
+# without DeCo.
+decobench_room(policy DEPS decobench_deco decobench_demo decobench_render decobench_task)
+decobench_room(eval DEPS decobench_policy decobench_deco decobench_demo decobench_task nlohmann_json::nlohmann_json)
+decobench_room(cli DEPS decobench_eval decobench_policy decobench_decompose decobench_deco decobench_demo decobench_motion decobench_render decobench_dataset decobench_task CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(decobench src/cli_main/main.cc)
 target_link_libraries(decobench PRIVATE decobench_cli)
