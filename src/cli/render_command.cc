@@ -1,5 +1,7 @@
 #include <decobench/cli/render_command.h>
 #include <decobench/config.h>
+#include <decobench/demo/generator.h>
+#include <decobench/task/task_spec.h>
 #include <decobench/render/png_io.h>
 #include <decobench/render/renderer.h>
 #include <decobench/robot/controller.h>
@@ -25,14 +27,52 @@ std::filesystem::path ResolveScenePath(const std::string& scene) {
       "--scene '{}': no such file and no shipped scene of that name (shipped:{})", scene, known));
 }
 
-std::vector<std::filesystem::path> RunRender(const RenderArgs& args) {
+namespace {
+
+// The model and the simulation in the state to render: the scene's home keyframe, or a task's
+// seeded initial state exactly as the demo generator sets it.
+std::pair<sim::ModelPtr, std::unique_ptr<sim::Simulation>> PrepareState(const RenderArgs& args) {
+  if (args.task.empty() == args.scene.empty()) {
+    throw std::invalid_argument("render: give exactly one of --scene and --task");
+  }
+  if (!args.task.empty()) {
+    const task::TaskRegistry registry = task::TaskRegistry::Load(
+        args.task_dir.empty() ? std::filesystem::path(kTaskDir) : args.task_dir);
+    const task::TaskSpec& spec = registry.Get(args.task);
+    int variation = args.variation;
+    std::uint64_t init_seed = args.seed;
+    if (args.episode >= 0) {
+      const demo::EpisodePlan plan = demo::PlanEpisode(spec, args.episode, args.seed);
+      variation = plan.variation;
+      init_seed = plan.init_seed;
+    }
+    if (variation < 0 || variation >= spec.num_variations()) {
+      throw std::invalid_argument(fmt::format("--variation {}: task '{}' has variations 0..{}",
+                                              variation, spec.id, spec.num_variations() - 1));
+    }
+    auto model = task::LoadSceneModel(spec, kAssetDir);
+    task::BoundTask bound(spec, model);
+    auto sim = std::make_unique<sim::Simulation>(model);
+    bound.ApplyInitialState(*sim, variation, init_seed);
+    return {model, std::move(sim)};
+  }
   auto model = sim::Model::FromFile(ResolveScenePath(args.scene));
-  sim::Simulation sim(model);
-  int home = model->FindId(mjOBJ_KEY, "home");
-  sim.Reset(home);
-  if (args.settle_steps > 0) {
+  auto sim = std::make_unique<sim::Simulation>(model);
+  sim->Reset(model->FindId(mjOBJ_KEY, "home"));
+  return {model, std::move(sim)};
+}
+
+}  // namespace
+
+std::vector<std::filesystem::path> RunRender(const RenderArgs& args) {
+  auto [model, sim_ptr] = PrepareState(args);
+  sim::Simulation& sim = *sim_ptr;
+  const int settle = args.settle_steps >= 0 ? args.settle_steps
+                     : args.task.empty()    ? 0
+                                            : demo::GeneratorOptions{}.settle_steps;
+  if (settle > 0) {
     robot::Controller controller(sim);
-    for (int i = 0; i < args.settle_steps; ++i) controller.Step();
+    for (int i = 0; i < settle; ++i) controller.Step();
   }
   render::Renderer renderer(model);
   std::vector<render::CameraSpec> specs;
@@ -51,8 +91,18 @@ std::vector<std::filesystem::path> RunRender(const RenderArgs& args) {
 
 void AddRenderCommand(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<RenderArgs>();
-  CLI::App* cmd = app.add_subcommand("render", "Render a scene's cameras (RGB, depth, mask) to PNG");
-  cmd->add_option("--scene", args->scene, "Scene name under assets/scenes/ or an MJCF path")->required();
+  CLI::App* cmd = app.add_subcommand(
+      "render", "Render a scene's or a task's initial state's cameras (RGB, depth, mask) to PNG");
+  auto* scene = cmd->add_option("--scene", args->scene, "Scene name under assets/scenes/ or an MJCF path");
+  auto* task = cmd->add_option("--task", args->task, "Task id: render its seeded initial state");
+  scene->excludes(task);
+  cmd->add_option("--variation", args->variation, "With --task: the variation index")->needs(task);
+  cmd->add_option("--seed", args->seed, "With --task: the initial-state seed")->needs(task);
+  cmd->add_option("--episode", args->episode,
+                  "With --task: episode K of --seed as `generate` makes it (sets the variation)")
+      ->needs(task)
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--tasks-dir", args->task_dir, "With --task: task folder (default: tasks/)")->needs(task);
   cmd->add_option("--out", args->out_dir, "Output directory")->required();
   cmd->add_option("--cameras", args->cameras, "Cameras to render")->delimiter(',');
   cmd->add_option("--width", args->width, "Image width")->check(CLI::PositiveNumber);

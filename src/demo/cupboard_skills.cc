@@ -426,13 +426,17 @@ std::optional<Chain> PickChain(SkillContext& ctx, const std::string& g, std::str
   const double z = box.centre.z() + std::max(half_h - kTopGraspDepth, -half_h + kMinPadLift);
   const Vector3d grasp(box.centre.x(), box.centre.y(), z);
   DryRun dry(ctx);
-  for (double tilt : {0.0, 0.2, 0.35, 0.5}) {
-    const Quaterniond q = TopDown(yaw, tilt);
-    const Vector3d back = -kPreGrasp * (q * Vector3d::UnitZ());
-    Chain chain = {Step{"approach " + g, {{grasp + back, q}, true, false, MotionMode::kAuto}},
-                   Line("grasp " + g, {grasp, q}, false),
-                   Line("lift " + g, {grasp + kPickLift * kUp, q}, false, true)};
-    if (auto staged = Staged(ctx, dry, chain, "move above " + g)) return staged;
+  // A box high up (on the chest top, at the edge of the top-down workspace) may need a shorter
+  // approach and lift, and a hand tilted further forward, than one on the table.
+  for (double tilt : {0.0, 0.2, 0.35, 0.5, 0.7}) {
+    for (double reach : {1.0, 0.6}) {
+      const Quaterniond q = TopDown(yaw, tilt);
+      const Vector3d back = -reach * kPreGrasp * (q * Vector3d::UnitZ());
+      Chain chain = {Step{"approach " + g, {{grasp + back, q}, true, false, MotionMode::kAuto}},
+                     Line("grasp " + g, {grasp, q}, false),
+                     Line("lift " + g, {grasp + reach * kPickLift * kUp, q}, false, true)};
+      if (auto staged = Staged(ctx, dry, chain, "move above " + g)) return staged;
+    }
   }
   why = fmt::format("no reachable collision-free top-down grasp of {} at ({:.3f}, {:.3f}, {:.3f})",
                     g, grasp.x(), grasp.y(), grasp.z());

@@ -59,7 +59,8 @@ SkillResult CloseDrawer(SkillContext& ctx) {
   return run.Result();
 }
 
-// Centre of a region site's bottom face, raised so that a body of half-height h rests on it.
+// Centre of a region site's bottom face, raised so that a body whose origin is h above its lowest
+// point rests on it.
 Eigen::Vector3d RestingIn(const SkillContext& ctx, const std::string& region, double h,
                           const Eigen::Vector3d& shift = Eigen::Vector3d::Zero()) {
   const int id = ctx.sim.model().SiteId(region);
@@ -85,7 +86,7 @@ Eigen::Vector3d FreeSlot(const SkillContext& ctx, const Eigen::Vector3d& centre,
 SkillResult PutInOpenedDrawer(SkillContext& ctx, const std::string& object) {
   KeyframeRunner run(ctx);
   Drawer d = Locate(ctx);
-  const double h = HalfHeight(ctx.sim, object);
+  const double h = RestHeight(ctx.sim, object);
   // Beyond the region centre, so that the wrist clears the tab of the drawer above.
   const Eigen::Vector3d target = FreeSlot(
       ctx, RestingIn(ctx, fmt::format("drawer_{}_region", ctx.Field("o")), h, 0.045 * d.pull), object);
@@ -95,7 +96,7 @@ SkillResult PutInOpenedDrawer(SkillContext& ctx, const std::string& object) {
 
 SkillResult TakeOutOfOpenedDrawer(SkillContext& ctx, const std::string& object) {
   KeyframeRunner run(ctx);
-  const double h = HalfHeight(ctx.sim, object);
+  const double h = RestHeight(ctx.sim, object);
   const Eigen::Vector3d target = FreeSlot(ctx, RestingIn(ctx, "chest_top_front", h), object);
   // Inside the drawer the hand has room only along the drawer's width: fingers across it.
   const double along_drawer = Yaw(BodyPose(ctx.sim, "chest")) + M_PI / 2;

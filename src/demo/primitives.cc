@@ -1,4 +1,5 @@
 #include <decobench/demo/primitives.h>
+#include <decobench/task/task_spec.h>
 #include <decobench/robot/kinematics.h>
 
 #include <fmt/format.h>
@@ -63,6 +64,10 @@ double HalfHeight(const sim::Simulation& sim, const std::string& body) {
   }
 }
 
+double RestHeight(const sim::Simulation& sim, const std::string& body) {
+  return task::BottomOffset(sim.m(), sim.model().BodyId(body));
+}
+
 bool ClearOfFreeBodies(const sim::Simulation& sim, const Eigen::Vector3d& point, double radius,
                        const std::string& except) {
   const mjModel* m = sim.m();
@@ -121,19 +126,26 @@ Approach Reachable(SkillContext& ctx, double yaw, double preferred,
   return {TopDown(yaw), 0.0, preferred};  // let the executor report why it is unreachable
 }
 
-// Height of the TCP above an object's centre that keeps the tilted pads 2 mm above its support.
+// TCP depth below a tall object's top face: the pads hold its upper part, the palm stays clear.
+constexpr double kTopGraspDepth = 0.035;
+
+// Height of the TCP above an object's centre: low objects are held with the tilted pads 2 mm
+// above their support, tall ones kTopGraspDepth below their top face.
 double GraspLift(double half_height, double tilt) {
-  return std::max(0.0, 0.002 + 0.0175 * std::cos(tilt) + 0.011 * std::sin(tilt) - half_height);
+  return std::max({0.0, 0.002 + 0.0175 * std::cos(tilt) + 0.011 * std::sin(tilt) - half_height,
+                   half_height - kTopGraspDepth});
 }
 
 }  // namespace
 
 bool Pick(KeyframeRunner& run, SkillContext& ctx, const std::string& body, double lift,
           std::optional<double> preferred_yaw) {
-  const Pose object = BodyPose(ctx.sim, body);
+  const int geom = ctx.sim.m()->body_geomadr[ctx.sim.model().BodyId(body)];
+  // The grasp is centred on the body's (first) geom, which need not sit at the body origin.
+  Pose object = BodyPose(ctx.sim, body);
+  object.position = Eigen::Map<const Eigen::Vector3d>(ctx.sim.d()->geom_xpos + 3 * geom);
   const double h = HalfHeight(ctx.sim, body);
   // Grasp across the body's narrow horizontal side (its y axis for boxes longer in x).
-  const int geom = ctx.sim.m()->body_geomadr[ctx.sim.model().BodyId(body)];
   const double* size = ctx.sim.m()->geom_size + 3 * geom;
   double yaw = Yaw(object) + (size[0] > size[1] + 1e-6 ? M_PI / 2 : 0.0);
   // The gripper is symmetric (period pi); a square footprint also allows the other face pair.

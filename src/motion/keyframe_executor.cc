@@ -129,7 +129,7 @@ bool KeyframeExecutor::LinearPath(const Pose& from, const Pose& to, bool check_c
   robot::IkOptions ik;
   ik.null_space_gain = 0.0;  // follow the line without self-motion drift
   ik.max_attempts = 1;
-  ArmConfig q = controller_.handles().ArmQpos(sim_.d());
+  ArmConfig q = ArmWithinLimits();
   path.waypoints = {q};
   for (int i = 1; i <= n; ++i) {
     Pose p = Interpolate(from, to, static_cast<double>(i) / n);
@@ -167,8 +167,18 @@ bool KeyframeExecutor::LinearPath(const Pose& from, const Pose& to, bool check_c
   return true;
 }
 
+ArmConfig KeyframeExecutor::ArmWithinLimits() const {
+  // A settled arm whose last goal lay on a joint limit rests a hair beyond it (the servo pushes
+  // against the limit's constraint); paths start from the limit itself, else the planner and
+  // the path check would reject the start as out of bounds.
+  return controller_.handles()
+      .ArmQpos(sim_.d())
+      .cwiseMax(robot::PandaLimits::Lower())
+      .cwiseMin(robot::PandaLimits::Upper());
+}
+
 ExecutionResult KeyframeExecutor::PlanPath(const KeyframeAction& a, Path& path) {
-  const ArmConfig q0 = controller_.handles().ArmQpos(sim_.d());
+  const ArmConfig q0 = ArmWithinLimits();
   const Pose from = TcpPose();
   const bool check = !a.ignore_collisions;
   const double distance = (a.tcp_pose.position - from.position).norm();

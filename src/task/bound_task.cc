@@ -270,10 +270,20 @@ const std::vector<std::unique_ptr<Predicate>>& BoundTask::Success(int v) const {
 }
 
 std::vector<std::unique_ptr<Predicate>> BoundTask::BindSuccess(const Fields& fields) const {
-  Fields merged = spec_.params;
+  return BindSuccessIn(spec_, *impl_->model, fields);
+}
+
+std::vector<std::unique_ptr<Predicate>> BindSuccessIn(const TaskSpec& spec, const sim::Model& model,
+                                                      const Fields& fields) {
+  if (!spec.detail) throw std::invalid_argument("BindSuccessIn needs a TaskSpec loaded from YAML");
+  Fields merged = spec.params;
   for (const auto& [key, value] : fields) merged[key] = value;
-  BindContext context(*impl_->model, spec_.file, merged, "");
-  return impl_->BindPredicates(spec_, context);
+  BindContext context(model, spec.file, merged, "");
+  std::vector<std::unique_ptr<Predicate>> out;
+  for (const PredicateSpec& predicate : spec.detail->success) {
+    out.push_back(BindPredicate(predicate, context));
+  }
+  return out;
 }
 
 bool BoundTask::Succeeded(const sim::Simulation& sim, int v) const {

@@ -22,8 +22,9 @@ initial_state:
   joints:
     - {joint: "drawer_{o}_joint", value: 0.24}
   objects:
-    # The box's half diagonal is 5.2 cm: a 6 cm margin keeps it clear of the drawer walls.
-    - {body: "{object}", region: "drawer_{o}_front", margin: 0.0, yaw: [-0.2, 0.2]}
+    # 2.5 cm in from the region's sides: the fingers, open across the box's narrow side, then
+    # clear the drawer's side walls (at the region's edge they reach 6 mm into them).
+    - {body: "{object}", region: "drawer_{o}_front", margin: 0.025, yaw: [-0.2, 0.2]}
   min_distance: 0.1
   park: [block_a, block_b]
 success:

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 namespace {
@@ -72,6 +73,41 @@ TEST(RenderCommandTest, MissingRequiredOptionIsAUsageError) {
   CliRun r = Decobench("render --scene workspace");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.output.find("--out"), std::string::npos) << r.output;
+}
+
+std::string ReadFile(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(RenderCommandTest, TaskInitialStateDependsOnSeedOnly) {
+  auto render = [](const std::string& name, const std::string& args) {
+    auto dir = FreshDir(name);
+    CliRun r = Decobench("render --task open_drawer " + args + " --cameras front --out " + dir.string());
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return ReadFile(dir / "front_rgb.png");
+  };
+  const std::string a = render("task_a", "--variation 1 --seed 3");
+  const std::string again = render("task_a_again", "--variation 1 --seed 3");
+  const std::string b = render("task_b", "--variation 1 --seed 4");
+  ASSERT_FALSE(a.empty());
+  EXPECT_EQ(a, again) << "the same seed must render the same initial state";
+  EXPECT_NE(a, b) << "another seed must move the chest";
+}
+
+TEST(RenderCommandTest, TaskErrorsNameTheProblem) {
+  CliRun bad_variation = Decobench("render --task open_drawer --variation 7 --out " +
+                                   FreshDir("task_bad_variation").string());
+  EXPECT_NE(bad_variation.exit_code, 0);
+  EXPECT_NE(bad_variation.output.find("variations 0..2"), std::string::npos) << bad_variation.output;
+  CliRun unknown = Decobench("render --task no_such_task --out " + FreshDir("task_unknown").string());
+  EXPECT_NE(unknown.exit_code, 0);
+  EXPECT_NE(unknown.output.find("no_such_task"), std::string::npos) << unknown.output;
+  CliRun both = Decobench("render --task open_drawer --scene drawer --out " + FreshDir("task_both").string());
+  EXPECT_NE(both.exit_code, 0);
+  CliRun neither = Decobench("render --out " + FreshDir("task_neither").string());
+  EXPECT_NE(neither.exit_code, 0);
+  EXPECT_NE(neither.output.find("--scene"), std::string::npos) << neither.output;
 }
 
 }  // namespace

@@ -54,6 +54,24 @@ TEST_F(ExecutorFixture, ReachesFiftyRandomReachablePoses) {
   EXPECT_EQ(reached, 50);
 }
 
+// A goal on a joint limit leaves the settled arm a hair beyond it; the next Cartesian line must
+// still start (it used to be refused as colliding because its first waypoint was out of bounds).
+TEST_F(ExecutorFixture, StartsALineFromAHairBeyondAJointLimit) {
+  Load(std::string(kAssetDir) + "/scenes/workspace.xml");
+  ArmConfig q = robot::PandaLimits::Home();
+  q[6] = robot::PandaLimits::Upper()[6] + 0.002;
+  const auto& handles = exec_->controller().handles();
+  for (int i = 0; i < 7; ++i) sim_->d()->qpos[handles.arm_qpos[i]] = q[i];
+  sim_->Forward();
+  exec_->ResetToSimulation();
+  ASSERT_GT(handles.ArmQpos(sim_->d())[6], robot::PandaLimits::Upper()[6]);
+  // Down (the home pose is near the top of the workspace), the hand's orientation kept.
+  Pose down = exec_->TcpPose();
+  down.position.z() -= 0.05;
+  ExecutionResult r = exec_->Execute({down, true, false, MotionMode::kLinear});
+  EXPECT_TRUE(r.ok()) << ExecutionStatusName(r.status) << " " << r.message;
+}
+
 TEST_F(ExecutorFixture, RefusesUnreachablePoseWithoutMoving) {
   Load(std::string(kAssetDir) + "/scenes/workspace.xml");
   const double t0 = sim_->time();

@@ -148,9 +148,9 @@ TEST(ShippedTasksTest, EveryChainStepResolvesToAnAtomicVariationWithBoundFields)
         // Every template of the atomic task is bound by the step's fields.
         EXPECT_NO_THROW(atomic.InstructionsFor(step.fields));
         EXPECT_NO_THROW(atomic.HalfInstructionsFor(step.fields));
-        // The step's own success (a subtask signal) binds in the long-horizon task's scene.
-        BoundTask bound_atomic(atomic, model);
-        EXPECT_NO_THROW(bound_atomic.BindSuccess(step.fields));
+        // The step's own success (a subtask signal) binds in the long-horizon task's scene,
+        // which for cross-domain tasks is not the atomic task's own scene.
+        EXPECT_NO_THROW(BindSuccessIn(atomic, *model, step.fields));
       }
     }
   }

@@ -22,6 +22,8 @@ Pose SitePose(const sim::Simulation& sim, const std::string& site);
 double Yaw(const Pose& pose);
 // Half-height of a free body's first geom (box/sphere/capsule/cylinder), for grasp heights.
 double HalfHeight(const sim::Simulation& sim, const std::string& body);
+// Height of a free body's origin above its lowest point (what a resting place must add).
+double RestHeight(const sim::Simulation& sim, const std::string& body);
 
 // True when no free body other than `except` has its origin within `radius` of `point` (xy).
 bool ClearOfFreeBodies(const sim::Simulation& sim, const Eigen::Vector3d& point, double radius,

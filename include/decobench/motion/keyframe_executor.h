@@ -108,6 +108,8 @@ class KeyframeExecutor {
     double min_duration = 0.1;
   };
   std::optional<ExecutionResult> CheckAction(const KeyframeAction& action) const;
+  // The current arm configuration clamped into the joint limits (where paths start).
+  robot::ArmConfig ArmWithinLimits() const;
   void SyncWorld();
   ExecutionResult PlanPath(const KeyframeAction& action, Path& path);
   bool LinearPath(const Pose& from, const Pose& to, bool check_collisions, Path& path,

@@ -208,6 +208,12 @@ class BoundTask {
   std::unique_ptr<Impl> impl_;
 };
 
+// Binds only the success predicates of `spec` with `fields` in any model that has the bodies,
+// joints and sites they name (e.g. an atomic step's success in a cross-domain scene, where the
+// atomic task's own initial state does not apply); throws TaskSpecError like BoundTask.
+std::vector<std::unique_ptr<Predicate>> BindSuccessIn(const TaskSpec& spec, const sim::Model& model,
+                                                      const Fields& fields);
+
 // All task files under one or more folders (recursively) or files, loaded strictly; ids must be
 // unique and every chain step must resolve to a variation of an atomic task.
 class TaskRegistry {
