@@ -62,6 +62,8 @@ decobench_room(demo DEPS decobench_motion decobench_render decobench_dataset dec
 decobench_room(decompose DEPS decobench_demo decobench_dataset decobench_task)
 # DeCo at inference: planner backends, scheduler/monitor, spatially-aware chaining.
 decobench_room(deco DEPS decobench_motion decobench_render decobench_task)
+find_package(CURL REQUIRED)
+target_link_libraries(decobench_deco PUBLIC CURL::libcurl nlohmann_json::nlohmann_json)
 decobench_room(cli DEPS decobench_decompose decobench_deco decobench_demo decobench_motion decobench_render decobench_dataset decobench_task CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(decobench src/cli_main/main.cc)
