@@ -62,6 +62,9 @@ decobench_room(demo DEPS decobench_motion decobench_render decobench_dataset dec
 decobench_room(decompose DEPS decobench_demo decobench_dataset decobench_task)
 # DeCo at inference: planner backends, scheduler/monitor, spatially-aware chaining.
 decobench_room(deco DEPS decobench_motion decobench_render decobench_task)
+# The VLM planner backend talks HTTP (libcurl) and JSON.
+find_package(CURL REQUIRED)
+target_link_libraries(decobench_deco PUBLIC CURL::libcurl nlohmann_json::nlohmann_json)
 # Policies (oracle, remote, learned) behind one interface; the evaluator runs them with or
 # without DeCo.
 decobench_room(policy DEPS decobench_deco decobench_demo decobench_render decobench_task)
