@@ -1,0 +1,318 @@
+#include <decobench/deco/symbolic_planner.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <functional>
+#include <optional>
+#include <unordered_map>
+
+namespace decobench::deco {
+namespace {
+
+// A goal with its variables replaced by objects, and which literals must hold at the end.
+struct BoundGoal {
+  struct Literal {
+    GoalLiteral::Kind kind = GoalLiteral::Kind::kObjectIn;
+    int object = -1;
+    std::vector<int> places;
+    int drawer = -1;
+    DrawerState drawer_state = DrawerState::kClosed;
+  };
+  std::vector<std::vector<Literal>> clauses;
+  std::vector<Literal> final_literals;
+};
+
+// Drawer d and object o are different fluents; dirt is its own.
+int FluentOf(const BoundGoal::Literal& l) {
+  switch (l.kind) {
+    case GoalLiteral::Kind::kDrawerIs:
+      return -2 - l.drawer;
+    case GoalLiteral::Kind::kAllDirtInDustpan:
+      return -1;
+    default:
+      return l.object;
+  }
+}
+
+BoundGoal Bind(const Goal& goal, const std::vector<int>& assignment) {
+  BoundGoal out;
+  for (const GoalClause& clause : goal.clauses) {
+    std::vector<BoundGoal::Literal> lits;
+    for (const GoalLiteral& l : clause.literals) {
+      BoundGoal::Literal b;
+      b.kind = l.kind;
+      b.object = l.term.variable >= 0 ? assignment[l.term.variable] : l.term.object;
+      b.places = l.places;
+      b.drawer = l.drawer;
+      b.drawer_state = l.drawer_state;
+      lits.push_back(std::move(b));
+    }
+    out.clauses.push_back(std::move(lits));
+  }
+  // A later clause about the same drawer or object overrides an earlier one at the end.
+  for (size_t i = 0; i < out.clauses.size(); ++i) {
+    for (const BoundGoal::Literal& l : out.clauses[i]) {
+      bool overridden = false;
+      for (size_t j = i + 1; j < out.clauses.size() && !overridden; ++j) {
+        for (const BoundGoal::Literal& later : out.clauses[j]) {
+          if (FluentOf(later) == FluentOf(l)) overridden = true;
+        }
+      }
+      if (!overridden) out.final_literals.push_back(l);
+    }
+  }
+  return out;
+}
+
+bool Holds(const BoundGoal::Literal& l, const SymbolicState& s) {
+  switch (l.kind) {
+    case GoalLiteral::Kind::kObjectIn:
+      return std::find(l.places.begin(), l.places.end(), s.places[l.object]) != l.places.end();
+    case GoalLiteral::Kind::kObjectNotIn:
+      return std::find(l.places.begin(), l.places.end(), s.places[l.object]) == l.places.end();
+    case GoalLiteral::Kind::kDrawerIs:
+      return s.drawers[l.drawer] == l.drawer_state;
+    case GoalLiteral::Kind::kAllDirtInDustpan:
+      return s.all_dirt_in_dustpan;
+    case GoalLiteral::Kind::kHeld:
+      return s.held == l.object;
+  }
+  return false;
+}
+
+bool AllHold(const std::vector<BoundGoal::Literal>& lits, const SymbolicState& s) {
+  for (const auto& l : lits) {
+    if (!Holds(l, s)) return false;
+  }
+  return true;
+}
+
+int Advance(const BoundGoal& goal, const SymbolicState& s, int progress) {
+  while (progress < static_cast<int>(goal.clauses.size()) && AllHold(goal.clauses[progress], s))
+    ++progress;
+  return progress;
+}
+
+bool Reached(const BoundGoal& goal, const SymbolicState& s, int progress) {
+  return progress == static_cast<int>(goal.clauses.size()) && AllHold(goal.final_literals, s);
+}
+
+struct Node {
+  SymbolicState state;
+  int progress = 0;
+  int parent = -1;
+  int action = -1;
+};
+
+}  // namespace
+
+std::vector<std::vector<int>> GoalAssignments(const Goal& goal) {
+  std::vector<std::vector<int>> out;
+  std::vector<int> current(goal.variables.size(), -1);
+  std::function<void(size_t)> extend = [&](size_t v) {
+    if (v == goal.variables.size()) {
+      out.push_back(current);
+      return;
+    }
+    const GoalVariable& var = goal.variables[v];
+    for (int o : var.domain) {
+      if (std::find(var.excluded.begin(), var.excluded.end(), o) != var.excluded.end()) continue;
+      bool clash = false;
+      for (int other : var.distinct_from)
+        clash = clash || (other < static_cast<int>(v) && current[other] == o);
+      if (clash) continue;
+      current[v] = o;
+      extend(v + 1);
+    }
+    current[v] = -1;
+  };
+  extend(0);
+  return out;
+}
+
+SearchOutcome SearchPlan(const World& world, const SymbolicState& start, const Goal& goal,
+                         const std::vector<int>& assignment,
+                         const std::vector<GroundedAction>& actions,
+                         const std::vector<SkillSchema>& skills, bool library_only,
+                         int max_states) {
+  SearchOutcome outcome;
+  const BoundGoal bound = Bind(goal, assignment);
+
+  // Expansion order: actions on what the instruction mentions first come first.
+  std::vector<int> object_rank = goal.object_rank;
+  for (size_t v = 0; v < assignment.size(); ++v) {
+    object_rank[assignment[v]] = std::min(object_rank[assignment[v]], goal.variable_rank[v]);
+  }
+  struct Ordered {
+    int action;
+    std::vector<int> key;
+  };
+  std::vector<Ordered> order;
+  for (size_t a = 0; a < actions.size(); ++a) {
+    const GroundedAction& action = actions[a];
+    if (library_only && !action.in_library) continue;
+    const SkillSchema& skill = skills[action.skill];
+    std::vector<int> ranks;
+    for (size_t i = 0; i < action.args.size(); ++i) {
+      ranks.push_back(skill.args[i].kind == SkillArg::Kind::kDrawer
+                          ? goal.drawer_rank[action.args[i]]
+                          : object_rank[action.args[i]]);
+    }
+    std::vector<int> key;
+    key.push_back(ranks.empty() ? 1 << 20 : *std::min_element(ranks.begin(), ranks.end()));
+    key.push_back(action.skill);
+    key.insert(key.end(), ranks.begin(), ranks.end());
+    order.push_back({static_cast<int>(a), std::move(key)});
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [](const Ordered& x, const Ordered& y) { return x.key < y.key; });
+
+  std::vector<Node> nodes;
+  std::unordered_map<std::uint64_t, std::vector<int>> seen;
+  auto visit = [&](const SymbolicState& s, int progress) {
+    const std::uint64_t h = HashState(s) * 31 + static_cast<std::uint64_t>(progress);
+    auto& bucket = seen[h];
+    for (int n : bucket) {
+      if (nodes[n].progress == progress && nodes[n].state == s) return false;
+    }
+    bucket.push_back(static_cast<int>(nodes.size()));
+    return true;
+  };
+  auto finish = [&](int n) {
+    outcome.found = true;
+    for (; nodes[n].parent >= 0; n = nodes[n].parent) outcome.actions.push_back(nodes[n].action);
+    std::reverse(outcome.actions.begin(), outcome.actions.end());
+  };
+
+  const int start_progress = Advance(bound, start, 0);
+  visit(start, start_progress);
+  nodes.push_back({start, start_progress, -1, -1});
+  if (Reached(bound, start, start_progress)) {
+    outcome.found = true;
+    outcome.states = 1;
+    return outcome;
+  }
+  for (size_t head = 0; head < nodes.size(); ++head) {
+    for (const Ordered& o : order) {
+      const GroundedAction& action = actions[o.action];
+      const SkillSchema& skill = skills[action.skill];
+      if (!skill.applicable(world, nodes[head].state, action.args)) continue;
+      SymbolicState next = nodes[head].state;
+      skill.apply(world, next, action.args);
+      const int progress = Advance(bound, next, nodes[head].progress);
+      if (!visit(next, progress)) continue;
+      nodes.push_back({std::move(next), progress, static_cast<int>(head), o.action});
+      const int n = static_cast<int>(nodes.size()) - 1;
+      if (Reached(bound, nodes[n].state, progress)) {
+        outcome.states = static_cast<int>(nodes.size());
+        finish(n);
+        return outcome;
+      }
+      if (static_cast<int>(nodes.size()) >= max_states) {
+        outcome.limit_reached = true;
+        outcome.states = static_cast<int>(nodes.size());
+        return outcome;
+      }
+    }
+  }
+  outcome.states = static_cast<int>(nodes.size());
+  return outcome;
+}
+
+SymbolicPlanner::SymbolicPlanner(SymbolicPlannerOptions options, std::vector<SkillSchema> skills)
+    : options_(options), skills_(std::move(skills)) {}
+
+PlanResult SymbolicPlanner::Plan(const std::string& instruction,
+                                 const PlannerObservation& observation,
+                                 const InstructionLibrary& library) {
+  last_states_ = 0;
+  PlanResult result;
+  auto fail = [&](PlanStatus status, std::string detail) {
+    result.status = status;
+    result.steps.clear();
+    result.detail = std::move(detail);
+    return result;
+  };
+  const SceneFacts& facts = observation.facts;
+  const World world = World::FromFacts(facts);
+  const SymbolicState start = StateFromFacts(world, facts);
+
+  const InstructionParse parse = ParseInstruction(instruction);
+  if (!parse.ok) return fail(PlanStatus::kUnparsable, parse.error);
+  GroundedGoal grounded = GroundInstruction(parse, world, start);
+  if (grounded.status != PlanStatus::kOk) return fail(grounded.status, grounded.detail);
+  const Goal& goal = grounded.goal;
+  const std::string goal_text = DescribeGoal(goal, world);
+
+  for (const GoalClause& clause : goal.clauses) {
+    for (const GoalLiteral& l : clause.literals) {
+      if (l.kind == GoalLiteral::Kind::kHeld) {
+        return fail(PlanStatus::kNoPlan,
+                    fmt::format("'{}': no atomic skill ends holding an object; say where to put it",
+                                clause.text));
+      }
+    }
+  }
+  if (start.held >= 0) {
+    return fail(PlanStatus::kNoPlan,
+                fmt::format("the gripper holds {}; every atomic skill starts with an "
+                            "empty gripper",
+                            world.objects()[start.held]));
+  }
+  const std::vector<std::vector<int>> assignments = GoalAssignments(goal);
+  if (assignments.empty()) {
+    return fail(PlanStatus::kUnknownObject,
+                "the scene has too few objects for the instruction: " + goal_text);
+  }
+  const std::vector<GroundedAction> actions = GroundActions(world, library, skills_);
+
+  std::optional<SearchOutcome> best;
+  bool limit = false;
+  for (const std::vector<int>& assignment : assignments) {
+    SearchOutcome s =
+        SearchPlan(world, start, goal, assignment, actions, skills_, true, options_.max_states);
+    last_states_ += s.states;
+    limit = limit || s.limit_reached;
+    if (s.found && (!best || s.actions.size() < best->actions.size())) best = std::move(s);
+    if (best && best->actions.empty()) break;
+  }
+  if (best) {
+    if (best->actions.empty()) {
+      result.status = PlanStatus::kAlreadySatisfied;
+      result.detail = "the goal holds already: " + goal_text;
+      return result;
+    }
+    for (int a : best->actions) {
+      const GroundedAction& action = actions[a];
+      result.steps.push_back({action.task, action.fields, action.instruction});
+    }
+    result.status = PlanStatus::kOk;
+    result.detail = "goal: " + goal_text;
+    return result;
+  }
+  // Would skills outside the library reach it? Then name the missing step.
+  for (const std::vector<int>& assignment : assignments) {
+    SearchOutcome s =
+        SearchPlan(world, start, goal, assignment, actions, skills_, false, options_.max_states);
+    last_states_ += s.states;
+    if (!s.found) continue;
+    for (int a : s.actions) {
+      if (!actions[a].in_library) {
+        return fail(
+            PlanStatus::kNoPlan,
+            fmt::format("the plan needs {}, which is not in the instruction library (goal: {})",
+                        actions[a].Describe(), goal_text));
+      }
+    }
+  }
+  if (limit) {
+    return fail(PlanStatus::kNoPlan,
+                fmt::format("search stopped after {} states without reaching {}",
+                            options_.max_states, goal_text));
+  }
+  return fail(
+      PlanStatus::kNoPlan,
+      fmt::format("no sequence of the atomic skills reaches {} from this scene", goal_text));
+}
+
+}  // namespace decobench::deco
