@@ -70,10 +70,10 @@ const std::set<std::string>& Fillers() {
 }
 
 const std::set<std::string>& Determiners() {
-  static const std::set<std::string> words = {"the",   "a",      "an",   "one",   "both",    "all",
-                                              "two",   "three",  "each", "every", "another", "its",
-                                              "their", "this",   "that", "these", "those",   "some",
-                                              "other", "second", "first"};
+  static const std::set<std::string> words = {
+      "the",   "a",     "an",      "one",    "both",  "all",  "two",  "three",
+      "each",  "every", "another", "its",    "their", "this", "that", "these",
+      "those", "some",  "other",   "second", "first", "2",    "3"};
   return words;
 }
 
@@ -303,8 +303,8 @@ class Parser {
       } else if (w == "all" || w == "each" || w == "every" || w == "these" || w == "those") {
         np.quantity = EntityPhrase::Quantity::kAll;
         if (At("of", 1)) Advance();
-      } else if (w == "two" || w == "three") {
-        const int n = w == "two" ? 2 : 3;
+      } else if (w == "two" || w == "three" || w == "2" || w == "3") {
+        const int n = (w == "two" || w == "2") ? 2 : 3;
         np.quantity = definite ? EntityPhrase::Quantity::kAll : EntityPhrase::Quantity::kCount;
         np.count = n;
       }
@@ -857,6 +857,7 @@ class Grounder {
       case EntityPhrase::Kind::kPlace: {
         if (verb == VerbClass::kSweep) {  // "sweep the table": the dirt on it
           if (world_.dirt_total() == 0) UnknownObject("the scene has no dirt to sweep");
+          Rank(goal_.dirt_rank);
           out.dirt = true;
           return out;
         }
@@ -915,6 +916,7 @@ class Grounder {
     }
     if (p.noun == "dirt") {
       if (world_.dirt_total() == 0) UnknownObject(Candidates("dirt"));
+      Rank(goal_.dirt_rank);
       out.dirt = true;
       Mention m;
       m.kind = Mention::Kind::kObject;
@@ -1173,6 +1175,7 @@ class Grounder {
     if (verb == VerbClass::kSweep) {
       if (objects.empty()) {
         if (world_.dirt_total() == 0) UnknownObject("the scene has no dirt to sweep");
+        Rank(goal_.dirt_rank);
         Objects dirt;
         dirt.dirt = true;
         objects.push_back(dirt);

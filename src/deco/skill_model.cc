@@ -35,106 +35,117 @@ bool CupboardHoldsOther(const SymbolicState& s, int object) {
 
 SkillArg DrawerArg() { return {SkillArg::Kind::kDrawer, "o", true, nullptr}; }
 
+using Applicable = std::function<bool(const World&, const SymbolicState&, const std::vector<int>&)>;
+using Apply = std::function<void(const World&, SymbolicState&, const std::vector<int>&)>;
+
+SkillSchema Skill(std::string task, std::vector<SkillArg> args, Applicable applicable, Apply apply,
+                  std::string summary,
+                  std::function<bool(const std::string&)> implicit_object = nullptr,
+                  bool acts_on_dirt = false) {
+  SkillSchema skill;
+  skill.task = std::move(task);
+  skill.args = std::move(args);
+  skill.applicable = std::move(applicable);
+  skill.apply = std::move(apply);
+  skill.summary = std::move(summary);
+  skill.implicit_object = std::move(implicit_object);
+  skill.acts_on_dirt = acts_on_dirt;
+  return skill;
+}
+
 std::vector<SkillSchema> MakeSkills() {
   using Args = std::vector<int>;
   std::vector<SkillSchema> skills;
   // Drawer domain. Only one drawer is open at a time: the atomic tasks start with every other
   // drawer closed, and the chains close one drawer before opening the next.
-  skills.push_back(
-      {"open_drawer",
-       {DrawerArg()},
-       [](const World&, const SymbolicState& s, const Args& a) {
-         return s.drawers[a[0]] != DrawerState::kOpen && OtherDrawersClosed(s, a[0]);
-       },
-       [](const World&, SymbolicState& s, const Args& a) { s.drawers[a[0]] = DrawerState::kOpen; },
-       "drawer o not open and every other drawer closed -> drawer o open"});
-  skills.push_back({"put_in_opened_drawer",
-                    {DrawerArg(), {SkillArg::Kind::kObject, "object", false, IsBlock}},
-                    [](const World&, const SymbolicState& s, const Args& a) {
-                      return s.drawers[a[0]] == DrawerState::kOpen &&
-                             s.places[a[1]] == kPlaceIdChestTop;
-                    },
-                    [](const World& w, SymbolicState& s, const Args& a) {
-                      s.places[a[1]] = w.DrawerPlaceIndex(a[0]);
-                    },
-                    "drawer o open, block on the chest top -> block in drawer o"});
-  skills.push_back(
-      {"take_out_of_opened_drawer",
-       {DrawerArg(), {SkillArg::Kind::kObject, "object", false, IsBlock}},
-       [](const World& w, const SymbolicState& s, const Args& a) {
-         return s.drawers[a[0]] == DrawerState::kOpen && s.places[a[1]] == w.DrawerPlaceIndex(a[0]);
-       },
-       [](const World&, SymbolicState& s, const Args& a) { s.places[a[1]] = kPlaceIdChestTop; },
-       "drawer o open, block in drawer o -> block on the chest top"});
-  skills.push_back(
-      {"box_out_of_opened_drawer",
-       {DrawerArg(), {SkillArg::Kind::kObject, "object", false, IsJelloBox}},
-       [](const World& w, const SymbolicState& s, const Args& a) {
-         return s.drawers[a[0]] == DrawerState::kOpen && s.places[a[1]] == w.DrawerPlaceIndex(a[0]);
-       },
-       [](const World&, SymbolicState& s, const Args& a) { s.places[a[1]] = kPlaceIdChestTop; },
-       "drawer o open, jello box in drawer o -> jello box on the chest top"});
-  skills.push_back({"close_drawer",
-                    {DrawerArg()},
-                    [](const World&, const SymbolicState& s, const Args& a) {
-                      return s.drawers[a[0]] != DrawerState::kClosed;
-                    },
-                    [](const World&, SymbolicState& s, const Args& a) {
-                      s.drawers[a[0]] = DrawerState::kClosed;
-                    },
-                    "drawer o not closed -> drawer o closed"});
+  skills.push_back(Skill(
+      "open_drawer", {DrawerArg()},
+      [](const World&, const SymbolicState& s, const Args& a) {
+        return s.drawers[a[0]] != DrawerState::kOpen && OtherDrawersClosed(s, a[0]);
+      },
+      [](const World&, SymbolicState& s, const Args& a) { s.drawers[a[0]] = DrawerState::kOpen; },
+      "drawer o not open and every other drawer closed -> drawer o open"));
+  skills.push_back(Skill(
+      "put_in_opened_drawer", {DrawerArg(), {SkillArg::Kind::kObject, "object", false, IsBlock}},
+      [](const World&, const SymbolicState& s, const Args& a) {
+        return s.drawers[a[0]] == DrawerState::kOpen && s.places[a[1]] == kPlaceIdChestTop;
+      },
+      [](const World& w, SymbolicState& s, const Args& a) {
+        s.places[a[1]] = w.DrawerPlaceIndex(a[0]);
+      },
+      "drawer o open, block on the chest top -> block in drawer o"));
+  skills.push_back(Skill(
+      "take_out_of_opened_drawer",
+      {DrawerArg(), {SkillArg::Kind::kObject, "object", false, IsBlock}},
+      [](const World& w, const SymbolicState& s, const Args& a) {
+        return s.drawers[a[0]] == DrawerState::kOpen && s.places[a[1]] == w.DrawerPlaceIndex(a[0]);
+      },
+      [](const World&, SymbolicState& s, const Args& a) { s.places[a[1]] = kPlaceIdChestTop; },
+      "drawer o open, block in drawer o -> block on the chest top"));
+  skills.push_back(Skill(
+      "box_out_of_opened_drawer",
+      {DrawerArg(), {SkillArg::Kind::kObject, "object", false, IsJelloBox}},
+      [](const World& w, const SymbolicState& s, const Args& a) {
+        return s.drawers[a[0]] == DrawerState::kOpen && s.places[a[1]] == w.DrawerPlaceIndex(a[0]);
+      },
+      [](const World&, SymbolicState& s, const Args& a) { s.places[a[1]] = kPlaceIdChestTop; },
+      "drawer o open, jello box in drawer o -> jello box on the chest top"));
+  skills.push_back(Skill(
+      "close_drawer", {DrawerArg()},
+      [](const World&, const SymbolicState& s, const Args& a) {
+        return s.drawers[a[0]] != DrawerState::kClosed;
+      },
+      [](const World&, SymbolicState& s, const Args& a) { s.drawers[a[0]] = DrawerState::kClosed; },
+      "drawer o not closed -> drawer o closed"));
   // Cupboard domain. box_in_cupboard was shown only with an empty cupboard (box_exchange takes
   // the sugar out before putting the spam in); it picks a grocery from a surface top-down.
-  skills.push_back(
-      {"box_out_of_cupboard",
-       {{SkillArg::Kind::kObject, "g", true, IsGrocery}},
-       [](const World&, const SymbolicState& s, const Args& a) {
-         return s.places[a[0]] == kPlaceIdCupboard;
-       },
-       [](const World&, SymbolicState& s, const Args& a) { s.places[a[0]] = kPlaceIdTable; },
-       "grocery g in the cupboard -> g on the table"});
-  skills.push_back(
-      {"box_in_cupboard",
-       {{SkillArg::Kind::kObject, "g", true, IsGrocery}},
-       [](const World&, const SymbolicState& s, const Args& a) {
-         const int place = s.places[a[0]];
-         return (place == kPlaceIdTable || place == kPlaceIdChestTop) &&
-                !CupboardHoldsOther(s, a[0]);
-       },
-       [](const World&, SymbolicState& s, const Args& a) { s.places[a[0]] = kPlaceIdCupboard; },
-       "grocery g on the table (or the chest top), nothing else in the cupboard -> g in the "
-       "cupboard"});
-  skills.push_back(
-      {"broom_out_of_cupboard",
-       {},
-       [](const World& w, const SymbolicState& s, const Args&) {
-         return w.broom() >= 0 && s.places[w.broom()] == kPlaceIdCupboard;
-       },
-       [](const World& w, SymbolicState& s, const Args&) { s.places[w.broom()] = kPlaceIdHolder; },
-       "broom in the cupboard -> broom in its holder on the table"});
+  skills.push_back(Skill(
+      "box_out_of_cupboard", {{SkillArg::Kind::kObject, "g", true, IsGrocery}},
+      [](const World&, const SymbolicState& s, const Args& a) {
+        return s.places[a[0]] == kPlaceIdCupboard;
+      },
+      [](const World&, SymbolicState& s, const Args& a) { s.places[a[0]] = kPlaceIdTable; },
+      "grocery g in the cupboard -> g on the table"));
+  skills.push_back(Skill(
+      "box_in_cupboard", {{SkillArg::Kind::kObject, "g", true, IsGrocery}},
+      [](const World&, const SymbolicState& s, const Args& a) {
+        const int place = s.places[a[0]];
+        return (place == kPlaceIdTable || place == kPlaceIdChestTop) &&
+               !CupboardHoldsOther(s, a[0]);
+      },
+      [](const World&, SymbolicState& s, const Args& a) { s.places[a[0]] = kPlaceIdCupboard; },
+      "grocery g on the table (or the chest top), nothing else in the cupboard -> g in the "
+      "cupboard"));
+  skills.push_back(Skill(
+      "broom_out_of_cupboard", {},
+      [](const World& w, const SymbolicState& s, const Args&) {
+        return w.broom() >= 0 && s.places[w.broom()] == kPlaceIdCupboard;
+      },
+      [](const World& w, SymbolicState& s, const Args&) { s.places[w.broom()] = kPlaceIdHolder; },
+      "broom in the cupboard -> broom in its holder on the table", IsBroom));
   // Rubbish domain. Sweeping pushes the broom across the table: it was shown with no rubbish
   // lying there (sweep_and_drop drops the rubbish first). The sweep returns the broom to its
   // holder.
-  skills.push_back({"rubbish_in_dustpan",
-                    {},
-                    [](const World& w, const SymbolicState& s, const Args&) {
-                      return w.rubbish() >= 0 && s.places[w.rubbish()] == kPlaceIdTable;
-                    },
-                    [](const World& w, SymbolicState& s, const Args&) {
-                      s.places[w.rubbish()] = kPlaceIdDustpan;
-                    },
-                    "rubbish on the table -> rubbish in the dustpan"});
-  skills.push_back(
-      {"sweep_to_dustpan",
-       {},
-       [](const World& w, const SymbolicState& s, const Args&) {
-         return w.dirt_total() > 0 && !s.all_dirt_in_dustpan && w.broom() >= 0 &&
-                s.places[w.broom()] == kPlaceIdHolder &&
-                (w.rubbish() < 0 || s.places[w.rubbish()] != kPlaceIdTable);
-       },
-       [](const World&, SymbolicState& s, const Args&) { s.all_dirt_in_dustpan = true; },
-       "dirt outside the dustpan, broom in its holder, no rubbish on the table -> all dirt in the "
-       "dustpan (broom back in its holder)"});
+  skills.push_back(Skill(
+      "rubbish_in_dustpan", {},
+      [](const World& w, const SymbolicState& s, const Args&) {
+        return w.rubbish() >= 0 && s.places[w.rubbish()] == kPlaceIdTable;
+      },
+      [](const World& w, SymbolicState& s, const Args&) {
+        s.places[w.rubbish()] = kPlaceIdDustpan;
+      },
+      "rubbish on the table -> rubbish in the dustpan", IsRubbish));
+  skills.push_back(Skill(
+      "sweep_to_dustpan", {},
+      [](const World& w, const SymbolicState& s, const Args&) {
+        return w.dirt_total() > 0 && !s.all_dirt_in_dustpan && w.broom() >= 0 &&
+               s.places[w.broom()] == kPlaceIdHolder &&
+               (w.rubbish() < 0 || s.places[w.rubbish()] != kPlaceIdTable);
+      },
+      [](const World&, SymbolicState& s, const Args&) { s.all_dirt_in_dustpan = true; },
+      "dirt outside the dustpan, broom in its holder, no rubbish on the table -> all dirt in the "
+      "dustpan (broom back in its holder)",
+      nullptr, true));
   return skills;
 }
 
@@ -257,11 +268,12 @@ std::vector<GroundedAction> GroundActions(const World& world, const InstructionL
       }
       values.push_back(std::move(v));
     }
-    // Skills about an entity the scene lacks do not exist in it.
-    if (skill.task == "broom_out_of_cupboard" && world.broom() < 0) continue;
-    if (skill.task == "rubbish_in_dustpan" && world.rubbish() < 0) continue;
-    if (skill.task == "sweep_to_dustpan" && (world.dirt_total() == 0 || world.broom() < 0))
+    // Skills about something the scene lacks do not exist in it.
+    if (skill.acts_on_dirt && world.dirt_total() == 0) continue;
+    if (skill.implicit_object &&
+        std::none_of(world.objects().begin(), world.objects().end(), skill.implicit_object)) {
       continue;
+    }
     std::vector<int> choice(skill.args.size(), 0);
     bool empty = false;
     for (const auto& v : values) empty = empty || v.empty();

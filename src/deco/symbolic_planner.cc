@@ -158,6 +158,12 @@ SearchOutcome SearchPlan(const World& world, const SymbolicState& start, const G
                           ? goal.drawer_rank[action.args[i]]
                           : object_rank[action.args[i]]);
     }
+    if (skill.acts_on_dirt) ranks.push_back(goal.dirt_rank);
+    if (skill.implicit_object) {
+      for (size_t o = 0; o < world.objects().size(); ++o) {
+        if (skill.implicit_object(world.objects()[o])) ranks.push_back(object_rank[o]);
+      }
+    }
     std::vector<int> key;
     key.push_back(ranks.empty() ? 1 << 20 : *std::min_element(ranks.begin(), ranks.end()));
     key.push_back(action.skill);
@@ -253,11 +259,10 @@ PlanResult SymbolicPlanner::Plan(const std::string& instruction,
       }
     }
   }
-  if (start.held >= 0) {
+  if (!facts.held_object.empty()) {
     return fail(PlanStatus::kNoPlan,
-                fmt::format("the gripper holds {}; every atomic skill starts with an "
-                            "empty gripper",
-                            world.objects()[start.held]));
+                fmt::format("the gripper holds {}; every atomic skill starts with an empty gripper",
+                            facts.held_object));
   }
   const std::vector<std::vector<int>> assignments = GoalAssignments(goal);
   if (assignments.empty()) {

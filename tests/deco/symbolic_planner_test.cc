@@ -128,7 +128,7 @@ const std::map<std::string, std::vector<std::string>>& HeldOutParaphrases() {
         "get the block out of the {o} drawer and push the drawer closed"}},
       {"put_two_in_same",
        {"put both blocks into the {o} drawer", "place the two blocks in the {o} drawer",
-        "put all the blocks in the {o} drawer",
+        "put all the blocks in the {o} drawer", "put 2 blocks in the {o} drawer",
         "put a block in the {o} drawer and another one in it too"}},
       {"take_two_out_of_same",
        {"take both blocks out of the {o} drawer", "remove the two blocks from the {o} drawer",
@@ -204,6 +204,48 @@ TEST(SymbolicPlannerTest, EveryAtomicInstructionPlansItselfFromItsInitialState) 
       }
     }
   }
+}
+
+TEST(SkillModelTest, EveryAtomicTaskHasExactlyOneSkillAndFieldsMatchTheTaskFile) {
+  std::map<std::string, int> count;
+  for (const SkillSchema& skill : BuiltInSkills()) ++count[skill.task];
+  for (const task::TaskSpec& spec : Registry().tasks()) {
+    if (spec.kind != task::TaskKind::kAtomic) continue;
+    EXPECT_EQ(count[spec.id], 1) << spec.id << " needs one SkillSchema in src/deco/skill_model.cc";
+  }
+  for (const SkillSchema& skill : BuiltInSkills()) {
+    const task::TaskSpec* spec = Registry().Find(skill.task);
+    ASSERT_NE(spec, nullptr) << skill.task;
+    for (const SkillArg& arg : skill.args) {
+      const task::Fields fields = spec->FieldsOf(0);
+      EXPECT_TRUE(fields.count(arg.field)) << skill.task << " has no field " << arg.field;
+      EXPECT_EQ(spec->params.count(arg.field) > 0, !arg.selects_variation)
+          << skill.task << "." << arg.field;
+    }
+  }
+}
+
+TEST(SkillModelTest, GroundedActionsCarryLibraryFieldsAndTexts) {
+  SceneFacts f;
+  f.drawer_opening = {{"bottom", 0.0}, {"middle", 0.0}, {"top", 0.0}};
+  f.object_place = {{"block_a", "chest_top"}, {"block_b", "chest_top"}, {"jello", "drawer:top"}};
+  const World world = World::FromFacts(f);
+  const std::vector<GroundedAction> actions = GroundActions(world, Library(), BuiltInSkills());
+  // open 3, put 3 x 2, take 3 x 2, box out 3 x 1, close 3; nothing of the other domains.
+  EXPECT_EQ(actions.size(), 21u);
+  bool found = false;
+  for (const GroundedAction& a : actions) {
+    EXPECT_TRUE(a.in_library) << a.Describe();
+    if (a.task == "put_in_opened_drawer" && a.fields.at("o") == "top" &&
+        a.fields.at("object") == "block_b") {
+      found = true;
+      EXPECT_EQ(a.instruction, "put the block in the top drawer");
+    }
+  }
+  EXPECT_TRUE(found);
+  EXPECT_EQ(DrawerStateOf(0.2), DrawerState::kOpen);
+  EXPECT_EQ(DrawerStateOf(0.1), DrawerState::kAjar);
+  EXPECT_EQ(DrawerStateOf(0.01), DrawerState::kClosed);
 }
 
 // ---- hand-built scenes ----
@@ -315,6 +357,10 @@ TEST(SymbolicPlannerTest, CrossDomainCompositionsPlanWhereTheSceneHasBoth) {
   EXPECT_EQ(
       Tasks(PlanFor("put the sugar in the cupboard and sweep the dirt into the dustpan", both)),
       (std::vector<std::string>{"box_in_cupboard {g: sugar, item: sugar}", "sweep_to_dustpan {}"}));
+  // Independent goals are reached in the order they are named.
+  EXPECT_EQ(
+      Tasks(PlanFor("sweep the dirt into the dustpan and put the sugar in the cupboard", both)),
+      (std::vector<std::string>{"sweep_to_dustpan {}", "box_in_cupboard {g: sugar, item: sugar}"}));
   // Only one grocery fits into the cupboard at a time (box_in_cupboard's demonstrations).
   const PlanResult r = PlanFor("put the spam and the sugar in the cupboard", both);
   EXPECT_EQ(r.status, PlanStatus::kNoPlan) << r.detail;

@@ -128,6 +128,7 @@ struct Goal {
   std::vector<int> drawer_rank;  // by drawer index
   std::vector<int> object_rank;  // by object index
   std::vector<int> variable_rank;
+  int dirt_rank = 1 << 20;
 };
 
 // One argument of a skill: a drawer or an object, and the task field it binds.
@@ -148,6 +149,10 @@ struct SkillSchema {
   // Applies the effect to `state`.
   std::function<void(const World&, SymbolicState& state, const std::vector<int>& args)> apply;
   std::string summary;  // precondition → effect in words (docs, messages)
+  // What a skill without arguments acts on, for tie-breaking by mention order: a body class
+  // (broom, rubbish) or the dirt.
+  std::function<bool(const std::string& body)> implicit_object;
+  bool acts_on_dirt = false;
 };
 
 // The ten atomic skills of DeCoBench, in tie-breaking order.
