@@ -1,0 +1,165 @@
+// Evaluation results: one record per episode in a JSON-lines log (durable, resumable), the
+// aggregation of success rates per seed (mean ± population std over seeds, as the paper reports
+// them) and the paper-shaped tables (Table I: atomic tasks, Table II: long-horizon tasks) in
+// Markdown, CSV and LaTeX. The format is documented in docs/evaluation.md.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace decobench::eval {
+
+// Version of the record layout written to every JSONL line ("version").
+inline constexpr int kRecordVersion = 1;
+
+// How one skill of an episode went.
+struct SkillOutcome {
+  std::string instruction;    // what the policy was conditioned on
+  std::string task;           // atomic task of the plan step ("" when DeCo is off)
+  std::string status;         // e.g. "completed", "budget_exhausted", "policy_error", ...
+  int keyframes = 0;          // keyframes executed for this skill
+  std::string reason;         // why it ended, for anything but success
+  double sim_seconds = 0.0;   // simulated time spent in the skill
+  double wall_seconds = 0.0;  // wall-clock time spent in the skill
+  bool operator==(const SkillOutcome& other) const = default;
+};
+
+// One evaluated episode.
+struct EpisodeRecord {
+  std::string task;  // task id
+  std::string kind;  // "atomic", "source" or "long_horizon"
+  int variation = 0;
+  std::string variation_name;
+  std::uint64_t eval_seed = 0;    // the evaluation seed (one of --seeds)
+  int episode = 0;                // episode index within (task, eval_seed)
+  std::uint64_t init_seed = 0;    // seed of the initial state actually applied
+  std::string instruction;        // the task instruction of the episode
+  std::string policy;             // Policy::Name()
+  std::string variant;            // free label of the configuration (e.g. "K=0"); "" by default
+  bool deco = false;              // DeCo on (planner + scheduler + chaining) or off
+  std::string planner;            // planner backend name ("" when DeCo is off)
+  std::vector<std::string> plan;  // the planned atomic instructions (empty when DeCo is off)
+  std::vector<SkillOutcome> skills;
+  bool success = false;
+  std::string failure_reason;  // "" on success
+  int keyframes = 0;           // keyframes executed in the whole episode
+  double sim_seconds = 0.0;
+  double wall_seconds = 0.0;
+  bool operator==(const EpisodeRecord& other) const = default;
+};
+
+void to_json(nlohmann::json& j, const SkillOutcome& s);
+void from_json(const nlohmann::json& j, SkillOutcome& s);
+void to_json(nlohmann::json& j, const EpisodeRecord& r);
+// Strict: every field must be present with its type (unknown fields are ignored); throws
+// std::invalid_argument naming the field.
+void from_json(const nlohmann::json& j, EpisodeRecord& r);
+
+// The identity of an episode in an evaluation: policy, variant, deco, task, eval seed, episode.
+std::string EpisodeKey(const EpisodeRecord& record);
+std::string EpisodeKey(const std::string& policy, const std::string& variant, bool deco,
+                       const std::string& task, std::uint64_t eval_seed, int episode);
+
+// Appends records to a JSON-lines file, one line per record, each written with a single write()
+// and made durable with fsync before Append returns. At open, an unterminated last line left by
+// an interrupted writer is completed (if it is a whole record) or cut off. Not for two writers
+// at once; not copyable.
+class JsonlLog {
+ public:
+  // Opens (creating parent folders and the file when absent) for appending; throws
+  // std::runtime_error naming the file and the system error.
+  explicit JsonlLog(const std::filesystem::path& path);
+  ~JsonlLog();
+  JsonlLog(const JsonlLog&) = delete;
+  JsonlLog& operator=(const JsonlLog&) = delete;
+
+  // Appends one record durably; throws std::runtime_error on a write or sync failure.
+  void Append(const EpisodeRecord& record);
+  // What the open repaired ("" when the file ended cleanly).
+  const std::string& repair() const { return repair_; }
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+  int fd_ = -1;
+  std::string repair_;
+};
+
+struct LoadedLog {
+  std::vector<EpisodeRecord> records;
+  std::vector<std::string> warnings;  // e.g. a dropped truncated last line, with file:line
+};
+
+// Reads a JSON-lines log. An unterminated last line that is not a whole record (an interrupted
+// append) is dropped with a warning; any other bad line throws std::runtime_error naming
+// file:line and the problem. A missing file yields no records.
+LoadedLog LoadJsonl(const std::filesystem::path& path);
+
+// Keys (EpisodeKey) of the records: the episodes an interrupted evaluation need not run again.
+std::set<std::string> CompletedKeys(const std::vector<EpisodeRecord>& records);
+
+// Success of one (configuration, task) for one seed.
+struct SeedRate {
+  int successes = 0;
+  int episodes = 0;
+  double percent() const { return episodes == 0 ? 0.0 : 100.0 * successes / episodes; }
+};
+
+// One task of one configuration: success % per seed, mean and population std over seeds.
+struct TaskSummary {
+  std::string task;
+  std::string kind;
+  std::map<std::uint64_t, SeedRate> seeds;
+  double mean = 0.0;  // mean over seeds of the per-seed success %
+  double std = 0.0;   // population standard deviation (divide by the number of seeds)
+  int episodes = 0;
+};
+
+// A configuration: policy, variant label and DeCo on/off.
+struct ConfigSummary {
+  std::string policy;
+  std::string variant;
+  bool deco = false;
+  std::map<std::string, TaskSummary> tasks;  // by task id
+  double average = 0.0;  // mean over its tasks of their mean (the paper's "Avg.")
+  // Population std over seeds of the per-seed average over tasks; seeds that some task lacks
+  // are left out (0 when no seed is shared by every task).
+  double average_std = 0.0;
+  // "oracle", "oracle + DeCo", "oracle + DeCo (K=0)".
+  std::string Label() const;
+};
+
+struct Aggregation {
+  std::vector<ConfigSummary> configs;  // sorted by policy, variant, then DeCo off before on
+};
+
+// Groups records by (policy, variant, deco, task) and by eval seed. A duplicate episode key
+// counts once (the last record wins).
+Aggregation Aggregate(const std::vector<EpisodeRecord>& records);
+
+struct TableOptions {
+  std::string title;       // e.g. "Table II: long-horizon tasks"
+  std::string created_by;  // the command that produced the table, stated in every file
+  // Rows in this order; tasks not listed are left out. Empty: every task, sorted by id.
+  std::vector<std::string> tasks;
+  std::map<std::string, std::string> task_labels;  // display names; default: the task id
+};
+
+// The tables: rows = tasks plus an "Average" row, columns = configurations (policy alone,
+// policy + DeCo). Cells "mean ± std" with two decimals; "–" where a configuration lacks a task.
+std::string MarkdownTable(const Aggregation& aggregation, const TableOptions& options);
+// CSV: a "# produced by: ..." comment line, then a header and one row per task.
+std::string CsvTable(const Aggregation& aggregation, const TableOptions& options);
+// A LaTeX tabular in the paper's style (booktabs, "98.33 {$_{\pm 2.36}$}").
+std::string LatexTable(const Aggregation& aggregation, const TableOptions& options);
+// Writes <stem>.md, <stem>.csv and <stem>.tex (each to a temporary name, then renamed); throws
+// std::runtime_error naming the file on failure.
+void WriteTables(const Aggregation& aggregation, const TableOptions& options,
+                 const std::filesystem::path& stem);
+
+}  // namespace decobench::eval

@@ -1,0 +1,108 @@
+// The oracle atomic-skill policy: the upper bound of what DeCo can compose. Like an imitation
+// model trained on the atomic tasks it knows only the instruction library; for an instruction it
+// picks the nearest library entry and, with privileged access to the simulator, runs that atomic
+// task's scripted skill on a private copy of the current state, then replays the skill's
+// keyframes one per Act() call.
+#pragma once
+
+#include <decobench/deco/planner.h>
+#include <decobench/motion/keyframe_executor.h>
+#include <decobench/policy/policy.h>
+#include <decobench/sim/simulation.h>
+#include <decobench/task/task_spec.h>
+
+#include <deque>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace decobench::policy {
+
+// Words of an instruction as the matcher sees them: lower case, split at every character that is
+// not a letter or digit, without the stop words "a", "an", "the", "please" and "s" (of "drawer's").
+std::vector<std::string> InstructionTokens(const std::string& text);
+
+// The library entry an instruction maps to.
+struct InstructionMatch {
+  int index = -1;      // into InstructionLibrary::entries; -1 when nothing matches
+  double score = 0.0;  // 1 for an exact match, else the Jaccard similarity of the token sets
+  bool exact = false;
+};
+
+// The best library entry for `instruction`: an entry whose text equals it (ignoring case and
+// runs of white space) if there is one; otherwise the entry with the highest Jaccard similarity
+// |A ∩ B| / |A ∪ B| of the InstructionTokens sets; ties go to the earlier entry. No match
+// (index -1) when the library is empty or no entry shares a token with the instruction.
+InstructionMatch MatchInstruction(const deco::InstructionLibrary& library,
+                                  const std::string& instruction);
+
+struct OracleOptions {
+  // Options of the private executor the skills run with. Keep them equal to the evaluator's
+  // executor so that the replayed keyframes behave as they did in the private run.
+  motion::ExecutorOptions executor;
+  // While replaying, an observation whose TCP is farther than this from the last returned
+  // action's pose (or whose gripper state differs from it) means the real robot did not follow
+  // the private run: the oracle re-plans from the current state.
+  double divergence_position = 0.02;  // metres
+  double divergence_rotation = 0.2;   // radians
+};
+
+// Not thread-safe. Binds to one simulation (the evaluator's), which it only reads.
+class OraclePolicy : public Policy {
+ public:
+  // `library`: the atomic instructions it knows; `registry`: the atomic tasks' scripted skill ids
+  // and initial-state regions; `sim`: the simulation the evaluator acts in (must outlive this).
+  OraclePolicy(deco::InstructionLibrary library, const task::TaskRegistry& registry,
+               const sim::Simulation& sim, OracleOptions options = {});
+  ~OraclePolicy() override;
+
+  void ResetEpisode() override;
+  // Matches `instruction` to a library entry (MatchInstruction); the plan is made at the next Act.
+  void ResetSkill(const std::string& instruction) override;
+  // The next keyframe of the matched skill. Plans (runs the skill privately from the current
+  // state) when it has no keyframes queued or when the real robot diverged from the plan; after
+  // a complete plan has been replayed and the robot is at its goal, it holds the last keyframe.
+  PolicyReply Act(const Observation& observation) override;
+  std::string Name() const override { return "oracle"; }
+
+  // The matched library entry of the current skill, or nullptr (no skill, or no match).
+  const deco::AtomicInstruction* matched() const;
+  // The fields the last plan ran the skill with: the entry's fields with scene-resolved params.
+  const task::Fields& resolved_fields() const { return resolved_fields_; }
+  // True when the last plan ran the skill to completion and all its keyframes were returned.
+  bool Exhausted() const;
+  // Number of private skill runs since the last ResetSkill().
+  int plans() const { return plans_; }
+
+ private:
+  struct AtomicTask;
+  // Runs the matched skill on the twin from the real state; fills the queue. Returns "" on
+  // success (possibly a partial plan) or the reason nothing could be planned.
+  std::string Plan();
+  // The entry's fields with every object param the instruction text does not name resolved to
+  // the look-alike body nearest to where the atomic task's demonstrations start it.
+  task::Fields ResolveFields(const AtomicTask& task, const deco::AtomicInstruction& entry) const;
+  const AtomicTask* TaskFor(const std::string& id);
+  bool Diverged(const Observation& observation, const PolicyAction& expected) const;
+
+  deco::InstructionLibrary library_;
+  const task::TaskRegistry& registry_;
+  const sim::Simulation& sim_;
+  OracleOptions options_;
+  std::unique_ptr<sim::Simulation> twin_;
+  std::unique_ptr<motion::KeyframeExecutor> twin_executor_;
+  std::map<std::string, std::unique_ptr<AtomicTask>> tasks_;
+
+  std::string instruction_;
+  InstructionMatch match_;
+  task::Fields resolved_fields_;
+  std::deque<PolicyAction> queue_;
+  std::optional<PolicyAction> last_action_;
+  bool plan_complete_ = false;  // the last plan ran the whole skill
+  std::string plan_failure_;    // why the last plan stopped early
+  int plans_ = 0;
+};
+
+}  // namespace decobench::policy

@@ -1,0 +1,625 @@
+#include <decobench/eval/results.h>
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <tuple>
+
+namespace decobench::eval {
+namespace {
+
+using nlohmann::json;
+
+// Reads field `key` of `j` into `out`, naming the field when it is absent or of the wrong type.
+template <typename T>
+void Field(const json& j, const char* key, T& out) {
+  auto it = j.find(key);
+  if (it == j.end()) throw std::invalid_argument(fmt::format("missing field '{}'", key));
+  try {
+    out = it->template get<T>();
+  } catch (const json::exception& e) {
+    throw std::invalid_argument(fmt::format("field '{}': {}", key, e.what()));
+  }
+}
+
+std::string SystemError(const std::string& what, const std::filesystem::path& path) {
+  return fmt::format("{} {}: {}", what, path.string(), std::strerror(errno));
+}
+
+std::string Dump(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
+
+EpisodeRecord ParseRecord(const std::string& line) {
+  const json j = json::parse(line);  // throws json::parse_error
+  if (!j.is_object()) throw std::invalid_argument("the line is not a JSON object");
+  return j.get<EpisodeRecord>();
+}
+
+bool TryParseRecord(const std::string& line) {
+  try {
+    ParseRecord(line);
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+void FsyncDirectory(const std::filesystem::path& dir) {
+  const int fd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return;  // best effort: the file itself is synced
+  ::fsync(fd);
+  ::close(fd);
+}
+
+void WriteAll(int fd, const std::string& data, const std::filesystem::path& path) {
+  size_t done = 0;
+  while (done < data.size()) {
+    const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error(SystemError("cannot write to", path));
+    }
+    done += static_cast<size_t>(n);
+  }
+}
+
+}  // namespace
+
+void to_json(json& j, const SkillOutcome& s) {
+  j = json{{"instruction", s.instruction},  {"task", s.task},     {"status", s.status},
+           {"keyframes", s.keyframes},      {"reason", s.reason}, {"sim_seconds", s.sim_seconds},
+           {"wall_seconds", s.wall_seconds}};
+}
+
+void from_json(const json& j, SkillOutcome& s) {
+  Field(j, "instruction", s.instruction);
+  Field(j, "task", s.task);
+  Field(j, "status", s.status);
+  Field(j, "keyframes", s.keyframes);
+  Field(j, "reason", s.reason);
+  Field(j, "sim_seconds", s.sim_seconds);
+  Field(j, "wall_seconds", s.wall_seconds);
+}
+
+void to_json(json& j, const EpisodeRecord& r) {
+  j = json{{"version", kRecordVersion},
+           {"task", r.task},
+           {"kind", r.kind},
+           {"variation", r.variation},
+           {"variation_name", r.variation_name},
+           {"eval_seed", r.eval_seed},
+           {"episode", r.episode},
+           {"init_seed", r.init_seed},
+           {"instruction", r.instruction},
+           {"policy", r.policy},
+           {"variant", r.variant},
+           {"deco", r.deco},
+           {"planner", r.planner},
+           {"plan", r.plan},
+           {"skills", r.skills},
+           {"success", r.success},
+           {"failure_reason", r.failure_reason},
+           {"keyframes", r.keyframes},
+           {"sim_seconds", r.sim_seconds},
+           {"wall_seconds", r.wall_seconds}};
+}
+
+void from_json(const json& j, EpisodeRecord& r) {
+  int version = 0;
+  Field(j, "version", version);
+  if (version != kRecordVersion) {
+    throw std::invalid_argument(fmt::format(
+        "field 'version': {} is not the supported record version {}", version, kRecordVersion));
+  }
+  Field(j, "task", r.task);
+  Field(j, "kind", r.kind);
+  Field(j, "variation", r.variation);
+  Field(j, "variation_name", r.variation_name);
+  Field(j, "eval_seed", r.eval_seed);
+  Field(j, "episode", r.episode);
+  Field(j, "init_seed", r.init_seed);
+  Field(j, "instruction", r.instruction);
+  Field(j, "policy", r.policy);
+  Field(j, "variant", r.variant);
+  Field(j, "deco", r.deco);
+  Field(j, "planner", r.planner);
+  Field(j, "plan", r.plan);
+  auto skills = j.find("skills");
+  if (skills == j.end() || !skills->is_array()) {
+    throw std::invalid_argument("missing field 'skills' (an array)");
+  }
+  r.skills.clear();
+  for (size_t i = 0; i < skills->size(); ++i) {
+    try {
+      r.skills.push_back((*skills)[i].get<SkillOutcome>());
+    } catch (const std::exception& e) {
+      throw std::invalid_argument(fmt::format("skills[{}]: {}", i, e.what()));
+    }
+  }
+  Field(j, "success", r.success);
+  Field(j, "failure_reason", r.failure_reason);
+  Field(j, "keyframes", r.keyframes);
+  Field(j, "sim_seconds", r.sim_seconds);
+  Field(j, "wall_seconds", r.wall_seconds);
+}
+
+std::string EpisodeKey(const std::string& policy, const std::string& variant, bool deco,
+                       const std::string& task, std::uint64_t eval_seed, int episode) {
+  // JSON-quoting the strings keeps the key unambiguous whatever characters they hold.
+  return Dump(json::array({policy, variant, deco, task, eval_seed, episode}));
+}
+
+std::string EpisodeKey(const EpisodeRecord& r) {
+  return EpisodeKey(r.policy, r.variant, r.deco, r.task, r.eval_seed, r.episode);
+}
+
+// ---- JsonlLog --------------------------------------------------------------------------------
+
+JsonlLog::JsonlLog(const std::filesystem::path& path) : path_(path) {
+  if (path_.has_parent_path()) {
+    std::error_code ec;
+    std::filesystem::create_directories(path_.parent_path(), ec);
+    if (ec) {
+      throw std::runtime_error(
+          fmt::format("cannot create folder {}: {}", path_.parent_path().string(), ec.message()));
+    }
+  }
+  const bool existed = std::filesystem::exists(path_);
+  fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw std::runtime_error(SystemError("cannot open", path_));
+  if (!existed) FsyncDirectory(path_.parent_path());
+
+  struct stat st {};
+  if (::fstat(fd_, &st) != 0) {
+    const std::string error = SystemError("cannot stat", path_);
+    ::close(fd_);
+    throw std::runtime_error(error);
+  }
+  const off_t size = st.st_size;
+  if (size == 0) return;
+  char last = 0;
+  if (::pread(fd_, &last, 1, size - 1) != 1) {
+    const std::string error = SystemError("cannot read", path_);
+    ::close(fd_);
+    throw std::runtime_error(error);
+  }
+  if (last == '\n') return;
+  // Find where the unterminated last line starts, reading backwards in chunks.
+  off_t start = 0;
+  std::vector<char> chunk(4096);
+  for (off_t end = size; end > 0 && start == 0;) {
+    const off_t begin = std::max<off_t>(0, end - static_cast<off_t>(chunk.size()));
+    const ssize_t n = ::pread(fd_, chunk.data(), end - begin, begin);
+    if (n != end - begin) {
+      const std::string error = SystemError("cannot read", path_);
+      ::close(fd_);
+      throw std::runtime_error(error);
+    }
+    for (off_t i = n - 1; i >= 0; --i) {
+      if (chunk[i] == '\n') {
+        start = begin + i + 1;
+        break;
+      }
+    }
+    end = begin;
+  }
+  std::string tail(size - start, '\0');
+  if (::pread(fd_, tail.data(), tail.size(), start) != static_cast<ssize_t>(tail.size())) {
+    const std::string error = SystemError("cannot read", path_);
+    ::close(fd_);
+    throw std::runtime_error(error);
+  }
+  try {
+    if (TryParseRecord(tail)) {
+      WriteAll(fd_, "\n", path_);
+      repair_ = "completed a last record that lacked its newline";
+    } else {
+      if (::ftruncate(fd_, start) != 0)
+        throw std::runtime_error(SystemError("cannot truncate", path_));
+      repair_ = fmt::format("removed an unterminated last line of {} bytes (an interrupted append)",
+                            tail.size());
+    }
+    if (::fsync(fd_) != 0) throw std::runtime_error(SystemError("cannot sync", path_));
+  } catch (...) {
+    ::close(fd_);
+    throw;
+  }
+}
+
+JsonlLog::~JsonlLog() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void JsonlLog::Append(const EpisodeRecord& record) {
+  const std::string line = Dump(json(record)) + "\n";
+  // One write() per record: with O_APPEND a crash leaves at most one unterminated last line.
+  WriteAll(fd_, line, path_);
+  if (::fsync(fd_) != 0) throw std::runtime_error(SystemError("cannot sync", path_));
+}
+
+// ---- loading ---------------------------------------------------------------------------------
+
+LoadedLog LoadJsonl(const std::filesystem::path& path) {
+  LoadedLog log;
+  if (!std::filesystem::exists(path)) return log;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(SystemError("cannot open", path));
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  size_t pos = 0;
+  int line_number = 0;
+  while (pos < text.size()) {
+    ++line_number;
+    const size_t newline = text.find('\n', pos);
+    const bool terminated = newline != std::string::npos;
+    const std::string line = text.substr(pos, terminated ? newline - pos : std::string::npos);
+    pos = terminated ? newline + 1 : text.size();
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    try {
+      log.records.push_back(ParseRecord(line));
+      if (!terminated) {
+        log.warnings.push_back(fmt::format("{}:{}: the last record lacks its newline (kept)",
+                                           path.string(), line_number));
+      }
+    } catch (const std::exception& e) {
+      if (!terminated) {
+        log.warnings.push_back(fmt::format(
+            "{}:{}: dropped a truncated last line of {} bytes (an interrupted append): {}",
+            path.string(), line_number, line.size(), e.what()));
+        continue;
+      }
+      throw std::runtime_error(fmt::format("{}:{}: not a valid episode record: {}", path.string(),
+                                           line_number, e.what()));
+    }
+  }
+  return log;
+}
+
+std::set<std::string> CompletedKeys(const std::vector<EpisodeRecord>& records) {
+  std::set<std::string> keys;
+  for (const EpisodeRecord& r : records) keys.insert(EpisodeKey(r));
+  return keys;
+}
+
+// ---- aggregation -----------------------------------------------------------------------------
+
+std::string ConfigSummary::Label() const {
+  std::string label = deco ? policy + " + DeCo" : policy;
+  if (!variant.empty()) label += fmt::format(" ({})", variant);
+  return label;
+}
+
+namespace {
+
+double Mean(const std::vector<double>& v) {
+  if (v.empty()) return 0.0;
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  return sum / v.size();
+}
+
+// Population standard deviation (numpy's default, ddof = 0).
+double PopulationStd(const std::vector<double>& v) {
+  if (v.empty()) return 0.0;
+  const double m = Mean(v);
+  double sum = 0.0;
+  for (double x : v) sum += (x - m) * (x - m);
+  return std::sqrt(sum / v.size());
+}
+
+struct Average {
+  double mean = 0.0, std = 0.0;
+  int tasks = 0;  // tasks of `rows` the configuration has
+};
+
+// Mean of the task means over `rows`, and the std over seeds shared by all of them.
+Average AverageOver(const ConfigSummary& config, const std::vector<std::string>& rows) {
+  Average a;
+  std::vector<double> means;
+  std::vector<const TaskSummary*> present;
+  for (const std::string& task : rows) {
+    auto it = config.tasks.find(task);
+    if (it == config.tasks.end()) continue;
+    means.push_back(it->second.mean);
+    present.push_back(&it->second);
+  }
+  a.tasks = static_cast<int>(present.size());
+  a.mean = Mean(means);
+  if (present.empty()) return a;
+  std::vector<double> per_seed;
+  for (const auto& [seed, rate] : present.front()->seeds) {
+    std::vector<double> values;
+    for (const TaskSummary* t : present) {
+      auto s = t->seeds.find(seed);
+      if (s != t->seeds.end()) values.push_back(s->second.percent());
+    }
+    if (values.size() == present.size()) per_seed.push_back(Mean(values));
+  }
+  a.std = PopulationStd(per_seed);
+  return a;
+}
+
+}  // namespace
+
+Aggregation Aggregate(const std::vector<EpisodeRecord>& records) {
+  std::map<std::string, size_t> last;  // episode key -> index of its last record
+  for (size_t i = 0; i < records.size(); ++i) last[EpisodeKey(records[i])] = i;
+  std::map<std::tuple<std::string, std::string, bool>, ConfigSummary> configs;
+  for (const auto& [key, index] : last) {
+    const EpisodeRecord& r = records[index];
+    ConfigSummary& c = configs[{r.policy, r.variant, r.deco}];
+    c.policy = r.policy;
+    c.variant = r.variant;
+    c.deco = r.deco;
+    TaskSummary& t = c.tasks[r.task];
+    t.task = r.task;
+    t.kind = r.kind;
+    SeedRate& s = t.seeds[r.eval_seed];
+    ++s.episodes;
+    s.successes += r.success ? 1 : 0;
+    ++t.episodes;
+  }
+  Aggregation aggregation;
+  for (auto& [key, c] : configs) {
+    std::vector<std::string> all;
+    for (auto& [id, t] : c.tasks) {
+      std::vector<double> percents;
+      for (const auto& [seed, rate] : t.seeds) percents.push_back(rate.percent());
+      t.mean = Mean(percents);
+      t.std = PopulationStd(percents);
+      all.push_back(id);
+    }
+    const Average a = AverageOver(c, all);
+    c.average = a.mean;
+    c.average_std = a.std;
+    aggregation.configs.push_back(std::move(c));
+  }
+  return aggregation;
+}
+
+// ---- tables ----------------------------------------------------------------------------------
+
+namespace {
+
+std::vector<std::string> Rows(const Aggregation& aggregation, const TableOptions& options) {
+  if (!options.tasks.empty()) return options.tasks;
+  std::set<std::string> ids;
+  for (const ConfigSummary& c : aggregation.configs) {
+    for (const auto& [id, t] : c.tasks) ids.insert(id);
+  }
+  return {ids.begin(), ids.end()};
+}
+
+std::string RowLabel(const TableOptions& options, const std::string& task) {
+  auto it = options.task_labels.find(task);
+  return it == options.task_labels.end() ? task : it->second;
+}
+
+std::string OneLine(std::string text) {
+  std::replace(text.begin(), text.end(), '\n', ' ');
+  std::replace(text.begin(), text.end(), '\r', ' ');
+  return text;
+}
+
+const TaskSummary* Find(const ConfigSummary& c, const std::string& task) {
+  auto it = c.tasks.find(task);
+  return it == c.tasks.end() ? nullptr : &it->second;
+}
+
+std::string Number(double x) { return fmt::format("{:.2f}", x); }
+
+// "oracle 240 (seeds 0, 1, 2)" for the rows shown.
+std::string EpisodeNote(const ConfigSummary& c, const std::vector<std::string>& rows) {
+  int episodes = 0;
+  std::set<std::uint64_t> seeds;
+  for (const std::string& task : rows) {
+    if (const TaskSummary* t = Find(c, task)) {
+      episodes += t->episodes;
+      for (const auto& [seed, rate] : t->seeds) seeds.insert(seed);
+    }
+  }
+  std::string list;
+  for (std::uint64_t s : seeds) list += (list.empty() ? "" : ", ") + std::to_string(s);
+  return fmt::format("{} episodes (seeds {})", episodes, list.empty() ? "none" : list);
+}
+
+std::string AverageSuffix(const Average& a, size_t rows) {
+  return a.tasks == static_cast<int>(rows) ? "" : fmt::format(" ({} of {} tasks)", a.tasks, rows);
+}
+
+std::string MarkdownEscape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+std::string CsvField(const std::string& text) {
+  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string LatexEscape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&':
+      case '%':
+      case '$':
+      case '#':
+      case '_':
+      case '{':
+      case '}':
+        out += '\\';
+        out += c;
+        break;
+      case '~':
+        out += "\\textasciitilde{}";
+        break;
+      case '^':
+        out += "\\textasciicircum{}";
+        break;
+      case '\\':
+        out += "\\textbackslash{}";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+void WriteFileAtomically(const std::filesystem::path& path, const std::string& text) {
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
+  std::filesystem::path temp = path;
+  temp += ".tmp";
+  {
+    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error(fmt::format("cannot write {}", temp.string()));
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error(fmt::format("cannot write {}", temp.string()));
+  }
+  std::error_code ec;
+  std::filesystem::rename(temp, path, ec);
+  if (ec)
+    throw std::runtime_error(
+        fmt::format("cannot rename {} to {}: {}", temp.string(), path.string(), ec.message()));
+}
+
+}  // namespace
+
+std::string MarkdownTable(const Aggregation& aggregation, const TableOptions& options) {
+  const std::vector<std::string> rows = Rows(aggregation, options);
+  std::string out;
+  if (!options.title.empty()) out += fmt::format("# {}\n\n", OneLine(options.title));
+  out += fmt::format("Produced by `{}`. ", OneLine(options.created_by));
+  out +=
+      "Success rate in %: mean ± standard deviation over evaluation seeds (population std, as "
+      "the paper reports it); the average is the mean over the tasks shown, its ± the std over "
+      "seeds of the per-seed average.\n\n";
+  out += "| task |";
+  for (const ConfigSummary& c : aggregation.configs)
+    out += fmt::format(" {} |", MarkdownEscape(c.Label()));
+  out += "\n|---|";
+  for (size_t i = 0; i < aggregation.configs.size(); ++i) out += "---|";
+  out += "\n";
+  for (const std::string& task : rows) {
+    out += fmt::format("| {} |", MarkdownEscape(RowLabel(options, task)));
+    for (const ConfigSummary& c : aggregation.configs) {
+      const TaskSummary* t = Find(c, task);
+      out += t ? fmt::format(" {} ± {} |", Number(t->mean), Number(t->std)) : " – |";
+    }
+    out += "\n";
+  }
+  out += "| **Average** |";
+  for (const ConfigSummary& c : aggregation.configs) {
+    const Average a = AverageOver(c, rows);
+    out += a.tasks == 0 ? " – |"
+                        : fmt::format(" **{}** ± {}{} |", Number(a.mean), Number(a.std),
+                                      AverageSuffix(a, rows.size()));
+  }
+  out += "\n";
+  if (aggregation.configs.empty()) out += "\nNo episode records.\n";
+  if (!aggregation.configs.empty()) {
+    out += "\nEpisodes per configuration:";
+    for (const ConfigSummary& c : aggregation.configs) {
+      out += fmt::format(" {}: {};", MarkdownEscape(c.Label()), EpisodeNote(c, rows));
+    }
+    out.back() = '.';
+    out += "\n";
+  }
+  return out;
+}
+
+std::string CsvTable(const Aggregation& aggregation, const TableOptions& options) {
+  const std::vector<std::string> rows = Rows(aggregation, options);
+  std::string out = fmt::format("# produced by: {}\n", OneLine(options.created_by));
+  if (!options.title.empty()) out += fmt::format("# {}\n", OneLine(options.title));
+  out += "task";
+  for (const ConfigSummary& c : aggregation.configs) {
+    for (const char* column : {"mean", "std", "episodes"}) {
+      out += ',';
+      out += CsvField(fmt::format("{} {}", c.Label(), column));
+    }
+  }
+  out += "\n";
+  for (const std::string& task : rows) {
+    out += CsvField(RowLabel(options, task));
+    for (const ConfigSummary& c : aggregation.configs) {
+      const TaskSummary* t = Find(c, task);
+      out += t ? fmt::format(",{},{},{}", Number(t->mean), Number(t->std), t->episodes) : ",,,";
+    }
+    out += "\n";
+  }
+  out += "Average";
+  for (const ConfigSummary& c : aggregation.configs) {
+    const Average a = AverageOver(c, rows);
+    int episodes = 0;
+    for (const std::string& task : rows) {
+      if (const TaskSummary* t = Find(c, task)) episodes += t->episodes;
+    }
+    out += a.tasks == 0 ? ",,," : fmt::format(",{},{},{}", Number(a.mean), Number(a.std), episodes);
+  }
+  out += "\n";
+  return out;
+}
+
+std::string LatexTable(const Aggregation& aggregation, const TableOptions& options) {
+  const std::vector<std::string> rows = Rows(aggregation, options);
+  std::string out = fmt::format("% Produced by: {}\n", OneLine(options.created_by));
+  if (!options.title.empty()) out += fmt::format("% {}\n", OneLine(options.title));
+  out += "% Success rate in %: mean and population std over evaluation seeds.\n";
+  out += fmt::format("\\begin{{tabular}}{{l{}}}\n\\toprule\n",
+                     std::string(aggregation.configs.size(), 'c'));
+  out += "Task";
+  for (const ConfigSummary& c : aggregation.configs)
+    out += fmt::format(" & {}", LatexEscape(c.Label()));
+  out += " \\\\\n\\midrule\n";
+  for (const std::string& task : rows) {
+    out += LatexEscape(RowLabel(options, task));
+    for (const ConfigSummary& c : aggregation.configs) {
+      const TaskSummary* t = Find(c, task);
+      out += t ? fmt::format(" & {} {{$_{{\\pm {}}}$}}", Number(t->mean), Number(t->std)) : " & --";
+    }
+    out += " \\\\\n";
+  }
+  out += "\\midrule\nAvg. Success";
+  for (const ConfigSummary& c : aggregation.configs) {
+    const Average a = AverageOver(c, rows);
+    out += a.tasks == 0 ? " & --"
+                        : fmt::format(" & {} {{$_{{\\pm {}}}$}}{}", Number(a.mean), Number(a.std),
+                                      LatexEscape(AverageSuffix(a, rows.size())));
+  }
+  out += " \\\\\n\\bottomrule\n\\end{tabular}\n";
+  return out;
+}
+
+void WriteTables(const Aggregation& aggregation, const TableOptions& options,
+                 const std::filesystem::path& stem) {
+  auto with = [&](const char* extension) {
+    std::filesystem::path p = stem;
+    p += extension;
+    return p;
+  };
+  WriteFileAtomically(with(".md"), MarkdownTable(aggregation, options));
+  WriteFileAtomically(with(".csv"), CsvTable(aggregation, options));
+  WriteFileAtomically(with(".tex"), LatexTable(aggregation, options));
+}
+
+}  // namespace decobench::eval

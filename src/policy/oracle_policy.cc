@@ -1,0 +1,300 @@
+#include <decobench/demo/skill.h>
+#include <decobench/policy/oracle_policy.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+#include <limits>
+#include <set>
+
+namespace decobench::policy {
+namespace {
+
+const std::set<std::string>& StopWords() {
+  static const std::set<std::string> words = {"a", "an", "the", "please", "s"};
+  return words;
+}
+
+// Lower case with every run of white space collapsed to one blank and none at either end.
+std::string Normalise(const std::string& text) {
+  std::string out;
+  bool blank = false;
+  for (unsigned char c : text) {
+    if (std::isspace(c)) {
+      blank = !out.empty();
+      continue;
+    }
+    if (blank) out.push_back(' ');
+    blank = false;
+    out.push_back(static_cast<char>(std::tolower(c)));
+  }
+  return out;
+}
+
+PolicyReply Error(std::string detail) {
+  PolicyReply reply;
+  reply.status = PolicyStatus::kError;
+  reply.detail = std::move(detail);
+  return reply;
+}
+
+bool IsFreeBody(const mjModel* m, int body) {
+  return body > 0 && m->body_jntnum[body] > 0 && m->jnt_type[m->body_jntadr[body]] == mjJNT_FREE;
+}
+
+// Same collision shape: the same number of geoms with equal types and sizes.
+bool LooksAlike(const mjModel* m, int a, int b) {
+  if (m->body_geomnum[a] != m->body_geomnum[b]) return false;
+  for (int i = 0; i < m->body_geomnum[a]; ++i) {
+    const int ga = m->body_geomadr[a] + i, gb = m->body_geomadr[b] + i;
+    if (m->geom_type[ga] != m->geom_type[gb]) return false;
+    for (int k = 0; k < 3; ++k) {
+      if (std::abs(m->geom_size[3 * ga + k] - m->geom_size[3 * gb + k]) > 1e-9) return false;
+    }
+  }
+  return true;
+}
+
+// Distance from body `body`'s origin to box site `site` (0 inside).
+double DistanceToRegion(const sim::Simulation& sim, int body, int site) {
+  const mjModel* m = sim.m();
+  const mjData* d = sim.d();
+  const Pose frame = Pose::FromMujocoMat(d->site_xpos + 3 * site, d->site_xmat + 9 * site);
+  const Eigen::Vector3d local = frame.Inverse() * Eigen::Vector3d(d->xpos + 3 * body);
+  const Eigen::Vector3d half(m->site_size + 3 * site);
+  return (local.cwiseAbs() - half).cwiseMax(0.0).norm();
+}
+
+}  // namespace
+
+std::vector<std::string> InstructionTokens(const std::string& text) {
+  std::vector<std::string> tokens;
+  std::string current;
+  auto flush = [&] {
+    if (!current.empty() && !StopWords().count(current)) tokens.push_back(current);
+    current.clear();
+  };
+  for (unsigned char c : text) {
+    if (std::isalnum(c)) {
+      current.push_back(static_cast<char>(std::tolower(c)));
+    } else {
+      flush();
+    }
+  }
+  flush();
+  return tokens;
+}
+
+InstructionMatch MatchInstruction(const deco::InstructionLibrary& library,
+                                  const std::string& instruction) {
+  InstructionMatch best;
+  const std::string wanted = Normalise(instruction);
+  for (size_t i = 0; i < library.entries.size(); ++i) {
+    if (Normalise(library.entries[i].text) == wanted) return {static_cast<int>(i), 1.0, true};
+  }
+  const std::vector<std::string> query_tokens = InstructionTokens(instruction);
+  const std::set<std::string> query(query_tokens.begin(), query_tokens.end());
+  for (size_t i = 0; i < library.entries.size(); ++i) {
+    const std::vector<std::string> entry_tokens = InstructionTokens(library.entries[i].text);
+    const std::set<std::string> entry(entry_tokens.begin(), entry_tokens.end());
+    int shared = 0;
+    for (const std::string& t : entry) shared += static_cast<int>(query.count(t));
+    const int unite = static_cast<int>(query.size() + entry.size()) - shared;
+    if (shared == 0 || unite == 0) continue;
+    const double score = static_cast<double>(shared) / unite;
+    if (score > best.score)
+      best = {static_cast<int>(i), score, false};  // strict: ties keep the earlier
+  }
+  return best;
+}
+
+struct OraclePolicy::AtomicTask {
+  const task::TaskSpec* spec = nullptr;
+  const demo::SkillFn* skill = nullptr;
+  std::unique_ptr<task::BoundTask> bound;  // null when the task does not bind to this scene
+  std::set<std::string> named_fields;      // placeholders of the task's instructions
+  std::string error;                       // why the task cannot run (skill == nullptr)
+};
+
+OraclePolicy::OraclePolicy(deco::InstructionLibrary library, const task::TaskRegistry& registry,
+                           const sim::Simulation& sim, OracleOptions options)
+    : library_(std::move(library)), registry_(registry), sim_(sim), options_(std::move(options)) {}
+
+OraclePolicy::~OraclePolicy() = default;
+
+void OraclePolicy::ResetEpisode() {
+  instruction_.clear();
+  match_ = {};
+  resolved_fields_.clear();
+  queue_.clear();
+  last_action_.reset();
+  plan_complete_ = false;
+  plan_failure_.clear();
+  plans_ = 0;
+}
+
+void OraclePolicy::ResetSkill(const std::string& instruction) {
+  ResetEpisode();
+  instruction_ = instruction;
+  match_ = MatchInstruction(library_, instruction);
+}
+
+const deco::AtomicInstruction* OraclePolicy::matched() const {
+  return match_.index < 0 ? nullptr : &library_.entries[match_.index];
+}
+
+bool OraclePolicy::Exhausted() const { return plan_complete_ && queue_.empty(); }
+
+const OraclePolicy::AtomicTask* OraclePolicy::TaskFor(const std::string& id) {
+  auto it = tasks_.find(id);
+  if (it != tasks_.end()) return it->second.get();
+  auto task = std::make_unique<AtomicTask>();
+  task->spec = registry_.Find(id);
+  if (task->spec == nullptr || task->spec->kind != task::TaskKind::kAtomic) {
+    task->error =
+        fmt::format("library entry names '{}', which is not an atomic task of the registry", id);
+  } else {
+    try {
+      task->skill = &demo::SkillRegistry::BuiltIn().Get(task->spec->skill);
+    } catch (const std::exception& e) {
+      task->error = fmt::format("atomic task '{}': {}", id, e.what());
+    }
+    for (const std::string& text : task->spec->instructions) {
+      for (const std::string& name : task::Placeholders(text)) task->named_fields.insert(name);
+    }
+    try {
+      task->bound = std::make_unique<task::BoundTask>(*task->spec, sim_.model_ptr());
+    } catch (const std::exception&) {
+      // The atomic task's own scene differs (e.g. a cross-domain scene lacks a parked body):
+      // params are then used as the library gives them.
+      task->bound.reset();
+    }
+  }
+  return tasks_.emplace(id, std::move(task)).first->second.get();
+}
+
+task::Fields OraclePolicy::ResolveFields(const AtomicTask& task,
+                                         const deco::AtomicInstruction& entry) const {
+  task::Fields fields = entry.fields;
+  if (!task.bound) return fields;
+  const task::TaskSpec& spec = *task.spec;
+  int v = -1;
+  for (int i = 0; i < spec.num_variations() && v < 0; ++i) {
+    if (spec.FieldsOf(i) == entry.fields) v = i;
+  }
+  if (v < 0) return fields;
+  const mjModel* m = twin_->m();
+  for (const auto& [key, default_value] : spec.params) {
+    // A param the instruction names (e.g. {item}) is fixed by the text.
+    if (task.named_fields.count(key)) continue;
+    auto field = fields.find(key);
+    if (field == fields.end()) continue;
+    const int body = twin_->model().FindId(mjOBJ_BODY, field->second);
+    if (!IsFreeBody(m, body)) continue;
+    int region = -1;
+    for (const auto& object : task.bound->InitialState(v).objects) {
+      if (object.body == body) region = object.region;
+    }
+    if (region < 0) continue;
+    // "the block" means whichever block lies where the demonstrations had it: the look-alike
+    // body nearest the region, the library's own body on a tie, then the lowest body id.
+    int best = body;
+    double best_distance = DistanceToRegion(*twin_, body, region);
+    for (int b = 1; b < m->nbody; ++b) {
+      if (b == body || !IsFreeBody(m, b) || !LooksAlike(m, b, body)) continue;
+      const double distance = DistanceToRegion(*twin_, b, region);
+      if (distance < best_distance - 1e-9) {
+        best = b;
+        best_distance = distance;
+      }
+    }
+    field->second = twin_->model().Name(mjOBJ_BODY, best);
+  }
+  return fields;
+}
+
+std::string OraclePolicy::Plan() {
+  queue_.clear();
+  plan_complete_ = false;
+  plan_failure_.clear();
+  const deco::AtomicInstruction& entry = library_.entries[match_.index];
+  const AtomicTask* task = TaskFor(entry.task);
+  if (task->skill == nullptr) return task->error;
+  if (!twin_) {
+    twin_ = std::make_unique<sim::Simulation>(sim_.model_ptr());
+    twin_executor_ = std::make_unique<motion::KeyframeExecutor>(*twin_, options_.executor);
+  }
+  twin_->RestoreState(sim_.SaveState());
+  twin_executor_->ResetToSimulation();
+  resolved_fields_ = ResolveFields(*task, entry);
+
+  std::vector<PolicyAction> recorded;
+  demo::SkillContext ctx{*twin_, *twin_executor_, resolved_fields_, nullptr,
+                         [&](const motion::KeyframeAction& a, const std::string&) {
+                           recorded.push_back(FromKeyframeAction(a));
+                         }};
+  ++plans_;
+  bool ok = false;
+  try {
+    demo::SkillResult r = (*task->skill)(ctx);
+    ok = r.ok;
+    if (!ok) plan_failure_ = r.Describe();
+  } catch (const std::exception& e) {
+    plan_failure_ = fmt::format("skill '{}' raised: {}", task->spec->skill, e.what());
+  }
+  if (ok && recorded.empty()) plan_failure_ = "the skill finished without executing a keyframe";
+  plan_complete_ = ok && !recorded.empty();
+  if (plan_complete_) {
+    const Pose goal = recorded.back().tcp_pose;
+    for (PolicyAction& a : recorded) a.goal_pose = goal;
+  }
+  queue_.assign(recorded.begin(), recorded.end());
+  if (queue_.empty()) {
+    return fmt::format("skill '{}' ({}) produced no keyframe from the current state: {}",
+                       task->spec->skill, entry.text, plan_failure_);
+  }
+  return "";
+}
+
+bool OraclePolicy::Diverged(const Observation& observation, const PolicyAction& expected) const {
+  return (observation.tcp_pose.position - expected.tcp_pose.position).norm() >
+             options_.divergence_position ||
+         AngleBetween(observation.tcp_pose.orientation, expected.tcp_pose.orientation) >
+             options_.divergence_rotation ||
+         observation.gripper_open != expected.gripper_open;
+}
+
+PolicyReply OraclePolicy::Act(const Observation& observation) {
+  if (instruction_.empty()) return Error("no instruction: call ResetSkill() before Act()");
+  if (match_.index < 0) {
+    return Error(fmt::format("no instruction of the library ({} entries) shares a word with '{}'",
+                             library_.entries.size(), instruction_));
+  }
+  std::string note;
+  if (last_action_ && Diverged(observation, *last_action_)) {
+    if (!queue_.empty() || plan_complete_) note = "re-planned: the robot did not follow the plan; ";
+    queue_.clear();
+    plan_complete_ = false;
+  }
+  if (queue_.empty()) {
+    if (plan_complete_ && last_action_) {
+      PolicyReply hold;
+      hold.action = *last_action_;
+      hold.detail = "the skill is finished; holding its last keyframe";
+      return hold;
+    }
+    if (last_action_ && note.empty()) note = "re-planned after a partial plan; ";
+    const std::string why = Plan();
+    if (queue_.empty()) return Error(note + why);
+  }
+  PolicyReply reply;
+  reply.action = queue_.front();
+  queue_.pop_front();
+  last_action_ = reply.action;
+  reply.detail = note + fmt::format("{} ({} left): {}", library_.entries[match_.index].task,
+                                    queue_.size(), library_.entries[match_.index].text);
+  if (!plan_complete_) reply.detail += "; partial plan, the private run " + plan_failure_;
+  return reply;
+}
+
+}  // namespace decobench::policy
