@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -49,19 +50,116 @@ std::string Ms(const Samples& s) {
                      1e3 * Quantile(s.wall, 0.9));
 }
 
+// Drawer-domain transitions: from the open_drawer goal pose (8 cm above the opened drawer's tab)
+// to three kinds of next start pose, for each drawer; each planned from that drawer's rendered
+// scene and executed through the keyframe executor. One line per transition.
+void Sweep(const sim::ModelPtr& model) {
+  std::cout << "\n### Drawer-domain transitions (K = 6, executed)\n\n"
+            << "From the open_drawer goal pose (8 cm above the opened drawer's tab) to the next "
+               "skill's start pose. Cost map + path: thread CPU time of one build.\n\n"
+            << "| opened drawer | next start pose | search | path m (straight m) | cost map + "
+               "path CPU ms | poses executed / skipped | status | contacts |\n"
+            << "|---|---|---|---|---|---|---|---|\n";
+  render::Renderer renderer(model);
+  deco::ChainingExecutionOptions execution;
+  execution.move_to_target = true;
+  deco::SkillChainer chainer({}, {}, execution);
+  const int robot_root = model->BodyId("panda_link0");
+  int ok = 0, total = 0;
+  for (const std::string o : {"bottom", "middle", "top"}) {
+    struct Target {
+      std::string name;
+      std::function<Pose(const sim::Simulation&)> pose;
+    };
+    const std::vector<Target> targets = {
+        {"above the chest top",
+         [](const sim::Simulation& s) {
+           const Pose top = demo::SitePose(s, "chest_top_front");
+           return Pose{Eigen::Vector3d(top.position.x() - 0.05, top.position.y(), 1.233),
+                       demo::TopDown(demo::Yaw(demo::BodyPose(s, "chest")))};
+         }},
+        {"above block_a on the table",
+         [](const sim::Simulation& s) {
+           return Pose{demo::BodyPose(s, "block_a").position + Eigen::Vector3d(0, 0, 0.12),
+                       demo::TopDown(0.0)};
+         }},
+        {"above the opened drawer's front area",
+         [o](const sim::Simulation& s) {
+           const Pose area = demo::SitePose(s, "drawer_" + o + "_front");
+           return Pose{area.position + Eigen::Vector3d(0, 0, 0.08),
+                       demo::TopDown(demo::Yaw(demo::BodyPose(s, "chest")) + M_PI / 2)};
+         }},
+    };
+    for (const Target& target : targets) {
+      sim::Simulation sim(model);
+      sim.Reset(model->Id(mjOBJ_KEY, "home"));
+      sim.d()->qpos[model->get()->jnt_qposadr[model->JointId("drawer_" + o + "_joint")]] = 0.24;
+      sim.Forward();
+      motion::KeyframeExecutor executor(sim);
+      executor.Idle(50);
+      const Pose tab = demo::SitePose(sim, "drawer_" + o + "_handle_site");
+      const Pose from{tab.position + Eigen::Vector3d(0, 0, 0.08),
+                      demo::TopDown(demo::Yaw(demo::BodyPose(sim, "chest")) + M_PI / 2)};
+      const Pose to = target.pose(sim);
+      if (!executor.Execute({from, true, false, motion::MotionMode::kPlanned}).ok()) {
+        std::cout << "| " << o << " | " << target.name << " | start pose unreachable | | | | | |\n";
+        continue;
+      }
+      const std::vector<render::CameraFrame> frames =
+          renderer.RenderAll(sim.d(), render::RlbenchCameras());
+      const double c0 = CpuNow();
+      chainer.Plan(frames, deco::RobotAndHeldGeoms(model->get(), {}), from, to);
+      const double plan_cpu = CpuNow() - c0;
+      int contacts = 0;
+      auto watch = [&](const sim::Simulation& s) {
+        for (int i = 0; i < s.d()->ncon; ++i) {
+          const mjContact& c = s.d()->contact[i];
+          const bool r1 = s.m()->body_rootid[s.m()->geom_bodyid[c.geom1]] == robot_root;
+          const bool r2 = s.m()->body_rootid[s.m()->geom_bodyid[c.geom2]] == robot_root;
+          if (r1 != r2) ++contacts;
+        }
+      };
+      const deco::ChainingResult r = chainer.Chain(executor, frames, from, to, watch);
+      ++total;
+      ok += r.ok() && contacts == 0;
+      const int executed = static_cast<int>(r.plan.poses.size()) - r.skipped;
+      std::cout << fmt::format(
+          "| {} | {} | {}{} | {:.2f} ({:.2f}) | {:.1f} | {} / {} | {} | {} |\n", o, target.name,
+          r.plan.search, r.plan.straight_finish ? " + straight finish" : "",
+          deco::PathLength(r.plan.path), (to.position - from.position).norm(), 1e3 * plan_cpu,
+          executed, r.skipped, r.ok() ? "reached" : motion::ExecutionStatusName(r.status),
+          contacts);
+      if (!r.ok())
+        std::cerr << "chaining_bench: " << o << " / " << target.name << ": " << r.message << "\n";
+    }
+  }
+  std::cout << fmt::format("\n{} of {} transitions reached their target without robot contact.\n",
+                           ok, total);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int reps = 50, exec_reps = 5;
-  for (int i = 1; i + 1 < argc; i += 2) {
+  bool sweep = true;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--no-sweep")) {
+      sweep = false;
+      continue;
+    }
+    if (i + 1 >= argc) {
+      std::cerr << "usage: chaining_bench [--reps N] [--exec-reps N] [--no-sweep]\n";
+      return 2;
+    }
     if (!std::strcmp(argv[i], "--reps")) {
       reps = std::atoi(argv[i + 1]);
     } else if (!std::strcmp(argv[i], "--exec-reps")) {
       exec_reps = std::atoi(argv[i + 1]);
     } else {
-      std::cerr << "usage: chaining_bench [--reps N] [--exec-reps N]\n";
+      std::cerr << "usage: chaining_bench [--reps N] [--exec-reps N] [--no-sweep]\n";
       return 2;
     }
+    ++i;
   }
   if (reps < 1 || exec_reps < 0) {
     std::cerr << "chaining_bench: --reps must be >= 1 and --exec-reps >= 0\n";
@@ -155,15 +253,14 @@ int main(int argc, char** argv) {
                    "path: {} search, {} voxels, {:.3f} m, K = {}. One core; medians over {} "
                    "repetitions.\n\n",
                    reps, exec_reps, (to.position - from.position).norm(), map.grid().size().x(),
-                   map.grid().size().y(), map.grid().size().z(),
-                   1e3 * map.grid().voxel_size().x(), map.options().obstacle_sigma_voxels,
+                   map.grid().size().y(), map.grid().size().z(), 1e3 * map.grid().voxel_size().x(),
+                   map.options().obstacle_sigma_voxels,
                    2 * static_cast<int>(std::ceil(map.options().kernel_radius_sigmas *
                                                   map.options().obstacle_sigma_voxels)) +
                        1,
                    map.options().target_weight, map.options().obstacle_weight, points,
                    map.occupied_count(), plan.search, plan.voxel_path.size(),
-                   deco::PathLength(plan.path),
-                   options.num_poses, reps)
+                   deco::PathLength(plan.path), options.num_poses, reps)
             << "| step | CPU median | CPU p90 | wall median | wall p90 |\n|---|---|---|---|---|\n"
             << "| fuse the 4 point clouds (minus robot geoms) | " << Ms(fuse) << " |\n"
             << "| obstacle map: voxelise + separable Gaussian blur + normalise | " << Ms(obstacles)
@@ -176,7 +273,7 @@ int main(int argc, char** argv) {
   if (exec_reps > 0) {
     std::cout << "| executing the " << plan.poses.size()
               << " chaining moves (IK + RRT-Connect + FCL + simulated tracking; "
-              << fmt::format("{:.2f}", Quantile(sim_seconds, 0.5)) << " s simulated) | "
+              << fmt::format("{:.2f}", Quantile(sim_seconds, 0.5)) << " s simulated) | | | "
               << fmt::format("{:.0f} ms | {:.0f} ms", 1e3 * Quantile(execute, 0.5),
                              1e3 * Quantile(execute, 0.9))
               << " |\n";
@@ -186,5 +283,6 @@ int main(int argc, char** argv) {
       "{:.2f} ms; load average at the start: {}).\n",
       Quantile(transition.cpu, 0.5) <= 0.010 ? "met" : "not met",
       1e3 * Quantile(transition.cpu, 0.5), 1e3 * Quantile(transition.wall, 0.5), load);
+  if (sweep) Sweep(model);
   return 0;
 }

@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <stdexcept>
 #include <limits>
 #include <queue>
+#include <stdexcept>
 #include <unordered_map>
 
 namespace decobench::deco {
@@ -23,9 +23,8 @@ int Chebyshev(const VoxelIndex& a, const VoxelIndex& b) { return (a - b).cwiseAb
 
 void Validate(const ChainingOptions& o) {
   if (o.num_poses < 0) {
-    throw std::invalid_argument(
-        fmt::format("ChainingOptions.num_poses must be >= 0 (0 disables chaining), got {}",
-                    o.num_poses));
+    throw std::invalid_argument(fmt::format(
+        "ChainingOptions.num_poses must be >= 0 (0 disables chaining), got {}", o.num_poses));
   }
   if (o.max_steps < 1) {
     throw std::invalid_argument(
@@ -50,18 +49,18 @@ void Validate(const ChainingOptions& o) {
     throw std::invalid_argument("ChainingOptions.clearance must be finite");
   }
   if (!(o.resample_spacing > 0) || !std::isfinite(o.resample_spacing)) {
-    throw std::invalid_argument(fmt::format(
-        "ChainingOptions.resample_spacing must be > 0 m, got {}", o.resample_spacing));
+    throw std::invalid_argument(
+        fmt::format("ChainingOptions.resample_spacing must be > 0 m, got {}", o.resample_spacing));
   }
   if (o.reach.enabled && (!o.reach.shoulder.allFinite() || !std::isfinite(o.reach.wrist_offset) ||
-                         !(o.reach.radius > 0) || !std::isfinite(o.reach.radius))) {
+                          !(o.reach.radius > 0) || !std::isfinite(o.reach.radius))) {
     throw std::invalid_argument(
         "ChainingOptions.reach: shoulder and wrist_offset must be finite and radius > 0");
   }
   if (!std::isfinite(o.search_obstacle_gain) || o.search_obstacle_gain < 0) {
-    throw std::invalid_argument(fmt::format(
-        "ChainingOptions.search_obstacle_gain must be finite and >= 0, got {}",
-        o.search_obstacle_gain));
+    throw std::invalid_argument(
+        fmt::format("ChainingOptions.search_obstacle_gain must be finite and >= 0, got {}",
+                    o.search_obstacle_gain));
   }
   if (!(o.search_heuristic_weight >= 1) || !std::isfinite(o.search_heuristic_weight)) {
     throw std::invalid_argument(fmt::format(
@@ -108,8 +107,9 @@ class Blocker {
     exempt_ = std::max(0, r.maxCoeff()) + options.neighbourhood_radius;
     // The skills' own poses are reachable (with their tilts) even where the wrist-sphere proxy
     // says they are not: allow every voxel at least as reachable as the less reachable end.
-    allowed_excess_ = std::max({0.0, ReachExcess(from_), ReachExcess(to_),
-                                ReachExcess(grid_.Centre(start_)), ReachExcess(grid_.Centre(target_))});
+    allowed_excess_ =
+        std::max({0.0, ReachExcess(from_), ReachExcess(to_), ReachExcess(grid_.Centre(start_)),
+                  ReachExcess(grid_.Centre(target_))});
   }
   const VoxelIndex& start() const { return start_; }
   // True when every voxel along the segment a -> b (sampled every half voxel) is unblocked.
@@ -274,9 +274,9 @@ VoxelPath GreedyDescent(CostMap& map, const Pose& from, const Pose& to,
       lowest_step = step + 1;
     }
   }
-  result.message = fmt::format(
-      "greedy descent did not reach the target within {} steps (ended {:.3f} m away)",
-      options.max_steps, (grid.Centre(current) - grid.Centre(target)).norm());
+  result.message =
+      fmt::format("greedy descent did not reach the target within {} steps (ended {:.3f} m away)",
+                  options.max_steps, (grid.Centre(current) - grid.Centre(target)).norm());
   return result;
 }
 
@@ -327,8 +327,8 @@ VoxelPath SearchPath(CostMap& map, const Pose& from, const Pose& to,
       return result;
     }
     if (++result.expansions > options.search_max_expansions) {
-      result.message = fmt::format("A* search gave up after {} expansions",
-                                   options.search_max_expansions);
+      result.message =
+          fmt::format("A* search gave up after {} expansions", options.search_max_expansions);
       return result;
     }
     const VoxelIndex v = grid.FromLinear(index);
@@ -495,11 +495,11 @@ ChainingPlan PlanChaining(CostMap& map, const Pose& from, const Pose& to,
   plan.path = ResamplePath(smooth, options.resample_spacing);
   plan.poses = PosesAlongPath(plan.path, from.orientation, to.orientation, options.num_poses);
   plan.status = ChainingStatus::kOk;
-  plan.message = fmt::format("{} chaining poses along a {:.3f} m path ({}: {} voxels{}{})",
-                             plan.poses.size(), PathLength(plan.path), plan.search,
-                             found.voxels.size(),
-                             found.straight_finish ? ", straight from a local minimum" : "",
-                             plan.search == "a_star" ? "; greedy: " + why : "");
+  plan.message =
+      fmt::format("{} chaining poses along a {:.3f} m path ({}: {} voxels{}{})", plan.poses.size(),
+                  PathLength(plan.path), plan.search, found.voxels.size(),
+                  found.straight_finish ? ", straight from a local minimum" : "",
+                  plan.search == "a_star" ? "; greedy: " + why : "");
   plan.path_seconds = Seconds(t0);
   return plan;
 }
@@ -509,7 +509,8 @@ std::vector<motion::KeyframeAction> ChainingActions(const std::vector<Pose>& pos
   std::vector<motion::KeyframeAction> actions;
   actions.reserve(poses.size());
   for (const Pose& pose : poses) {
-    actions.push_back({pose, gripper_open, /*ignore_collisions=*/false, motion::MotionMode::kPlanned});
+    actions.push_back(
+        {pose, gripper_open, /*ignore_collisions=*/false, motion::MotionMode::kPlanned});
   }
   return actions;
 }
@@ -522,11 +523,8 @@ ChainingResult ExecuteChaining(motion::KeyframeExecutor& executor, const Chainin
   const bool gripper_open = executor.controller().gripper_commanded_open();
   std::vector<motion::KeyframeAction> actions;
   switch (plan.status) {
-    case ChainingStatus::kOk:
-      actions = ChainingActions(plan.poses, gripper_open);
-      break;
-    case ChainingStatus::kDisabled:
-      break;
+    case ChainingStatus::kOk: actions = ChainingActions(plan.poses, gripper_open); break;
+    case ChainingStatus::kDisabled: break;
     case ChainingStatus::kNoPath:
       if (!options.direct_when_no_path) {
         result.status = motion::ExecutionStatus::kPlanningTimeout;
@@ -545,11 +543,11 @@ ChainingResult ExecuteChaining(motion::KeyframeExecutor& executor, const Chainin
     result.moves.push_back(move);
     if (move.ok()) continue;
     const bool intermediate = i < chaining_count;
-    const bool refused = move.sim_steps == 0 &&
-                         (move.status == motion::ExecutionStatus::kUnreachable ||
-                          move.status == motion::ExecutionStatus::kIkFailure ||
-                          move.status == motion::ExecutionStatus::kCollision ||
-                          move.status == motion::ExecutionStatus::kPlanningTimeout);
+    const bool refused =
+        move.sim_steps == 0 && (move.status == motion::ExecutionStatus::kUnreachable ||
+                                move.status == motion::ExecutionStatus::kIkFailure ||
+                                move.status == motion::ExecutionStatus::kCollision ||
+                                move.status == motion::ExecutionStatus::kPlanningTimeout);
     if (intermediate && refused && options.skip_infeasible_poses) {
       ++result.skipped;
       continue;
@@ -612,9 +610,8 @@ ChainingPlan SkillChainer::PlanWith(const ChainingOptions& options,
 }
 
 ChainingResult SkillChainer::Chain(motion::KeyframeExecutor& executor,
-                                   const std::vector<render::CameraFrame>& frames,
-                                   const Pose& from, const Pose& to,
-                                   const robot::StepObserver& observer) {
+                                   const std::vector<render::CameraFrame>& frames, const Pose& from,
+                                   const Pose& to, const robot::StepObserver& observer) {
   const mjModel* model = executor.collision_world().model().get();
   const std::vector<int> held =
       executor.GripperOpen() ? std::vector<int>{} : executor.GraspedBodies();

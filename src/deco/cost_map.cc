@@ -160,8 +160,9 @@ void SquaredEdtInto(const std::vector<int>& targets, const Eigen::Vector3i& size
 
 void CheckSpacing(const Eigen::Vector3d& spacing, const char* what) {
   if (!spacing.allFinite() || (spacing.array() <= 0).any()) {
-    throw std::invalid_argument(fmt::format("{}: voxel spacing must be finite and > 0, got {} {} {}",
-                                            what, spacing.x(), spacing.y(), spacing.z()));
+    throw std::invalid_argument(
+        fmt::format("{}: voxel spacing must be finite and > 0, got {} {} {}", what, spacing.x(),
+                    spacing.y(), spacing.z()));
   }
 }
 
@@ -186,9 +187,9 @@ VoxelGrid::VoxelGrid(const Eigen::Vector3d& lower, const Eigen::Vector3d& upper,
   }
   for (int a = 0; a < 3; ++a) {
     if (!(upper[a] > lower[a])) {
-      throw std::invalid_argument(fmt::format(
-          "CostMapOptions.upper[{}] = {} must exceed CostMapOptions.lower[{}] = {}", a, upper[a],
-          a, lower[a]));
+      throw std::invalid_argument(
+          fmt::format("CostMapOptions.upper[{}] = {} must exceed CostMapOptions.lower[{}] = {}", a,
+                      upper[a], a, lower[a]));
     }
     if (size[a] < 1) {
       throw std::invalid_argument(
@@ -299,9 +300,8 @@ std::vector<float> EuclideanDistanceTransform(const std::vector<uint8_t>& target
 
 std::vector<int32_t> SubtreeGeomIds(const mjModel* model, int body_id) {
   if (body_id < 0 || body_id >= model->nbody) {
-    throw std::invalid_argument(
-        fmt::format("SubtreeGeomIds: body id {} is not in the model (0..{})", body_id,
-                    model->nbody - 1));
+    throw std::invalid_argument(fmt::format(
+        "SubtreeGeomIds: body id {} is not in the model (0..{})", body_id, model->nbody - 1));
   }
   // MuJoCo orders bodies so that every parent precedes its children.
   std::vector<uint8_t> inside(model->nbody, 0);
@@ -362,8 +362,8 @@ CostMap::CostMap(const CostMapOptions& options)
         "CostMapOptions.obstacle_sigma_voxels must be > 0, got {}", options.obstacle_sigma_voxels));
   }
   if (!(options.kernel_radius_sigmas >= 0.0) || !std::isfinite(options.kernel_radius_sigmas)) {
-    throw std::invalid_argument(fmt::format("CostMapOptions.kernel_radius_sigmas must be >= 0, got {}",
-                                            options.kernel_radius_sigmas));
+    throw std::invalid_argument(fmt::format(
+        "CostMapOptions.kernel_radius_sigmas must be >= 0, got {}", options.kernel_radius_sigmas));
   }
   if (!std::isfinite(options.target_weight) || !std::isfinite(options.obstacle_weight) ||
       options.target_weight < 0.0 || options.obstacle_weight < 0.0) {
@@ -440,7 +440,8 @@ void CostMap::Blur() {
     std::fill(dst, dst + nx, 0.0f);
     for (int i = 0; i < nx; ++i) {
       if (!occupied[i]) continue;
-      for (int t = std::max(-radius, -i); t <= std::min(radius, nx - 1 - i); ++t) dst[i + t] += w[t];
+      for (int t = std::max(-radius, -i); t <= std::min(radius, nx - 1 - i); ++t)
+        dst[i + t] += w[t];
     }
   }
   // y, then z.
@@ -525,9 +526,9 @@ std::vector<float> CostMap::CostGrid() const {
 
 const std::vector<uint8_t>& CostMap::ClearanceMask(const Eigen::Vector3i& radius) {
   if ((radius.array() < 0).any()) {
-    throw std::invalid_argument(fmt::format(
-        "CostMap::ClearanceMask: radius must be >= 0 voxels, got {} {} {}", radius.x(),
-        radius.y(), radius.z()));
+    throw std::invalid_argument(
+        fmt::format("CostMap::ClearanceMask: radius must be >= 0 voxels, got {} {} {}", radius.x(),
+                    radius.y(), radius.z()));
   }
   if (radius == mask_radius_) return mask_;
   const int nx = grid_.size().x(), ny = grid_.size().y(), nz = grid_.size().z();
@@ -537,8 +538,9 @@ const std::vector<uint8_t>& CostMap::ClearanceMask(const Eigen::Vector3i& radius
     for (auto* flags : {&mask_rows_x_, &mask_rows_y_, &mask_rows_}) flags->assign(rows, 0);
   }
   // Clear only the rows the previous mask touched.
-  for (auto [buffer, flags] : {std::pair{&mask_x_, &mask_rows_x_}, std::pair{&mask_y_, &mask_rows_y_},
-                               std::pair{&mask_, &mask_rows_}}) {
+  for (auto [buffer, flags] :
+       {std::pair{&mask_x_, &mask_rows_x_}, std::pair{&mask_y_, &mask_rows_y_},
+        std::pair{&mask_, &mask_rows_}}) {
     for (int r = 0; r < rows; ++r) {
       if (!(*flags)[r]) continue;
       std::fill_n(&(*buffer)[static_cast<size_t>(r) * nx], nx, 0);

@@ -57,7 +57,7 @@ class WallTest : public ::testing::Test {
   }
   const Pose from_{Eigen::Vector3d(0.05, 0.0, 1.0), kDown};
   const Pose to_{Eigen::Vector3d(0.55, 0.0, 1.0),
-                 kDown * Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()))};
+                 kDown* Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()))};
   static CostMap* map_;
   static std::vector<Eigen::Vector3f>* wall_;
 };
@@ -229,7 +229,8 @@ TEST(GreedyDescentTest, BoxedInStartReportsWhy) {
   const Pose to{map.grid().Centre({25, 25, 25}), kDown};
   const VoxelPath path = GreedyDescent(map, from, to, options);
   EXPECT_FALSE(path.reached);
-  for (const VoxelIndex& v : path.voxels) EXPECT_LE((v - VoxelIndex(10, 10, 10)).cwiseAbs().maxCoeff(), 7);
+  for (const VoxelIndex& v : path.voxels)
+    EXPECT_LE((v - VoxelIndex(10, 10, 10)).cwiseAbs().maxCoeff(), 7);
   EXPECT_FALSE(path.message.empty());
   const VoxelPath search = SearchPath(map, from, to, options);
   EXPECT_FALSE(search.reached);
@@ -285,7 +286,8 @@ TEST(PathTest, ResampleAndSmoothKeepEndpointsAndSpacing) {
   EXPECT_EQ(dense.size(), 21u);
   EXPECT_EQ(dense.front(), corner.front());
   EXPECT_EQ(dense.back(), corner.back());
-  for (size_t i = 1; i < dense.size(); ++i) EXPECT_NEAR((dense[i] - dense[i - 1]).norm(), 0.01, 1e-12);
+  for (size_t i = 1; i < dense.size(); ++i)
+    EXPECT_NEAR((dense[i] - dense[i - 1]).norm(), 0.01, 1e-12);
   const std::vector<Eigen::Vector3d> smooth = SmoothPath(dense, 5);
   EXPECT_EQ(smooth.front(), dense.front());
   EXPECT_EQ(smooth.back(), dense.back());
@@ -317,7 +319,8 @@ TEST(PathTest, OrientationInterpolationEndpointsAndShortestArc) {
   const std::vector<Pose> via_flipped = PosesAlongPath(line, a, flipped, 3);
   EXPECT_NEAR(AngleBetween(via_flipped[1].orientation, a), 1.0, 1e-9);
   // Same orientation at both ends: every pose keeps it.
-  for (const Pose& p : PosesAlongPath(line, a, a, 6)) EXPECT_NEAR(AngleBetween(p.orientation, a), 0, 1e-12);
+  for (const Pose& p : PosesAlongPath(line, a, a, 6))
+    EXPECT_NEAR(AngleBetween(p.orientation, a), 0, 1e-12);
   EXPECT_TRUE(PosesAlongPath(line, a, b, 0).empty());
 }
 
@@ -342,7 +345,8 @@ TEST(DrawerSceneTest, ChainsFromTheOpenDrawerToAboveTheChestWithoutCollision) {
   // point straight down; fingers turned by 90 degrees from the start pose's.
   const Pose to{Eigen::Vector3d(top.position.x() - 0.05, top.position.y(), 1.233),
                 demo::TopDown(demo::Yaw(chest))};
-  motion::ExecutionResult start = executor.Execute({from, true, false, motion::MotionMode::kPlanned});
+  motion::ExecutionResult start =
+      executor.Execute({from, true, false, motion::MotionMode::kPlanned});
   ASSERT_TRUE(start.ok()) << start.message;
 
   render::Renderer renderer(model);
@@ -380,7 +384,7 @@ TEST(DrawerSceneTest, ChainsFromTheOpenDrawerToAboveTheChestWithoutCollision) {
   CostMap& map = chainer.cost_map();
   EXPECT_GT(map.occupied_count(), 1000);
   EXPECT_TRUE(map.Occupied(*map.grid().VoxelOf(demo::SitePose(sim, "chest_top_region").position -
-                                              Eigen::Vector3d(0, 0, 0.03))));
+                                               Eigen::Vector3d(0, 0, 0.03))));
   EXPECT_FALSE(map.Occupied(*map.grid().VoxelOf(from.position + Eigen::Vector3d(0, 0, 0.1))));
   // Every chaining pose keeps the clearance from the observed points and is collision-free for
   // the arm (the executor reached each one).
@@ -401,8 +405,8 @@ TEST(DrawerSceneTest, ZeroPosesExecutesNothing) {
   options.num_poses = 0;
   SkillChainer chainer({}, options);
   const double t0 = sim.time();
-  const ChainingResult result =
-      chainer.Chain(executor, {}, here, {here.position + Eigen::Vector3d(0.1, 0, 0), here.orientation});
+  const ChainingResult result = chainer.Chain(
+      executor, {}, here, {here.position + Eigen::Vector3d(0.1, 0, 0), here.orientation});
   EXPECT_TRUE(result.ok());
   EXPECT_EQ(result.plan.status, ChainingStatus::kDisabled);
   EXPECT_TRUE(result.moves.empty());

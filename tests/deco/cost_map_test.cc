@@ -126,8 +126,8 @@ TEST(DistanceTransformTest, MatchesBruteForceOnSmallGrids) {
       const std::vector<float> slow = BruteForceEdt(targets, size, spacing);
       ASSERT_EQ(fast.size(), slow.size());
       for (size_t i = 0; i < fast.size(); ++i) {
-        ASSERT_NEAR(fast[i], slow[i], 1e-6) << "grid " << size.transpose() << " density "
-                                            << density << " voxel " << i;
+        ASSERT_NEAR(fast[i], slow[i], 1e-6)
+            << "grid " << size.transpose() << " density " << density << " voxel " << i;
       }
       const std::vector<float> squared = SquaredDistanceTransform(targets, size, spacing);
       for (size_t i = 0; i < fast.size(); ++i) ASSERT_NEAR(std::sqrt(squared[i]), fast[i], 1e-6);

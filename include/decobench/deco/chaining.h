@@ -1,7 +1,8 @@
 // DeCo's spatially-aware skill chaining (paper §III-D): between the previous skill's goal pose and
-// the next skill's start pose, a greedy descent over the VoxPoser-style cost map (cost_map.h)
-// finds a low-cost path; K chaining poses are taken along it, with orientations slerped from the
-// goal pose to the start pose, and executed as collision-checked, RRT-planned keyframe moves.
+// the next skill's start pose, a greedy descent over the VoxPoser-style cost map (cost_map.h),
+// with an A* search as fallback, finds a low-cost path; K chaining poses are taken along it, with
+// orientations slerped from the goal pose to the start pose, and executed as collision-checked,
+// RRT-planned keyframe moves. docs/chaining.md describes the parameters and how to tune them.
 #pragma once
 
 #include <decobench/deco/cost_map.h>
@@ -92,7 +93,7 @@ struct VoxelPath {
   std::vector<VoxelIndex> voxels;  // start first; the target last when reached
   std::string message;             // why the target was not reached
   int expansions = 0;              // voxels expanded (search) or steps taken (descent)
-  bool straight_finish = false;    // the descent ended at a local minimum with a straight move
+  bool straight_finish = false;    // the descent got stuck and ended with a straight move
 };
 
 // Greedy descent over `map`'s cost from the voxel of `from` to that of `to` (positions clamped
@@ -103,16 +104,15 @@ VoxelPath GreedyDescent(CostMap& map, const Pose& from, const Pose& to,
 // The A* fallback over the same grid and blocked voxels (see ChainingOptions.fallback_search).
 VoxelPath SearchPath(CostMap& map, const Pose& from, const Pose& to,
                      const ChainingOptions& options = {});
-// True when the voxel is closed to paths from `from` to `to`: within the clearance of an
-// occupied voxel or beyond the reach limit, and not near either end.
+// True when the voxel is closed to paths from `from` to `to`: occupied (and not an end voxel), or,
+// away from both ends, within the clearance of an occupied voxel or beyond the reach limit.
 bool VoxelBlocked(CostMap& map, const VoxelIndex& v, const Pose& from, const Pose& to,
                   const ChainingOptions& options = {});
 
 // Total length of a polyline (metres).
 double PathLength(const std::vector<Eigen::Vector3d>& path);
 // The polyline resampled at equal arc-length steps of at most `spacing` (endpoints kept).
-std::vector<Eigen::Vector3d> ResamplePath(const std::vector<Eigen::Vector3d>& path,
-                                          double spacing);
+std::vector<Eigen::Vector3d> ResamplePath(const std::vector<Eigen::Vector3d>& path, double spacing);
 // Centred moving average over `window` samples (odd), shrinking near the ends so that the
 // endpoints stay fixed.
 std::vector<Eigen::Vector3d> SmoothPath(const std::vector<Eigen::Vector3d>& path, int window);
@@ -128,15 +128,15 @@ std::vector<Pose> PosesAlongPath(const std::vector<Eigen::Vector3d>& path,
 struct ChainingPlan {
   ChainingStatus status = ChainingStatus::kDisabled;
   std::string message;
-  Pose from, to;                          // the previous goal pose and the next start pose
-  std::vector<VoxelIndex> voxel_path;     // raw descent (also when it failed)
-  std::vector<Eigen::Vector3d> path;      // smoothed, resampled; from.position .. to.position
-  std::vector<Pose> poses;                // the K chaining poses; empty unless kOk
-  std::string search;                     // "greedy" or "a_star" (the fallback), "" if none
-  bool straight_finish = false;           // the descent ended with a straight move (see options)
-  int smoothing_window = 0;               // window actually used
-  bool target_clamped = false;            // `to` lay outside the grid (path ends at its border)
-  double path_seconds = 0.0;              // wall-clock time of target map + descent + poses
+  Pose from, to;                       // the previous goal pose and the next start pose
+  std::vector<VoxelIndex> voxel_path;  // raw descent or search path (also when it failed)
+  std::vector<Eigen::Vector3d> path;   // smoothed, resampled; from.position .. to.position
+  std::vector<Pose> poses;             // the K chaining poses; empty unless kOk
+  std::string search;                  // "greedy" or "a_star" (the fallback), "" if none
+  bool straight_finish = false;        // the descent ended with a straight move (see options)
+  int smoothing_window = 0;            // window actually used
+  bool target_clamped = false;         // `to` lay outside the grid (path ends at its border)
+  double path_seconds = 0.0;           // wall-clock time of target map + descent + poses
   bool ok() const { return status == ChainingStatus::kOk; }
 };
 
@@ -194,8 +194,7 @@ std::vector<int32_t> RobotAndHeldGeoms(const mjModel* model, const std::vector<i
 class SkillChainer {
  public:
   // Throws std::invalid_argument for invalid options.
-  explicit SkillChainer(const CostMapOptions& map_options = {},
-                        const ChainingOptions& options = {},
+  explicit SkillChainer(const CostMapOptions& map_options = {}, const ChainingOptions& options = {},
                         const ChainingExecutionOptions& execution = {});
 
   // Builds the obstacle map from `frames` without the points of `excluded_geoms` and plans from

@@ -95,7 +95,8 @@ std::vector<float> SeparableConvolve3d(const std::vector<float>& grid, const Eig
 // Exact Euclidean distance transform (Felzenszwalb and Huttenlocher's separable lower-envelope
 // algorithm): for every voxel the distance in metres between its centre and the nearest voxel
 // centre with a non-zero `targets` entry, voxel edges `spacing`. +infinity everywhere when there
-// is no target. SquaredDistanceTransform returns the squared distances (m^2). Throws std::invalid_argument on a size mismatch or non-positive spacing.
+// is no target. SquaredDistanceTransform returns the squared distances (m^2). Throws
+// std::invalid_argument on a size mismatch or non-positive spacing.
 std::vector<float> EuclideanDistanceTransform(const std::vector<uint8_t>& targets,
                                               const Eigen::Vector3i& size,
                                               const Eigen::Vector3d& spacing);
