@@ -53,84 +53,121 @@ std::string Ms(const Samples& s) {
 // Drawer-domain transitions: from the open_drawer goal pose (8 cm above the opened drawer's tab)
 // to three kinds of next start pose, for each drawer; each planned from that drawer's rendered
 // scene and executed through the keyframe executor. One line per transition.
-void Sweep(const sim::ModelPtr& model) {
-  std::cout << "\n### Drawer-domain transitions (K = 6, executed)\n\n"
-            << "From the open_drawer goal pose (8 cm above the opened drawer's tab) to the next "
-               "skill's start pose. Cost map + path: thread CPU time of one build.\n\n"
-            << "| opened drawer | next start pose | search | path m (straight m) | cost map + "
-               "path CPU ms | poses executed / skipped | status | contacts |\n"
+// Plans and executes one transition from `from` (moved to first) to `to` in `sim`, printing one
+// table row; true when the target was reached without robot contact.
+bool RunTransition(sim::Simulation& sim, render::Renderer& renderer, deco::SkillChainer& chainer,
+                   const std::string& scene, const std::string& what, const Pose& from,
+                   const Pose& to) {
+  const sim::Model& model = sim.model();
+  motion::KeyframeExecutor executor(sim);
+  executor.Idle(50);
+  if (!executor.Execute({from, true, false, motion::MotionMode::kPlanned}).ok()) {
+    std::cout << "| " << scene << " | " << what << " | start pose unreachable | | | | | |\n";
+    return false;
+  }
+  const std::vector<render::CameraFrame> frames =
+      renderer.RenderAll(sim.d(), render::RlbenchCameras());
+  const double c0 = CpuNow();
+  chainer.Plan(frames, deco::RobotAndHeldGeoms(model.get(), {}), from, to);
+  const double plan_cpu = CpuNow() - c0;
+  const int robot_root = model.BodyId("panda_link0");
+  int contacts = 0;
+  auto watch = [&](const sim::Simulation& s) {
+    for (int i = 0; i < s.d()->ncon; ++i) {
+      const mjContact& c = s.d()->contact[i];
+      const bool r1 = s.m()->body_rootid[s.m()->geom_bodyid[c.geom1]] == robot_root;
+      const bool r2 = s.m()->body_rootid[s.m()->geom_bodyid[c.geom2]] == robot_root;
+      if (r1 != r2) ++contacts;
+    }
+  };
+  const deco::ChainingResult r = chainer.Chain(executor, frames, from, to, watch);
+  const int executed = static_cast<int>(r.plan.poses.size()) - r.skipped;
+  std::cout << fmt::format("| {} | {} | {}{} | {:.2f} ({:.2f}) | {:.1f} | {} / {} | {} | {} |\n",
+                           scene, what, r.plan.search,
+                           r.plan.straight_finish ? " + straight finish" : "",
+                           deco::PathLength(r.plan.path), (to.position - from.position).norm(),
+                           1e3 * plan_cpu, executed, r.skipped,
+                           r.ok() ? "reached" : motion::ExecutionStatusName(r.status), contacts);
+  if (!r.ok()) std::cerr << "chaining_bench: " << scene << " / " << what << ": " << r.message << "\n";
+  return r.ok() && contacts == 0;
+}
+
+// Transitions of the drawer and cupboard domains, each planned from its rendered scene and
+// executed through the keyframe executor (K = 6, then on to the target). Drawer: from the
+// open_drawer goal pose (8 cm above the opened drawer's tab) to three next start poses.
+// Cupboard: from 20 cm above each grocery on the table (top-down) to the horizontal pose 7 cm
+// before the cupboard opening.
+void Sweep(const sim::ModelPtr& drawer_model) {
+  std::cout << "\n### Transitions of the drawer and cupboard domains (K = 6, executed)\n\n"
+            << "Cost map + path: thread CPU time of one build. Contacts: robot-scene contacts "
+               "during the transition.\n\n"
+            << "| scene | transition | search | path m (straight m) | cost map + path CPU ms | "
+               "poses executed / skipped | status | contacts |\n"
             << "|---|---|---|---|---|---|---|---|\n";
-  render::Renderer renderer(model);
   deco::ChainingExecutionOptions execution;
   execution.move_to_target = true;
   deco::SkillChainer chainer({}, {}, execution);
-  const int robot_root = model->BodyId("panda_link0");
   int ok = 0, total = 0;
-  for (const std::string o : {"bottom", "middle", "top"}) {
-    struct Target {
-      std::string name;
-      std::function<Pose(const sim::Simulation&)> pose;
-    };
-    const std::vector<Target> targets = {
-        {"above the chest top",
-         [](const sim::Simulation& s) {
-           const Pose top = demo::SitePose(s, "chest_top_front");
-           return Pose{Eigen::Vector3d(top.position.x() - 0.05, top.position.y(), 1.233),
-                       demo::TopDown(demo::Yaw(demo::BodyPose(s, "chest")))};
-         }},
-        {"above block_a on the table",
-         [](const sim::Simulation& s) {
-           return Pose{demo::BodyPose(s, "block_a").position + Eigen::Vector3d(0, 0, 0.12),
-                       demo::TopDown(0.0)};
-         }},
-        {"above the opened drawer's front area",
-         [o](const sim::Simulation& s) {
-           const Pose area = demo::SitePose(s, "drawer_" + o + "_front");
-           return Pose{area.position + Eigen::Vector3d(0, 0, 0.08),
-                       demo::TopDown(demo::Yaw(demo::BodyPose(s, "chest")) + M_PI / 2)};
-         }},
-    };
-    for (const Target& target : targets) {
+  {
+    render::Renderer renderer(drawer_model);
+    for (const std::string o : {"bottom", "middle", "top"}) {
+      struct Target {
+        std::string name;
+        std::function<Pose(const sim::Simulation&)> pose;
+      };
+      const std::vector<Target> targets = {
+          {"above the chest top",
+           [](const sim::Simulation& s) {
+             const Pose top = demo::SitePose(s, "chest_top_front");
+             return Pose{Eigen::Vector3d(top.position.x() - 0.05, top.position.y(), 1.233),
+                         demo::TopDown(demo::Yaw(demo::BodyPose(s, "chest")))};
+           }},
+          {"above block_a on the table",
+           [](const sim::Simulation& s) {
+             return Pose{demo::BodyPose(s, "block_a").position + Eigen::Vector3d(0, 0, 0.12),
+                         demo::TopDown(0.0)};
+           }},
+          {"above the opened drawer's front area",
+           [o](const sim::Simulation& s) {
+             const Pose area = demo::SitePose(s, "drawer_" + o + "_front");
+             return Pose{area.position + Eigen::Vector3d(0, 0, 0.08),
+                         demo::TopDown(demo::Yaw(demo::BodyPose(s, "chest")) + M_PI / 2)};
+           }},
+      };
+      for (const Target& target : targets) {
+        sim::Simulation sim(drawer_model);
+        sim.Reset(drawer_model->Id(mjOBJ_KEY, "home"));
+        sim.d()->qpos[drawer_model->get()->jnt_qposadr[drawer_model->JointId(
+            "drawer_" + o + "_joint")]] = 0.24;
+        sim.Forward();
+        const Pose tab = demo::SitePose(sim, "drawer_" + o + "_handle_site");
+        const Pose from{tab.position + Eigen::Vector3d(0, 0, 0.08),
+                        demo::TopDown(demo::Yaw(demo::BodyPose(sim, "chest")) + M_PI / 2)};
+        ++total;
+        ok += RunTransition(sim, renderer, chainer, "drawer",
+                            o + " drawer opened -> " + target.name, from, target.pose(sim));
+      }
+    }
+  }
+  {
+    sim::ModelPtr model = sim::Model::FromFile(std::string(kAssetDir) + "/scenes/cupboard.xml");
+    render::Renderer renderer(model);
+    // Tool z into the cupboard (world +x), fingers horizontal.
+    Eigen::Matrix3d r;
+    r << 0, 0, 1, 0, 1, 0, -1, 0, 0;
+    const Eigen::Quaterniond horizontal(r);
+    for (const std::string g : {"spam", "sugar", "strawberry_jello"}) {
       sim::Simulation sim(model);
       sim.Reset(model->Id(mjOBJ_KEY, "home"));
-      sim.d()->qpos[model->get()->jnt_qposadr[model->JointId("drawer_" + o + "_joint")]] = 0.24;
-      sim.Forward();
-      motion::KeyframeExecutor executor(sim);
-      executor.Idle(50);
-      const Pose tab = demo::SitePose(sim, "drawer_" + o + "_handle_site");
-      const Pose from{tab.position + Eigen::Vector3d(0, 0, 0.08),
-                      demo::TopDown(demo::Yaw(demo::BodyPose(sim, "chest")) + M_PI / 2)};
-      const Pose to = target.pose(sim);
-      if (!executor.Execute({from, true, false, motion::MotionMode::kPlanned}).ok()) {
-        std::cout << "| " << o << " | " << target.name << " | start pose unreachable | | | | | |\n";
-        continue;
-      }
-      const std::vector<render::CameraFrame> frames =
-          renderer.RenderAll(sim.d(), render::RlbenchCameras());
-      const double c0 = CpuNow();
-      chainer.Plan(frames, deco::RobotAndHeldGeoms(model->get(), {}), from, to);
-      const double plan_cpu = CpuNow() - c0;
-      int contacts = 0;
-      auto watch = [&](const sim::Simulation& s) {
-        for (int i = 0; i < s.d()->ncon; ++i) {
-          const mjContact& c = s.d()->contact[i];
-          const bool r1 = s.m()->body_rootid[s.m()->geom_bodyid[c.geom1]] == robot_root;
-          const bool r2 = s.m()->body_rootid[s.m()->geom_bodyid[c.geom2]] == robot_root;
-          if (r1 != r2) ++contacts;
-        }
-      };
-      const deco::ChainingResult r = chainer.Chain(executor, frames, from, to, watch);
+      const Pose from{demo::BodyPose(sim, g).position + Eigen::Vector3d(0, 0, 0.2),
+                      demo::TopDown(M_PI / 2)};
+      const Pose to{demo::SitePose(sim, "cupboard_opening").position +
+                        Eigen::Vector3d(-0.07, 0, 0.04),
+                    horizontal};
       ++total;
-      ok += r.ok() && contacts == 0;
-      const int executed = static_cast<int>(r.plan.poses.size()) - r.skipped;
-      std::cout << fmt::format(
-          "| {} | {} | {}{} | {:.2f} ({:.2f}) | {:.1f} | {} / {} | {} | {} |\n", o, target.name,
-          r.plan.search, r.plan.straight_finish ? " + straight finish" : "",
-          deco::PathLength(r.plan.path), (to.position - from.position).norm(), 1e3 * plan_cpu,
-          executed, r.skipped, r.ok() ? "reached" : motion::ExecutionStatusName(r.status),
-          contacts);
-      if (!r.ok())
-        std::cerr << "chaining_bench: " << o << " / " << target.name << ": " << r.message << "\n";
+      ok += RunTransition(sim, renderer, chainer, "cupboard",
+                          "above " + g + " (top-down) -> before the opening (horizontal)", from,
+                          to);
     }
   }
   std::cout << fmt::format("\n{} of {} transitions reached their target without robot contact.\n",
