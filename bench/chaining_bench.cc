@@ -82,13 +82,13 @@ bool RunTransition(sim::Simulation& sim, render::Renderer& renderer, deco::Skill
   };
   const deco::ChainingResult r = chainer.Chain(executor, frames, from, to, watch);
   const int executed = static_cast<int>(r.plan.poses.size()) - r.skipped;
-  std::cout << fmt::format("| {} | {} | {}{} | {:.2f} ({:.2f}) | {:.1f} | {} / {} | {} | {} |\n",
-                           scene, what, r.plan.search,
-                           r.plan.straight_finish ? " + straight finish" : "",
-                           deco::PathLength(r.plan.path), (to.position - from.position).norm(),
-                           1e3 * plan_cpu, executed, r.skipped,
-                           r.ok() ? "reached" : motion::ExecutionStatusName(r.status), contacts);
-  if (!r.ok()) std::cerr << "chaining_bench: " << scene << " / " << what << ": " << r.message << "\n";
+  std::cout << fmt::format(
+      "| {} | {} | {}{} | {:.2f} ({:.2f}) | {:.1f} | {} / {} | {} | {} |\n", scene, what,
+      r.plan.search, r.plan.straight_finish ? " + straight finish" : "",
+      deco::PathLength(r.plan.path), (to.position - from.position).norm(), 1e3 * plan_cpu, executed,
+      r.skipped, r.ok() ? "reached" : motion::ExecutionStatusName(r.status), contacts);
+  if (!r.ok())
+    std::cerr << "chaining_bench: " << scene << " / " << what << ": " << r.message << "\n";
   return r.ok() && contacts == 0;
 }
 
@@ -137,8 +137,8 @@ void Sweep(const sim::ModelPtr& drawer_model) {
       for (const Target& target : targets) {
         sim::Simulation sim(drawer_model);
         sim.Reset(drawer_model->Id(mjOBJ_KEY, "home"));
-        sim.d()->qpos[drawer_model->get()->jnt_qposadr[drawer_model->JointId(
-            "drawer_" + o + "_joint")]] = 0.24;
+        sim.d()->qpos[drawer_model->get()
+                          ->jnt_qposadr[drawer_model->JointId("drawer_" + o + "_joint")]] = 0.24;
         sim.Forward();
         const Pose tab = demo::SitePose(sim, "drawer_" + o + "_handle_site");
         const Pose from{tab.position + Eigen::Vector3d(0, 0, 0.08),
@@ -161,13 +161,13 @@ void Sweep(const sim::ModelPtr& drawer_model) {
       sim.Reset(model->Id(mjOBJ_KEY, "home"));
       const Pose from{demo::BodyPose(sim, g).position + Eigen::Vector3d(0, 0, 0.2),
                       demo::TopDown(M_PI / 2)};
-      const Pose to{demo::SitePose(sim, "cupboard_opening").position +
-                        Eigen::Vector3d(-0.07, 0, 0.04),
-                    horizontal};
+      const Pose to{
+          demo::SitePose(sim, "cupboard_opening").position + Eigen::Vector3d(-0.07, 0, 0.04),
+          horizontal};
       ++total;
-      ok += RunTransition(sim, renderer, chainer, "cupboard",
-                          "above " + g + " (top-down) -> before the opening (horizontal)", from,
-                          to);
+      ok +=
+          RunTransition(sim, renderer, chainer, "cupboard",
+                        "above " + g + " (top-down) -> before the opening (horizontal)", from, to);
     }
   }
   std::cout << fmt::format("\n{} of {} transitions reached their target without robot contact.\n",
