@@ -290,3 +290,44 @@ TEST(OracleCompositionTest, DISABLED_EveryLongHorizonChainSucceeds) {
 
 }  // namespace
 }  // namespace decobench::policy
+
+namespace decobench::policy {
+namespace {
+
+// Without DeCo: the long-horizon instruction given directly, 25 actions at most (GemBench's
+// budget). Diagnostic (prints what happens); run with --gtest_also_run_disabled_tests.
+TEST(OracleCompositionTest, DISABLED_LongHorizonInstructionDirectly) {
+  int successes = 0, tasks = 0;
+  for (const auto& spec : Registry().tasks()) {
+    if (spec.kind != task::TaskKind::kLongHorizon) continue;
+    Scene scene(spec);
+    scene.Start(0, demo::PlanEpisode(spec, 0, 0).init_seed);
+    OraclePolicy oracle(Library(), Registry(), scene.sim);
+    const std::string instruction = spec.Instructions(0).at(0);
+    oracle.ResetSkill(instruction);
+    int actions = 0, errors = 0;
+    for (; actions < 25; ++actions) {
+      const PolicyReply reply = oracle.Act(scene.source.Capture());
+      if (!reply.ok()) {
+        ++errors;
+        break;
+      }
+      scene.executor.Execute(ToKeyframeAction(reply.action));
+      if (oracle.Exhausted()) {
+        ++actions;
+        break;
+      }
+    }
+    scene.executor.Idle(100);
+    const bool success = scene.bound.Succeeded(scene.sim, 0);
+    successes += success;
+    ++tasks;
+    std::printf("%-28s -> %-26s plans %d actions %d errors %d success %d\n", spec.id.c_str(),
+                oracle.matched() ? oracle.matched()->task.c_str() : "-", oracle.plans(), actions,
+                errors, success);
+  }
+  std::printf("%d of %d long-horizon tasks succeed without DeCo\n", successes, tasks);
+}
+
+}  // namespace
+}  // namespace decobench::policy
