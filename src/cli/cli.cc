@@ -1,4 +1,5 @@
 #include <decobench/cli/cli.h>
+#include <decobench/cli/eval_command.h>
 #include <decobench/cli/generate_command.h>
 #include <decobench/cli/render_command.h>
 
@@ -16,6 +17,7 @@ int Run(int argc, char** argv) {
   int exit_code = 0;
   AddRenderCommand(app, exit_code);
   AddGenerateCommands(app, exit_code);
+  AddEvalCommand(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -20,7 +20,7 @@ initial_state:
   fixtures:
     # The chest to the robot's right, facing its base (see assets/scenes/transfer_box.xml), a
     # little nearer than in the drawer domain: the box on its top is grasped top-down from there.
-    - {body: chest, x: [0.24, 0.27], y: [-0.48, -0.45], yaw: [2.3416, 2.5416]}
+    - {body: chest, x: [0.255, 0.275], y: [-0.485, -0.465], yaw: [2.3416, 2.5416]}
     - {body: cupboard, x: [0.58, 0.62], y: [0.0, 0.06], yaw: [2.9798, 3.3034]}
   objects:
     # Standing inside the closed drawer (the region moves with the drawer), 3 cm in from the

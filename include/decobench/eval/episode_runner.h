@@ -1,0 +1,62 @@
+// Runs evaluation episodes of one task: the policy alone (it is given the task's instruction) or
+// the policy with DeCo (planner → atomic instructions, scheduler with the skill monitor, and
+// spatially-aware chaining between skills). Success is judged only by the task's own predicates
+// on the final state.
+#pragma once
+
+#include <decobench/deco/chaining.h>
+#include <decobench/deco/planner.h>
+#include <decobench/eval/results.h>
+#include <decobench/eval/skill_monitor.h>
+#include <decobench/motion/keyframe_executor.h>
+#include <decobench/policy/policy.h>
+#include <decobench/task/task_spec.h>
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+namespace decobench::eval {
+
+struct RunnerOptions {
+  bool deco = true;
+  // DeCo: keyframes a skill may take before it is declared stuck (budget_exhausted).
+  int skill_keyframe_budget = 20;
+  // Policy alone: keyframes per step of the task's reference chain (the policy is not told the
+  // chain; this only sizes its budget like DeCo's).
+  int keyframes_per_chain_step = 20;
+  MonitorOptions monitor;
+  deco::ChainingOptions chaining;  // chaining.num_poses = K (0 disables chaining)
+  int settle_steps = 150;          // physics steps after the initial state is applied
+  int image_size = 128;            // camera resolution of the observations
+  motion::ExecutorOptions executor;
+};
+
+// Builds the policy for one task's simulation (the oracle reads it; other policies ignore it).
+using PolicyFactory = std::function<std::unique_ptr<policy::Policy>(const sim::Simulation& sim)>;
+
+class EpisodeRunner {
+ public:
+  // Loads the task's scene and binds the task; `planner` (needed when options.deco) must
+  // outlive the runner. Throws task::TaskSpecError / std::invalid_argument for a bad task.
+  EpisodeRunner(const task::TaskRegistry& registry, const task::TaskSpec& spec,
+                const deco::InstructionLibrary& library, const PolicyFactory& make_policy,
+                deco::Planner* planner, RunnerOptions options);
+  ~EpisodeRunner();
+
+  // Runs one episode of variation `variation` from initial-state seed `init_seed`, conditioned
+  // on `instruction`. The returned record has task, variation, instruction, policy, deco,
+  // planner, plan, per-skill outcomes, success and timings filled in (the caller sets the eval
+  // seed, episode index and variant).
+  EpisodeRecord Run(int variation, std::uint64_t init_seed, const std::string& instruction);
+
+  // The simulation episodes run in (e.g. to render a picture of the final state).
+  const sim::Simulation& simulation() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace decobench::eval

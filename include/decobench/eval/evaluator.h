@@ -1,0 +1,65 @@
+// The composition evaluator: runs a policy alone and/or with DeCo over tasks × eval seeds ×
+// episodes from seeded initial states, logs every episode to a JSON-lines file (resumable) and
+// writes the paper-shaped success tables from that log.
+#pragma once
+
+#include <decobench/eval/episode_runner.h>
+#include <decobench/eval/results.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace decobench::eval {
+
+struct EvalOptions {
+  std::vector<std::string> tasks = {"long_horizon"};  // task ids or kinds (atomic, long_horizon)
+  std::vector<bool> deco = {false, true};             // configurations to run
+  int episodes = 20;                                  // per task and eval seed
+  int seeds = 3;                                      // eval seeds first_seed .. first_seed+seeds-1
+  std::uint64_t first_seed = 1;  // demonstrations use seed 0: evaluation starts from unseen ones
+  std::string policy = "oracle";
+  std::string planner = "symbolic";
+  std::string variant;                 // free label of the configuration (e.g. "K=0")
+  std::filesystem::path log;           // the JSONL log (appended; resumed from)
+  std::filesystem::path tables_stem;   // <stem>_long_horizon.{md,csv,tex}, <stem>_atomic...
+  std::string created_by;              // the command line, stated in every table
+  RunnerOptions runner;
+};
+
+// Progress of a running evaluation: called after every episode with (done, total, record).
+using EvalProgress = std::function<void(int done, int total, const EpisodeRecord& record)>;
+
+struct EvalSummary {
+  int ran = 0;      // episodes run now
+  int skipped = 0;  // episodes already in the log (resumed)
+  Aggregation aggregation;  // of the whole log
+  std::vector<std::filesystem::path> tables;  // written files
+};
+
+// Expands task ids and kinds into task ids in registry order; throws std::invalid_argument
+// naming an unknown entry and listing the kinds.
+std::vector<std::string> ResolveEvalTasks(const task::TaskRegistry& registry,
+                                          const std::vector<std::string>& names);
+
+// Makes a policy by name for one simulation ("oracle"); throws std::invalid_argument listing
+// the known names.
+PolicyFactory MakePolicyFactory(const std::string& name, const task::TaskRegistry& registry,
+                                const deco::InstructionLibrary& library);
+
+// Makes a planner by name ("symbolic", "vlm" — configured from the environment).
+std::unique_ptr<deco::Planner> MakePlanner(const std::string& name);
+
+// Runs the evaluation (skipping episodes already in the log) and writes the tables.
+EvalSummary RunEvaluation(const task::TaskRegistry& registry, const EvalOptions& options,
+                          const EvalProgress& progress = nullptr);
+
+// Rebuilds the tables from a log alone (no simulation).
+std::vector<std::filesystem::path> WriteEvalTables(const task::TaskRegistry& registry,
+                                                   const std::vector<EpisodeRecord>& records,
+                                                   const std::filesystem::path& stem,
+                                                   const std::string& created_by);
+
+}  // namespace decobench::eval
