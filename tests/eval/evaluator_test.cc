@@ -1,0 +1,77 @@
+// The composition evaluator end to end on one long-horizon task: the oracle alone fails (it only
+// knows atomic instructions), with DeCo it succeeds; the log resumes and the tables rebuild.
+#include <decobench/config.h>
+#include <decobench/eval/evaluator.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <iterator>
+
+namespace decobench::eval {
+namespace {
+
+const task::TaskRegistry& Registry() {
+  static const task::TaskRegistry registry = task::TaskRegistry::Load(kTaskDir);
+  return registry;
+}
+
+std::string Slurp(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(EvaluatorTest, PolicyAloneFailsDecoSucceedsAndTheLogResumes) {
+  const auto dir = std::filesystem::path(testing::TempDir()) / "eval_put_in_without_close";
+  std::filesystem::remove_all(dir);
+  EvalOptions options;
+  options.tasks = {"put_in_without_close"};
+  options.episodes = 1;
+  options.seeds = 1;
+  options.log = dir / "episodes.jsonl";
+  options.tables_stem = dir / "table";
+  options.created_by = "evaluator_test";
+  int progress_calls = 0;
+  EvalSummary first = RunEvaluation(Registry(), options,
+                                    [&](int, int, const EpisodeRecord&) { ++progress_calls; });
+  EXPECT_EQ(first.ran, 2);
+  EXPECT_EQ(progress_calls, 2);
+  const LoadedLog log = LoadJsonl(options.log);
+  ASSERT_EQ(log.records.size(), 2u);
+  for (const EpisodeRecord& r : log.records) {
+    SCOPED_TRACE(r.deco ? "deco" : "alone");
+    EXPECT_EQ(r.task, "put_in_without_close");
+    EXPECT_EQ(r.eval_seed, 1u);
+    if (r.deco) {
+      EXPECT_TRUE(r.success) << r.failure_reason;
+      ASSERT_EQ(r.plan.size(), 2u) << "open, then put";
+      EXPECT_EQ(r.skills.size(), 2u);
+      for (const SkillOutcome& s : r.skills) EXPECT_EQ(s.status, "completed") << s.reason;
+    } else {
+      EXPECT_FALSE(r.success) << "the oracle alone knows no long-horizon instruction";
+      EXPECT_FALSE(r.failure_reason.empty());
+      EXPECT_TRUE(r.plan.empty());
+    }
+  }
+  const std::string table = Slurp(dir / "table_long_horizon.md");
+  EXPECT_NE(table.find("| put_in_without_close | 0.00 ± 0.00 | 100.00 ± 0.00 |"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(table.find("evaluator_test"), std::string::npos) << "tables say what produced them";
+
+  // Re-running finds every episode in the log and runs nothing.
+  EvalSummary again = RunEvaluation(Registry(), options);
+  EXPECT_EQ(again.ran, 0);
+  EXPECT_EQ(again.skipped, 2);
+  EXPECT_EQ(LoadJsonl(options.log).records.size(), 2u);
+}
+
+TEST(EvaluatorTest, UnknownTaskPolicyAndPlannerAreClearErrors) {
+  EXPECT_THROW(ResolveEvalTasks(Registry(), {"no_such_task"}), std::invalid_argument);
+  EXPECT_EQ(ResolveEvalTasks(Registry(), {"atomic"}).size(), 10u);
+  const deco::InstructionLibrary library = deco::LibraryFromRegistry(Registry());
+  EXPECT_THROW(MakePolicyFactory("nope", Registry(), library), std::invalid_argument);
+  EXPECT_THROW(MakePlanner("nope"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace decobench::eval
