@@ -2,6 +2,8 @@
 #include <decobench/task/predicate.h>
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include <algorithm>
 #include <string_view>
 
@@ -80,6 +82,23 @@ std::vector<PlaceRegion> PlaceRegionsOf(const sim::Model& model) {
   return regions;
 }
 
+namespace {
+
+// True when `point` (world) lies inside box site `site`.
+bool InsideBox(const mjModel* m, const mjData* d, const double* point, int site) {
+  const double* c = d->site_xpos + 3 * site;
+  const double* r = d->site_xmat + 9 * site;  // row-major: column k is the site's axis k
+  const double* half = m->site_size + 3 * site;
+  for (int k = 0; k < 3; ++k) {
+    double local = 0;
+    for (int i = 0; i < 3; ++i) local += (point[i] - c[i]) * r[3 * i + k];
+    if (std::abs(local) > half[k]) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 SceneFacts SceneFactsFromSimulation(const sim::Simulation& sim, const SceneFactsOptions& options) {
   const sim::Model& model = sim.model();
   const mjModel* m = sim.m();
@@ -121,6 +140,12 @@ SceneFacts SceneFactsFromSimulation(const sim::Simulation& sim, const SceneFacts
         place = region.place;
         break;
       }
+    }
+    // A body whose origin rests exactly on a region's bottom face (the broom standing on its
+    // head on the shelf) may sink a fraction of a millimetre below it: its centre of mass
+    // then tells where it is.
+    for (size_t r = 0; place == kPlaceUnknown && r < regions.size(); ++r) {
+      if (InsideBox(m, d, d->xipos + 3 * body, regions[r].site)) place = regions[r].place;
     }
     facts.object_place[name] = place;
     if (left_finger >= 0 && right_finger >= 0 && facts.held_object.empty() &&

@@ -180,8 +180,9 @@ struct EpisodeRunner::Impl {
       const deco::PlanResult plan = planner->Plan(instruction, observation, library);
       for (const deco::PlannedStep& step : plan.steps) record.plan.push_back(step.instruction);
       if (!plan.ok()) {
-        record.failure_reason = fmt::format("plan_failed: {}: {}",
-                                            deco::PlanStatusName(plan.status), plan.detail);
+        record.failure_reason =
+            fmt::format("plan_failed: {}: {} (scene: {})", deco::PlanStatusName(plan.status),
+                        plan.detail, deco::DescribeFacts(observation.facts));
       } else {
         RunPlan(plan.steps, record);
       }

@@ -176,7 +176,25 @@ const OraclePolicy::AtomicTask* OraclePolicy::TaskFor(const std::string& id) {
 task::Fields OraclePolicy::ResolveFields(const AtomicTask& task,
                                          const deco::AtomicInstruction& entry) const {
   task::Fields fields = entry.fields;
-  if (!task.bound) return fields;
+  if (!task.bound) {
+    // A cross-domain scene: a param body the scene lacks stands for the scene's body of the same
+    // kind, named with it as the last word (the drawer domain's `jello` is the cupboard
+    // domain's `strawberry_jello`).
+    for (const auto& [key, default_value] : task.spec->params) {
+      auto field = fields.find(key);
+      if (field == fields.end() || twin_->model().FindId(mjOBJ_BODY, field->second) >= 0) continue;
+      const std::string suffix = "_" + field->second;
+      for (int b = 1; b < twin_->m()->nbody; ++b) {
+        const std::string name = twin_->model().Name(mjOBJ_BODY, b);
+        if (name.size() > suffix.size() &&
+            name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
+          field->second = name;
+          break;
+        }
+      }
+    }
+    return fields;
+  }
   const task::TaskSpec& spec = *task.spec;
   int v = -1;
   for (int i = 0; i < spec.num_variations() && v < 0; ++i) {

@@ -65,6 +65,25 @@ TEST(EvaluatorTest, PolicyAloneFailsDecoSucceedsAndTheLogResumes) {
   EXPECT_EQ(LoadJsonl(options.log).records.size(), 2u);
 }
 
+// The cross-domain tasks: the planner must see the broom in the cupboard after the scene settled
+// (its origin rests on the shelf), and the oracle must map the drawer domain's `jello` param to
+// the cross-domain scene's strawberry_jello.
+TEST(EvaluatorTest, CrossDomainTasksComposeWithDeco) {
+  const auto dir = std::filesystem::path(testing::TempDir()) / "eval_cross_domain";
+  std::filesystem::remove_all(dir);
+  EvalOptions options;
+  options.tasks = {"transfer_box", "retrieve_and_sweep"};
+  options.deco = {true};
+  options.episodes = 1;
+  options.seeds = 1;
+  options.log = dir / "episodes.jsonl";
+  const EvalSummary summary = RunEvaluation(Registry(), options);
+  EXPECT_EQ(summary.ran, 2);
+  for (const EpisodeRecord& r : LoadJsonl(options.log).records) {
+    EXPECT_TRUE(r.success) << r.task << ": " << r.failure_reason;
+  }
+}
+
 TEST(EvaluatorTest, UnknownTaskPolicyAndPlannerAreClearErrors) {
   EXPECT_THROW(ResolveEvalTasks(Registry(), {"no_such_task"}), std::invalid_argument);
   EXPECT_EQ(ResolveEvalTasks(Registry(), {"atomic"}).size(), 10u);
