@@ -1,15 +1,32 @@
 #!/usr/bin/env bash
-# The main job. Sets up, builds, then runs the embedded default pipeline.
-# Today: renders the cameras of the workspace and the domain scenes to out/render/, generates
-# scripted demonstrations of every source task into out/demos/<task>.hdf5 and refreshes
-# results/perf.md. (Later stages - decompose, evaluate, tables - are added as they land.)
+# The main job: sets up, builds, then runs the embedded default pipeline end to end:
+#   1. renders every scene's four cameras                      -> out/render/<scene>/
+#   2. generates the training demonstrations and decomposes    -> out/trainset/{demos,atomic}/
+#      them into the 10 atomic datasets + instruction library     (scripts/make_training_set.sh)
+#   3. evaluates the oracle atomic-skill policy alone and with -> out/eval/episodes.jsonl,
+#      DeCo on the 12 (+1) long-horizon tasks and the atomic      results/eval_*.{md,csv,tex}
+#      tasks, and writes the paper-shaped tables
+#   4. refreshes the performance figures                        -> results/perf.md
+# DECOBENCH_PRESET=quick (default) keeps it to minutes; DECOBENCH_PRESET=paper runs the paper's
+# protocol (50 demonstrations per atomic task; 20 episodes x 3 seeds per task).
 set -euo pipefail
 cd "$(dirname "$0")/.."
+preset=${DECOBENCH_PRESET:-quick}
+case $preset in
+  quick) demos=3 episodes=2 seeds=3 ;;
+  paper) demos=50 episodes=20 seeds=3 ;;
+  *) echo "run.sh: DECOBENCH_PRESET must be quick or paper, got '$preset'" >&2; exit 2 ;;
+esac
 bash scripts/setup.sh
 bash scripts/build.sh
-for scene in workspace drawer cupboard rubbish; do
-  ./build/decobench render --scene "$scene" --out "out/render/$scene" --width 256 --height 256
+for scene in workspace drawer cupboard rubbish transfer_box retrieve_and_sweep; do
+  ./build/decobench render --scene "$scene" --out "out/render/$scene" --width 256 --height 256 >/dev/null
 done
-./build/decobench generate --task source --episodes "${DECOBENCH_EPISODES:-4}" --seed 0 --out out/demos
+echo "run.sh: rendered the scenes into out/render/"
+if [[ -f scripts/make_training_set.sh ]]; then
+  bash scripts/make_training_set.sh out/trainset "$demos"
+fi
+./build/decobench eval --policy oracle --deco both --tasks long_horizon,atomic \
+  --episodes "$episodes" --seeds "$seeds" --out "out/eval_$preset" --tables "results/eval_$preset"
 ./build/bench/perf_report --out results/perf.md
-echo "run.sh: images in out/render/, demonstrations in out/demos/, figures in results/perf.md"
+echo "run.sh: tables in results/eval_${preset}_{long_horizon,atomic}.{md,csv,tex}, figures in results/perf.md"
