@@ -1,6 +1,8 @@
 #include <decobench/cli/cli.h>
+#include <decobench/cli/decompose_command.h>
 #include <decobench/cli/generate_command.h>
 #include <decobench/cli/render_command.h>
+#include <decobench/cli/replay_command.h>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -16,6 +18,8 @@ int Run(int argc, char** argv) {
   int exit_code = 0;
   AddRenderCommand(app, exit_code);
   AddGenerateCommands(app, exit_code);
+  AddDecomposeCommand(app, exit_code);
+  AddReplayCommand(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
