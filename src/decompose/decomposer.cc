@@ -3,6 +3,7 @@
 #include <decobench/dataset/dataset_writer.h>
 #include <decobench/decompose/decomposer.h>
 #include <decobench/decompose/instruction_library.h>
+#include <decobench/motion/keyframe_executor.h>
 #include <decobench/render/renderer.h>
 #include <decobench/robot/panda.h>
 
@@ -56,6 +57,8 @@ struct EpisodeDecomposer::Impl {
   AtomicChecks checks;
   robot::PandaHandles handles;
   std::unique_ptr<render::Renderer> renderer;
+  // Only its collision world and grasp detection are used: the executor's own view of contact.
+  std::unique_ptr<motion::KeyframeExecutor> executor;
   std::vector<int> gripper;  // debounced signal of the episode being decomposed
 
   Impl(const task::TaskRegistry& registry, sim::ModelPtr m)
@@ -289,6 +292,12 @@ dataset::Episode EpisodeDecomposer::AtomicEpisode(const dataset::Episode& source
         AngleBetween(here.orientation, before.orientation) < kStillAngle) {
       a.ignore_collisions = 1;
     }
+    // A move that starts or ends touching the scene (as the executor's collision world sees the
+    // recorded configuration, e.g. a tracking overshoot of a few millimetres onto the surface an
+    // object is grasped from) is a contact move: checked, it would be refused.
+    if (!a.ignore_collisions && (InContact(source.frames[k]) || InContact(source.frames[previous]))) {
+      a.ignore_collisions = 1;
+    }
     previous = k;
     a.skill_index = 0;
     ep.keyframes.push_back(a);
@@ -313,6 +322,21 @@ dataset::Episode EpisodeDecomposer::AtomicEpisode(const dataset::Episode& source
   x["goal_frame"] = s.goal_frame;
   x["goal_pose_in_frame"] = PoseJson(s.goal_in_frame);
   return ep;
+}
+
+bool EpisodeDecomposer::InContact(const dataset::Frame& frame) {
+  Restore(frame, "contact check");
+  if (!impl_->executor) impl_->executor = std::make_unique<motion::KeyframeExecutor>(impl_->sim);
+  motion::KeyframeExecutor& executor = *impl_->executor;
+  motion::CollisionWorld& world = executor.collision_world();
+  world.DetachAll();
+  world.SyncScene(impl_->sim.d());
+  if (!executor.GripperOpen()) {
+    for (int body : executor.GraspedBodies()) world.AttachBody(body);
+  }
+  const bool contact = world.InCollision(impl_->handles.ArmQpos(impl_->sim.d()));
+  world.DetachAll();
+  return contact;
 }
 
 void EpisodeDecomposer::RenderMissingImages(dataset::Episode& episode, const std::vector<int>& frames,

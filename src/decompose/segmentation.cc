@@ -69,7 +69,13 @@ Segmentation SegmentInteractions(const std::vector<int>& gripper_open,
       Segment s = MakeSegment(first, last, keyframes);
       s.cycles = 1;
       s.half = changes[c].closes ? 0 : 1;
-      (changes[c].closes ? s.close_frame : s.open_frame) = changes[c].frame;
+      if (changes[c].closes) {
+        s.close_frame = changes[c].frame;
+      } else {
+        s.open_frame = changes[c].frame;
+        // The closing this opening completes starts the segment (none when it starts closed).
+        s.close_frame = c > 0 ? changes[c - 1].frame : -1;
+      }
       s.index = static_cast<int>(out.segments.size());
       out.segments.push_back(std::move(s));
       first = changes[c].frame;

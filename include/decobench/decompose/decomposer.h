@@ -103,6 +103,9 @@ class EpisodeDecomposer {
   // Restores a recorded frame's simulator state and recomputes positions and contacts.
   void Restore(const dataset::Frame& frame, const std::string& where);
   void Check(const dataset::Episode& episode, const EpisodeDecomposition& d, LabelledSegment& s);
+  // True when the robot at the frame's recorded state touches the scene in the executor's
+  // collision world (with its safety margin; held bodies attached).
+  bool InContact(const dataset::Frame& frame);
 
   const task::TaskRegistry& registry_;
   DecomposeOptions options_;

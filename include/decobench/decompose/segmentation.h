@@ -36,8 +36,10 @@ struct Segment {
   std::vector<int> keyframes;
   int cycles = 0;    // 2 for a full interaction, 1 for a half
   int half = -1;     // -1 full; 0 = the closing half (open → closed), 1 = the opening half
-  int close_frame = -1;  // frame of the open → closed change inside the segment (-1 if none)
-  int open_frame = -1;   // frame of the closed → open change inside the segment (-1 if none)
+  // Frame of the open → closed change of the interaction (an opening half starts at it; -1 if
+  // the demonstration starts closed) and of the closed → open change (-1 for a closing half).
+  int close_frame = -1;
+  int open_frame = -1;
 };
 
 struct Segmentation {
