@@ -57,8 +57,9 @@ struct EpisodeDecomposer::Impl {
   AtomicChecks checks;
   robot::PandaHandles handles;
   std::unique_ptr<render::Renderer> renderer;
-  // Only its collision world and grasp detection are used: the executor's own view of contact.
+  // Only its grasp detection is used, with a collision world like the executor's but padded.
   std::unique_ptr<motion::KeyframeExecutor> executor;
+  std::unique_ptr<motion::CollisionWorld> contact_world;
   std::vector<int> gripper;  // debounced signal of the episode being decomposed
 
   Impl(const task::TaskRegistry& registry, sim::ModelPtr m)
@@ -326,13 +327,17 @@ dataset::Episode EpisodeDecomposer::AtomicEpisode(const dataset::Episode& source
 
 bool EpisodeDecomposer::InContact(const dataset::Frame& frame) {
   Restore(frame, "contact check");
-  if (!impl_->executor) impl_->executor = std::make_unique<motion::KeyframeExecutor>(impl_->sim);
-  motion::KeyframeExecutor& executor = *impl_->executor;
-  motion::CollisionWorld& world = executor.collision_world();
+  if (!impl_->executor) {
+    impl_->executor = std::make_unique<motion::KeyframeExecutor>(impl_->sim);
+    motion::CollisionWorldOptions o = impl_->executor->options().collision;
+    o.padding += options_.contact_padding;
+    impl_->contact_world = std::make_unique<motion::CollisionWorld>(impl_->model, o);
+  }
+  motion::CollisionWorld& world = *impl_->contact_world;
   world.DetachAll();
   world.SyncScene(impl_->sim.d());
-  if (!executor.GripperOpen()) {
-    for (int body : executor.GraspedBodies()) world.AttachBody(body);
+  if (!impl_->executor->GripperOpen()) {
+    for (int body : impl_->executor->GraspedBodies()) world.AttachBody(body);
   }
   const bool contact = world.InCollision(impl_->handles.ArmQpos(impl_->sim.d()));
   world.DetachAll();

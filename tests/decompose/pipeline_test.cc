@@ -63,51 +63,44 @@ DecomposeOptions Options(Granularity g) {
   return o;
 }
 
-class PipelineTest : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    fs::remove_all(Root());
-    demo::GeneratorOptions o;
-    o.recorder.images = demo::ImageMode::kNone;
-    for (const Source& s : Sources()) {
-      const task::TaskSpec& spec = Registry().Get(s.task);
-      demo::DemoGenerator generator(Registry(), spec, o);
-      dataset::WriterOptions w;
-      w.durable = false;
-      dataset::DatasetWriter writer(DemoDir(), generator.Info("pipeline_test"), w);
-      dataset::Episode episode;
-      const demo::EpisodeOutcome out = generator.Run(s.episode, 0, &episode);
-      if (!out.success) setup_error_ += s.task + ": " + out.failure + "\n";
-      writer.WriteEpisode(episode);
-      writer.Finalize(true);
-    }
-    full_ = std::make_unique<DecomposeReport>(
-        Decompose(ListInputs({DemoDir()}), Root() / "full", Registry(), Options(Granularity::kFull)));
-    half_ = std::make_unique<DecomposeReport>(
-        Decompose(ListInputs({DemoDir()}), Root() / "half", Registry(), Options(Granularity::kHalf)));
-  }
-  static void TearDownTestSuite() {
-    full_.reset();
-    half_.reset();
-  }
-  void SetUp() override { ASSERT_EQ(setup_error_, "") << "a scripted demonstration failed"; }
-
-  static const EpisodeDecomposition& Find(const DecomposeReport& r, const std::string& task) {
-    for (const auto& e : r.episodes) {
-      if (e.task_id == task) return e;
-    }
-    throw std::out_of_range("no episode of " + task);
-  }
-
-  static std::string setup_error_;
-  static std::unique_ptr<DecomposeReport> full_, half_;
+// The decompositions of one demonstration of every task in Sources(), at both granularities.
+struct Decompositions {
+  DecomposeReport full, half;
 };
-std::string PipelineTest::setup_error_;
-std::unique_ptr<DecomposeReport> PipelineTest::full_, PipelineTest::half_;
 
-TEST_F(PipelineTest, FullGranularitySplitsEachDemonstrationIntoItsDeclaredChain) {
+// Generates the demonstrations and decomposes them; throws when a scripted demonstration fails.
+Decompositions Prepare() {
+  fs::remove_all(Root());
+  demo::GeneratorOptions o;
+  o.recorder.images = demo::ImageMode::kNone;
   for (const Source& s : Sources()) {
-    const EpisodeDecomposition& e = Find(*full_, s.task);
+    const task::TaskSpec& spec = Registry().Get(s.task);
+    demo::DemoGenerator generator(Registry(), spec, o);
+    dataset::WriterOptions w;
+    w.durable = false;
+    dataset::DatasetWriter writer(DemoDir(), generator.Info("pipeline_test"), w);
+    dataset::Episode episode;
+    const demo::EpisodeOutcome out = generator.Run(s.episode, 0, &episode);
+    if (!out.success) throw std::runtime_error(s.task + ": the scripted demonstration failed: " + out.failure);
+    writer.WriteEpisode(episode);
+    writer.Finalize(true);
+  }
+  Decompositions run;
+  run.full = Decompose(ListInputs({DemoDir()}), Root() / "full", Registry(), Options(Granularity::kFull));
+  run.half = Decompose(ListInputs({DemoDir()}), Root() / "half", Registry(), Options(Granularity::kHalf));
+  return run;
+}
+
+const EpisodeDecomposition& Find(const DecomposeReport& r, const std::string& task) {
+  for (const auto& e : r.episodes) {
+    if (e.task_id == task) return e;
+  }
+  throw std::out_of_range("no episode of " + task);
+}
+
+void FullGranularitySplitsEachDemonstrationIntoItsDeclaredChain(const Decompositions& run) {
+  for (const Source& s : Sources()) {
+    const EpisodeDecomposition& e = Find(run.full, s.task);
     EXPECT_EQ(e.rejected, "") << s.task;
     std::vector<std::string> labels;
     for (const auto& seg : e.segments) {
@@ -123,13 +116,13 @@ TEST_F(PipelineTest, FullGranularitySplitsEachDemonstrationIntoItsDeclaredChain)
     ASSERT_FALSE(e.segments.empty());
     EXPECT_EQ(e.segments.front().segment.first_frame, 0);
   }
-  EXPECT_EQ(full_->NumValidSegments(), full_->NumSegments());
-  EXPECT_EQ(full_->NumSegments(), 11);
+  EXPECT_EQ(run.full.NumValidSegments(), run.full.NumSegments());
+  EXPECT_EQ(run.full.NumSegments(), 11);
 }
 
-TEST_F(PipelineTest, HalfGranularityGivesTwoCheckedHalvesPerStep) {
+void HalfGranularityGivesTwoCheckedHalvesPerStep(const Decompositions& run) {
   for (const Source& s : Sources()) {
-    const EpisodeDecomposition& e = Find(*half_, s.task);
+    const EpisodeDecomposition& e = Find(run.half, s.task);
     EXPECT_EQ(e.rejected, "") << s.task;
     std::vector<std::string> expected, labels;
     for (const auto& atomic : s.chain) {
@@ -142,10 +135,10 @@ TEST_F(PipelineTest, HalfGranularityGivesTwoCheckedHalvesPerStep) {
     }
     EXPECT_THAT(labels, ElementsAreArray(expected)) << s.task;
   }
-  EXPECT_EQ(half_->NumValidSegments(), 22);
+  EXPECT_EQ(run.half.NumValidSegments(), 22);
   // A full segment is exactly its two halves.
-  const auto& full = Find(*full_, "take_item_out_of_drawer").segments;
-  const auto& half = Find(*half_, "take_item_out_of_drawer").segments;
+  const auto& full = Find(run.full, "take_item_out_of_drawer").segments;
+  const auto& half = Find(run.half, "take_item_out_of_drawer").segments;
   ASSERT_EQ(half.size(), 2 * full.size());
   for (size_t i = 0; i < full.size(); ++i) {
     EXPECT_EQ(half[2 * i].segment.first_frame, full[i].segment.first_frame);
@@ -154,7 +147,7 @@ TEST_F(PipelineTest, HalfGranularityGivesTwoCheckedHalvesPerStep) {
   }
 }
 
-TEST_F(PipelineTest, DiscoveredKeyframesAgreeWithTheDemonstrator) {
+void DiscoveredKeyframesAgreeWithTheDemonstrator(const Decompositions& run) {
   for (const Source& s : Sources()) {
     dataset::DatasetReader reader(DemoDir() / (s.task + ".hdf5"));
     const dataset::Episode episode = reader.ReadEpisode(s.episode, false);
@@ -183,10 +176,10 @@ TEST_F(PipelineTest, DiscoveredKeyframesAgreeWithTheDemonstrator) {
   }
 }
 
-TEST_F(PipelineTest, AtomicEpisodesStartFromTheRecordedStateAndNameTheirSource) {
+void AtomicEpisodesStartFromTheRecordedStateAndNameTheirSource(const Decompositions& run) {
   dataset::DatasetReader source_reader(DemoDir() / "take_item_out_of_drawer.hdf5");
   const dataset::Episode source = source_reader.ReadEpisode(2, false);
-  const EpisodeDecomposition& e = Find(*full_, "take_item_out_of_drawer");
+  const EpisodeDecomposition& e = Find(run.full, "take_item_out_of_drawer");
   const LabelledSegment& close = e.segments[2];
 
   dataset::DatasetReader reader(Root() / "full" / "close_drawer.hdf5");
@@ -234,7 +227,7 @@ TEST_F(PipelineTest, AtomicEpisodesStartFromTheRecordedStateAndNameTheirSource) 
   EXPECT_NEAR(start[2], ep.frames.front().tcp_pose[2] - 0.752, 1e-9);
 }
 
-TEST_F(PipelineTest, InstructionLibraryCoversTheTenAtomicTasks) {
+void InstructionLibraryCoversTheTenAtomicTasks(const Decompositions& run) {
   const InstructionLibraryFile lib = ReadInstructionLibrary(Root() / "full" / "instruction_library.json");
   EXPECT_EQ(lib.granularity, "full");
   ASSERT_EQ(lib.tasks.size(), 10u);
@@ -242,7 +235,7 @@ TEST_F(PipelineTest, InstructionLibraryCoversTheTenAtomicTasks) {
     EXPECT_EQ(e.atomic_task, id);
     EXPECT_EQ(e.cycles, 2);
     EXPECT_EQ(e.half, -1);
-    EXPECT_EQ(e.episodes, full_->episodes_written.at(id));
+    EXPECT_EQ(e.episodes, run.full.episodes_written.at(id));
     EXPECT_EQ(e.goal_in_frame.count, e.episodes);
     EXPECT_TRUE(fs::exists(Root() / "full" / e.dataset)) << e.dataset;
     ASSERT_FALSE(e.variations.empty());
@@ -289,7 +282,7 @@ fs::path TasksWith(const std::string& name, const std::string& file, const std::
   return dir;
 }
 
-TEST_F(PipelineTest, MislabelledChainIsDetectedAndReported) {
+void MislabelledChainIsDetectedAndReported(const Decompositions& run) {
   // The declared steps in the wrong order: put first, then open.
   const task::TaskRegistry swapped = task::TaskRegistry::Load(TasksWith(
       "tasks_swapped", "put_item_in_drawer.yaml",
@@ -314,7 +307,7 @@ TEST_F(PipelineTest, MislabelledChainIsDetectedAndReported) {
   EXPECT_THAT(md, HasSubstr("0 validated (0.0 %)"));
 }
 
-TEST_F(PipelineTest, ChainOfTheWrongLengthRejectsTheEpisode) {
+void ChainOfTheWrongLengthRejectsTheEpisode(const Decompositions& run) {
   const task::TaskRegistry longer = task::TaskRegistry::Load(TasksWith(
       "tasks_longer", "put_item_in_drawer.yaml",
       "  - {task: put_in_opened_drawer, o: \"{o}\", object: block_a}\n",
@@ -329,7 +322,7 @@ TEST_F(PipelineTest, ChainOfTheWrongLengthRejectsTheEpisode) {
   EXPECT_THAT(r.ToMarkdown(), HasSubstr("put_item_in_drawer.hdf5#1 (whole episode): chain mismatch"));
 }
 
-TEST_F(PipelineTest, UnknownTaskAndCorruptFileAreErrorsNamingTheFile) {
+void UnknownTaskAndCorruptFileAreErrorsNamingTheFile(const Decompositions& run) {
   const fs::path dir = Root() / "tasks_without_rubbish";
   fs::remove_all(dir);
   fs::copy(kTaskDir, dir, fs::copy_options::recursive);
@@ -354,7 +347,7 @@ TEST_F(PipelineTest, UnknownTaskAndCorruptFileAreErrorsNamingTheFile) {
   EXPECT_THROW(ListInputs({Root() / "no_such_dir"}), std::invalid_argument);
 }
 
-TEST_F(PipelineTest, ReplayOfOneSegmentPerAtomicTaskReachesItsPredicate) {
+void ReplayOfOneSegmentPerAtomicTaskReachesItsPredicate(const Decompositions& run) {
   ReplayOptions options;
   options.max_episodes = 1;
   const ReplayReport r = ReplayDatasets(ListAtomicDatasets(Root() / "full"), Registry(), options);
@@ -364,7 +357,7 @@ TEST_F(PipelineTest, ReplayOfOneSegmentPerAtomicTaskReachesItsPredicate) {
   EXPECT_THAT(r.ToMarkdown("test"), HasSubstr("Overall: 10/10"));
 }
 
-TEST_F(PipelineTest, ReplayOfHalvesJudgesTheGraspAndThePredicate) {
+void ReplayOfHalvesJudgesTheGraspAndThePredicate(const Decompositions& run) {
   // The pushing half (closed hand near the handle) and the grasping half of the drawer tasks.
   std::vector<fs::path> files;
   for (const char* t : {"close_drawer_half1", "close_drawer_half2", "open_drawer_half1"}) {
@@ -377,11 +370,59 @@ TEST_F(PipelineTest, ReplayOfHalvesJudgesTheGraspAndThePredicate) {
   for (const auto& o : r.outcomes) EXPECT_TRUE(o.success) << o.task << ": " << o.failure;
 }
 
-TEST_F(PipelineTest, KeyframesOnlyImagesAreRenderedAtEveryDiscoveredKeyframe) {
+// One test for everything that needs the generated demonstrations: ctest runs every test in a
+// process of its own, so a shared fixture would generate them once per test.
+TEST(PipelineTest, RealDemonstrationsOfEveryTaskDecomposeCheckAndReplay) {
+  const Decompositions run = Prepare();
+  {
+    SCOPED_TRACE("FullGranularitySplitsEachDemonstrationIntoItsDeclaredChain");
+    FullGranularitySplitsEachDemonstrationIntoItsDeclaredChain(run);
+  }
+  {
+    SCOPED_TRACE("HalfGranularityGivesTwoCheckedHalvesPerStep");
+    HalfGranularityGivesTwoCheckedHalvesPerStep(run);
+  }
+  {
+    SCOPED_TRACE("DiscoveredKeyframesAgreeWithTheDemonstrator");
+    DiscoveredKeyframesAgreeWithTheDemonstrator(run);
+  }
+  {
+    SCOPED_TRACE("AtomicEpisodesStartFromTheRecordedStateAndNameTheirSource");
+    AtomicEpisodesStartFromTheRecordedStateAndNameTheirSource(run);
+  }
+  {
+    SCOPED_TRACE("InstructionLibraryCoversTheTenAtomicTasks");
+    InstructionLibraryCoversTheTenAtomicTasks(run);
+  }
+  {
+    SCOPED_TRACE("MislabelledChainIsDetectedAndReported");
+    MislabelledChainIsDetectedAndReported(run);
+  }
+  {
+    SCOPED_TRACE("ChainOfTheWrongLengthRejectsTheEpisode");
+    ChainOfTheWrongLengthRejectsTheEpisode(run);
+  }
+  {
+    SCOPED_TRACE("UnknownTaskAndCorruptFileAreErrorsNamingTheFile");
+    UnknownTaskAndCorruptFileAreErrorsNamingTheFile(run);
+  }
+  {
+    SCOPED_TRACE("ReplayOfOneSegmentPerAtomicTaskReachesItsPredicate");
+    ReplayOfOneSegmentPerAtomicTaskReachesItsPredicate(run);
+  }
+  {
+    SCOPED_TRACE("ReplayOfHalvesJudgesTheGraspAndThePredicate");
+    ReplayOfHalvesJudgesTheGraspAndThePredicate(run);
+  }
+}
+
+TEST(PipelineTest, KeyframesOnlyImagesAreRenderedAtEveryDiscoveredKeyframe) {
   demo::GeneratorOptions o;
   o.recorder.images = demo::ImageMode::kKeyframes;
   o.recorder.cameras = render::RlbenchCameras(32, 32);
-  const fs::path demos = Root() / "demos_images";
+  const fs::path root = fs::path(testing::TempDir()) / "decompose_images";
+  fs::remove_all(root);
+  const fs::path demos = root / "demos";
   fs::remove_all(demos);
   demo::DemoGenerator generator(Registry(), Registry().Get("open_drawer"), o);
   dataset::WriterOptions w;
@@ -392,10 +433,10 @@ TEST_F(PipelineTest, KeyframesOnlyImagesAreRenderedAtEveryDiscoveredKeyframe) {
   writer.WriteEpisode(episode);
   writer.Finalize(true);
 
-  const DecomposeReport r = Decompose({demos / "open_drawer.hdf5"}, Root() / "images", Registry(),
+  const DecomposeReport r = Decompose({demos / "open_drawer.hdf5"}, root / "images", Registry(),
                                       Options(Granularity::kFull));
   ASSERT_EQ(r.NumValidSegments(), 1);
-  dataset::DatasetReader reader(Root() / "images" / "open_drawer.hdf5");
+  dataset::DatasetReader reader(root / "images" / "open_drawer.hdf5");
   EXPECT_TRUE(reader.info().images_at_keyframes_only);
   const dataset::Episode atomic = reader.ReadEpisode(0, true);
   EXPECT_EQ(atomic.frames.front().cameras.size(), 4u);

@@ -34,6 +34,11 @@ struct DecomposeOptions {
   // at every discovered keyframe and segment start that lacks them, so keyframe learners find an
   // observation at each keyframe they discover.
   bool render_missing_images = true;
+  // A keyframe move that starts or ends with the robot this close to the scene (in the executor's
+  // collision world, on top of its own padding) is a contact move and ignores collisions: the
+  // executor's IK reaches a recorded pose only within a millimetre, and a checked move into
+  // contact is refused.
+  double contact_padding = 0.002;
   int compression_level = 4;
   bool durable = true;  // fsync the written files (DatasetWriter)
   std::string created_by = "decobench decompose";
@@ -103,8 +108,8 @@ class EpisodeDecomposer {
   // Restores a recorded frame's simulator state and recomputes positions and contacts.
   void Restore(const dataset::Frame& frame, const std::string& where);
   void Check(const dataset::Episode& episode, const EpisodeDecomposition& d, LabelledSegment& s);
-  // True when the robot at the frame's recorded state touches the scene in the executor's
-  // collision world (with its safety margin; held bodies attached).
+  // True when the robot at the frame's recorded state comes within options.contact_padding of the
+  // scene in a collision world like the executor's (held bodies attached).
   bool InContact(const dataset::Frame& frame);
 
   const task::TaskRegistry& registry_;
