@@ -57,6 +57,9 @@ start=$(date +%s)
 for round in $(seq 1 "$max_rounds"); do
   for s in "${sources[@]}"; do
     "$bin" generate --task "$s" --episodes "${wanted[$s]}" --seed "$seed" --out "$out/demos" --images "$images"
+    # The merged <task>.hdf5 records every finished episode (a later round resumes from it); the
+    # per-episode staging copies would double the disk use.
+    rm -rf "${out:?}/demos/$s"
   done
   "$bin" decompose --in "$out/demos" --out "$out/atomic" --granularity "$granularity" \
     --report "$out/decompose.md" > /dev/null
