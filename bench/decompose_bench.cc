@@ -59,11 +59,15 @@ int main(int argc, char** argv) {
   fs::path out;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
-    if (a == "--task") task = argv[i + 1];
-    else if (a == "--episodes") episodes = std::stoi(argv[i + 1]);
-    else if (a == "--distinct") distinct = std::stoi(argv[i + 1]);
-    else if (a == "--out") out = argv[i + 1];
-    else {
+    if (a == "--task") {
+      task = argv[i + 1];
+    } else if (a == "--episodes") {
+      episodes = std::stoi(argv[i + 1]);
+    } else if (a == "--distinct") {
+      distinct = std::stoi(argv[i + 1]);
+    } else if (a == "--out") {
+      out = argv[i + 1];
+    } else {
       std::cerr << "decompose_bench: unknown option " << a << "\n";
       return 2;
     }
@@ -82,13 +86,15 @@ int main(int argc, char** argv) {
         "demonstrations, repeated) are read from HDF5, keyframes discovered, segmented, labelled, checked on "
         "the recorded states and written as atomic datasets with the instruction library. Wall time of "
         "`decompose::Decompose`, one thread; generation not included.\n\n"
-        "| images in the source | granularity | segments | validated | seconds | ms per episode |\n"
-        "|---|---|---|---|---|---|\n",
+        "| images in the source | granularity | segments | validated | frames rendered | seconds | ms per "
+        "episode |\n"
+        "|---|---|---|---|---|---|---|\n",
         task, episodes, distinct, std::thread::hardware_concurrency(), load1, episodes, task, distinct);
     for (demo::ImageMode images : {demo::ImageMode::kNone, demo::ImageMode::kKeyframes}) {
       const std::string label = images == demo::ImageMode::kNone ? "none" : "keyframes (128×128, 4 cameras)";
       const fs::path demos = root / (images == demo::ImageMode::kNone ? "demos_none" : "demos_keyframes");
-      std::cerr << "generating " << distinct << " demonstrations of " << task << " (images " << label << ")\n";
+      std::cerr << "generating " << distinct << " demonstrations of " << task << " (images " << label
+                << ")\n";
       MakeDataset(registry, task, episodes, distinct, images, demos);
       for (decompose::Granularity g : {decompose::Granularity::kFull, decompose::Granularity::kHalf}) {
         decompose::DecomposeOptions options;
@@ -97,13 +103,17 @@ int main(int argc, char** argv) {
         const decompose::DecomposeReport r =
             decompose::Decompose(decompose::ListInputs({demos}), root / "atomic", registry, options);
         const double s = Since(t0);
-        md += fmt::format("| {} | {} | {} | {} | {:.2f} | {:.1f} |\n", label, decompose::GranularityName(g),
-                          r.NumSegments(), r.NumValidSegments(), s, 1e3 * s / episodes);
+        md += fmt::format("| {} | {} | {} | {} | {} | {:.2f} | {:.1f} |\n", label,
+                          decompose::GranularityName(g), r.NumSegments(), r.NumValidSegments(),
+                          r.images_rendered, s, 1e3 * s / episodes);
         fs::remove_all(root / "atomic");
       }
     }
-    md += "\nWith keyframe images the decomposer renders the four cameras at every discovered keyframe the "
-          "demonstrator did not record (about twice as many keyframes); that rendering dominates its time.\n";
+    md +=
+        "\nWith keyframe images the decomposer renders the four cameras (RGB, depth, mask) at every "
+        "discovered "
+        "keyframe and segment start the demonstrator recorded no images at (`frames rendered`); that "
+        "rendering and the image I/O dominate its time (`--no-render` skips it).\n";
     fs::remove_all(root);
     std::cout << md;
     if (!out.empty()) std::ofstream(out) << md;

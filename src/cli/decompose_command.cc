@@ -50,9 +50,9 @@ int RunDecompose(const DecomposeArgs& args) {
   }
   const int left_out = report.NumSegments() - report.NumValidSegments() + report.NumRejectedEpisodes();
   if (left_out > 0) {
-    std::cerr << fmt::format("decobench decompose: {} of {} segments and {} episodes left out (listed above)\n",
-                             report.NumSegments() - report.NumValidSegments(), report.NumSegments(),
-                             report.NumRejectedEpisodes());
+    std::cerr << fmt::format(
+        "decobench decompose: {} of {} segments and {} episodes left out (listed above)\n",
+        report.NumSegments() - report.NumValidSegments(), report.NumSegments(), report.NumRejectedEpisodes());
   }
   return args.strict && left_out > 0 ? 1 : 0;
 }
@@ -62,14 +62,16 @@ void AddDecomposeCommand(CLI::App& app, int& exit_code) {
   CLI::App* sub = app.add_subcommand(
       "decompose", "Split source demonstrations into checked atomic datasets and an instruction library");
   sub->add_option("--in", args->in, "Demonstration folders (every *.hdf5 in them) or files")
-      ->required()->delimiter(',');
+      ->required()
+      ->delimiter(',');
   sub->add_option("--out", args->out_dir, "Output folder for <atomic task>.hdf5 and instruction_library.json")
       ->required();
   sub->add_option("--granularity", args->granularity, "full (open-closed-open) or half (one gripper change)")
       ->check(CLI::IsMember({"full", "half"}));
   sub->add_option("--tasks-dir", args->task_dir, "Task folder (default: the shipped tasks/)");
   sub->add_option("--report", args->report, "Also write the Markdown summary to this file");
-  sub->add_option("--stop-velocity", args->stop_velocity, "Keyframe rule: joint speed counted as stopped (rad/s)")
+  sub->add_option("--stop-velocity", args->stop_velocity,
+                  "Keyframe rule: joint speed counted as stopped (rad/s)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--stop-buffer", args->stop_buffer, "Keyframe rule: frames between two stop keyframes")
       ->check(CLI::NonNegativeNumber);

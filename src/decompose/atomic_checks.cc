@@ -87,14 +87,20 @@ double DistanceToBody(const mjModel* m, const mjData* d, int body, const Eigen::
     const double* size = m->geom_size + 3 * g;
     double dist = 0;
     switch (m->geom_type[g]) {
-      case mjGEOM_BOX: dist = PointBoxDistance(local, size); break;
-      case mjGEOM_SPHERE: dist = std::max(0.0, local.norm() - size[0]); break;
+      case mjGEOM_BOX:
+        dist = PointBoxDistance(local, size);
+        break;
+      case mjGEOM_SPHERE:
+        dist = std::max(0.0, local.norm() - size[0]);
+        break;
       case mjGEOM_CAPSULE: {
         const double z = std::clamp(local.z(), -size[1], size[1]);
         dist = std::max(0.0, (local - Eigen::Vector3d(0, 0, z)).norm() - size[0]);
         break;
       }
-      default: dist = std::max(0.0, local.norm() - m->geom_rbound[g]); break;
+      default:
+        dist = std::max(0.0, local.norm() - m->geom_rbound[g]);
+        break;
     }
     best = std::min(best, dist);
   }
@@ -121,8 +127,8 @@ AtomicChecks::Bound& AtomicChecks::Get(const std::string& atomic_task, const tas
   if (it != bound_.end()) return *it->second;
   const task::TaskSpec& spec = registry_.Get(atomic_task);
   if (spec.kind != task::TaskKind::kAtomic) {
-    throw std::invalid_argument(fmt::format("'{}' is a {} task, not an atomic one", atomic_task,
-                                            task::TaskKindName(spec.kind)));
+    throw std::invalid_argument(
+        fmt::format("'{}' is a {} task, not an atomic one", atomic_task, task::TaskKindName(spec.kind)));
   }
   auto& bound_task = tasks_[atomic_task];
   if (!bound_task) bound_task = std::make_unique<task::BoundTask>(spec, model_);
@@ -162,7 +168,8 @@ bool AtomicChecks::Succeeded(const sim::Simulation& sim, const std::string& atom
 CheckResult AtomicChecks::Engaged(const sim::Simulation& sim, const std::string& atomic_task,
                                   const task::Fields& fields) {
   Bound& b = Get(atomic_task, fields);
-  if (sim.m() != model_->get()) throw std::invalid_argument("AtomicChecks: the simulation runs another model");
+  if (sim.m() != model_->get())
+    throw std::invalid_argument("AtomicChecks: the simulation runs another model");
   const robot::PandaHandles& handles = handles_;
   const double opening = handles.FingerOpening(sim.d());
   const std::string body = sim.model().Name(mjOBJ_BODY, b.target_body);

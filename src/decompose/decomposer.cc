@@ -68,7 +68,8 @@ struct EpisodeDecomposer::Impl {
 
 EpisodeDecomposer::EpisodeDecomposer(const task::TaskRegistry& registry, sim::ModelPtr model,
                                      DecomposeOptions options)
-    : registry_(registry), options_(std::move(options)),
+    : registry_(registry),
+      options_(std::move(options)),
       impl_(std::make_unique<Impl>(registry, std::move(model))) {}
 
 EpisodeDecomposer::~EpisodeDecomposer() = default;
@@ -79,8 +80,8 @@ void EpisodeDecomposer::Restore(const dataset::Frame& frame, const std::string& 
   try {
     impl_->sim.RestoreState(sim::State::Unflatten(impl_->sim.m(), frame.sim_state));
   } catch (const std::exception& e) {
-    throw std::runtime_error(fmt::format("{}: the recorded simulator state does not fit the scene: {}",
-                                         where, e.what()));
+    throw std::runtime_error(
+        fmt::format("{}: the recorded simulator state does not fit the scene: {}", where, e.what()));
   }
   impl_->sim.Forward();
 }
@@ -98,14 +99,14 @@ EpisodeDecomposition EpisodeDecomposer::Decompose(const dataset::Episode& episod
     return d;
   }
   if (episode.variation < 0 || episode.variation >= std::max(1, spec->num_variations())) {
-    d.rejected = fmt::format("variation {} does not exist (task '{}' has {})", episode.variation,
-                             spec->id, spec->num_variations());
+    d.rejected = fmt::format("variation {} does not exist (task '{}' has {})", episode.variation, spec->id,
+                             spec->num_variations());
     return d;
   }
   if (!spec->variations.empty() && spec->variations[episode.variation].name != episode.variation_name) {
-    d.rejected = fmt::format("variation {} is named '{}' in the episode but '{}' in {}", episode.variation,
-                             episode.variation_name, spec->variations[episode.variation].name,
-                             spec->file.string());
+    d.rejected =
+        fmt::format("variation {} is named '{}' in the episode but '{}' in {}", episode.variation,
+                    episode.variation_name, spec->variations[episode.variation].name, spec->file.string());
     return d;
   }
   if (!episode.success) {
@@ -127,15 +128,20 @@ EpisodeDecomposition EpisodeDecomposer::Decompose(const dataset::Episode& episod
   std::vector<std::string> declared;
   for (const auto& s : steps) declared.push_back(s.task);
   if (!episode.skill_chain.empty() && episode.skill_chain != declared) {
-    d.notes.push_back(fmt::format("the recorded skill_chain {} differs from the chain {} declared in {}; "
-                                  "segments are labelled with the declared one",
-                                  ChainText(episode.skill_chain), ChainText(declared), spec->file.string()));
+    d.notes.push_back(
+        fmt::format("the recorded skill_chain {} differs from the chain {} declared in {}; "
+                    "segments are labelled with the declared one",
+                    ChainText(episode.skill_chain), ChainText(declared), spec->file.string()));
   }
 
   impl_->gripper = GripperSignal(episode, options_.keyframes);
   d.keyframes = DiscoverKeyframes(episode, options_.keyframes);
   d.segmentation = SegmentInteractions(impl_->gripper, d.keyframes, options_.granularity);
-  for (const Segment& s : d.segmentation.segments) d.segments.push_back({s});
+  for (const Segment& s : d.segmentation.segments) {
+    LabelledSegment labelled;
+    labelled.segment = s;
+    d.segments.push_back(std::move(labelled));
+  }
 
   const bool half = options_.granularity == Granularity::kHalf;
   const size_t expected = steps.size() * (half ? 2 : 1);
@@ -151,9 +157,9 @@ EpisodeDecomposition EpisodeDecomposer::Decompose(const dataset::Episode& episod
   } else if (half) {
     for (size_t i = 0; i < d.segments.size() && mismatch.empty(); ++i) {
       if (d.segments[i].segment.half != static_cast<int>(i % 2)) {
-        mismatch = fmt::format("chain mismatch: half segment {} {} the gripper where the chain expects it to {}",
-                               i, d.segments[i].segment.half == 0 ? "closes" : "opens",
-                               i % 2 == 0 ? "close" : "open");
+        mismatch =
+            fmt::format("chain mismatch: half segment {} {} the gripper where the chain expects it to {}", i,
+                        d.segments[i].segment.half == 0 ? "closes" : "opens", i % 2 == 0 ? "close" : "open");
       }
     }
   }
@@ -185,9 +191,10 @@ void EpisodeDecomposer::Check(const dataset::Episode& episode, const EpisodeDeco
   try {
     const task::TaskSpec& atomic = registry_.Get(task);
     if (seg.half >= 0 && atomic.half_instructions.size() != 2) {
-      return fail(fmt::format("atomic task '{}' declares {} half_instructions (2 needed for half "
-                              "granularity) in {}",
-                              task, atomic.half_instructions.size(), atomic.file.string()));
+      return fail(
+          fmt::format("atomic task '{}' declares {} half_instructions (2 needed for half "
+                      "granularity) in {}",
+                      task, atomic.half_instructions.size(), atomic.file.string()));
     }
     AtomicChecks& checks = impl_->checks;
     const sim::Simulation& sim = impl_->sim;
@@ -196,9 +203,10 @@ void EpisodeDecomposer::Check(const dataset::Episode& episode, const EpisodeDeco
     Restore(episode.frames[seg.first_frame], where);
     const Pose base = impl_->handles.BasePose(sim.d());
     if (checks.Succeeded(sim, task, fields, &explain)) {
-      return fail(fmt::format("the success predicates of {} already hold at the segment's first frame "
-                              "(source frame {}): {}",
-                              task, seg.first_frame, explain));
+      return fail(
+          fmt::format("the success predicates of {} already hold at the segment's first frame "
+                      "(source frame {}): {}",
+                      task, seg.first_frame, explain));
     }
     s.start_pose = base.Inverse() * Pose::FromXyzXyzw(episode.frames[seg.first_frame].tcp_pose);
 
@@ -222,17 +230,19 @@ void EpisodeDecomposer::Check(const dataset::Episode& episode, const EpisodeDeco
     }
     if (seg.half == 0) {
       if (checks.Succeeded(sim, task, fields, &explain)) {
-        return fail(fmt::format("the success predicates of {} already hold when the gripper closes "
-                                "(source frame {}): {}",
-                                task, settled, explain));
+        return fail(
+            fmt::format("the success predicates of {} already hold when the gripper closes "
+                        "(source frame {}): {}",
+                        task, settled, explain));
       }
       Restore(episode.frames[seg.last_frame], where);
     } else {
       Restore(episode.frames[seg.last_frame], where);
       if (!checks.Succeeded(sim, task, fields, &explain)) {
-        return fail(fmt::format("the success predicates of {} do not hold at the segment's last frame "
-                                "(source frame {}): {}",
-                                task, seg.last_frame, explain));
+        return fail(
+            fmt::format("the success predicates of {} do not hold at the segment's last frame "
+                        "(source frame {}): {}",
+                        task, seg.last_frame, explain));
       }
     }
     const Pose tcp = Pose::FromXyzXyzw(episode.frames[seg.last_frame].tcp_pose);
@@ -245,9 +255,8 @@ void EpisodeDecomposer::Check(const dataset::Episode& episode, const EpisodeDeco
 }
 
 dataset::Episode EpisodeDecomposer::AtomicEpisode(const dataset::Episode& source,
-                                                  const EpisodeDecomposition& d,
-                                                  const LabelledSegment& s, int index,
-                                                  int instruction_choice) {
+                                                  const EpisodeDecomposition& d, const LabelledSegment& s,
+                                                  int index, int instruction_choice) {
   if (!s.valid) {
     throw std::invalid_argument(fmt::format("{} segment {}: not a valid segment", d.source, s.segment.index));
   }
@@ -265,8 +274,8 @@ dataset::Episode EpisodeDecomposer::AtomicEpisode(const dataset::Episode& source
       seg.half < 0 ? atomic.InstructionsFor(s.step.fields)
                    : std::vector<std::string>{atomic.HalfInstructionsFor(s.step.fields).at(seg.half)};
   if (instructions.empty()) {
-    throw std::invalid_argument(fmt::format("atomic task '{}' has no instructions ({})", atomic.id,
-                                            atomic.file.string()));
+    throw std::invalid_argument(
+        fmt::format("atomic task '{}' has no instructions ({})", atomic.id, atomic.file.string()));
   }
   ep.instruction = instructions[static_cast<size_t>(instruction_choice) % instructions.size()];
   ep.skill_chain = {s.dataset_task};
@@ -344,9 +353,10 @@ bool EpisodeDecomposer::InContact(const dataset::Frame& frame) {
   return contact;
 }
 
-void EpisodeDecomposer::RenderMissingImages(dataset::Episode& episode, const std::vector<int>& frames,
-                                            const std::vector<dataset::CameraSpec>& cameras) {
-  if (cameras.empty()) return;
+int EpisodeDecomposer::RenderMissingImages(dataset::Episode& episode, const std::vector<int>& frames,
+                                           const std::vector<dataset::CameraSpec>& cameras) {
+  if (cameras.empty()) return 0;
+  int rendered = 0;
   std::vector<render::CameraSpec> specs;
   for (const auto& c : cameras) specs.push_back({c.name, c.width, c.height});
   for (int f : frames) {
@@ -355,9 +365,12 @@ void EpisodeDecomposer::RenderMissingImages(dataset::Episode& episode, const std
     if (!impl_->renderer) impl_->renderer = std::make_unique<render::Renderer>(impl_->model);
     Restore(frame, fmt::format("{} frame {}", episode.task_id, f));
     for (render::CameraFrame& c : impl_->renderer->RenderAll(impl_->sim.d(), specs)) {
-      frame.cameras.push_back({std::move(c.rgb), std::move(c.depth), std::move(c.segmentation), c.extrinsics});
+      frame.cameras.push_back(
+          {std::move(c.rgb), std::move(c.depth), std::move(c.segmentation), c.extrinsics});
     }
+    ++rendered;
   }
+  return rendered;
 }
 
 PoseStats ComputePoseStats(const std::vector<Pose>& poses) {
@@ -401,8 +414,8 @@ int DecomposeReport::NumValidSegments() const {
 }
 
 int DecomposeReport::NumRejectedEpisodes() const {
-  return static_cast<int>(std::count_if(episodes.begin(), episodes.end(),
-                                        [](const auto& e) { return !e.rejected.empty(); }));
+  return static_cast<int>(
+      std::count_if(episodes.begin(), episodes.end(), [](const auto& e) { return !e.rejected.empty(); }));
 }
 
 std::string DecomposeReport::ToMarkdown() const {
@@ -421,7 +434,15 @@ std::string DecomposeReport::ToMarkdown() const {
   md += fmt::format("{} source episodes → {} segments, {} validated ({:.1f} %), in {:.2f} s.\n\n",
                     episodes.size(), NumSegments(), NumValidSegments(),
                     NumSegments() ? 100.0 * NumValidSegments() / NumSegments() : 0.0, seconds);
-  md += "| source task | episodes | episodes left out | segments | validated | % |\n|---|---|---|---|---|---|\n";
+  if (images_rendered > 0) {
+    md += fmt::format(
+        "Images rendered at {} discovered keyframes and segment starts the source recorded "
+        "no images at.\n\n",
+        images_rendered);
+  }
+  md +=
+      "| source task | episodes | episodes left out | segments | validated | % "
+      "|\n|---|---|---|---|---|---|\n";
   for (const auto& [task, r] : rows) {
     md += fmt::format("| {} | {} | {} | {} | {} | {:.1f} |\n", task, r.episodes, r.rejected, r.segments,
                       r.valid, r.segments ? 100.0 * r.valid / r.segments : 0.0);
@@ -439,7 +460,9 @@ std::string DecomposeReport::ToMarkdown() const {
       continue;
     }
     for (const auto& s : e.segments) {
-      if (!s.valid) left_out += fmt::format("- {} segment {} ({}): {}\n", e.source, s.segment.index, s.dataset_task, s.reason);
+      if (!s.valid)
+        left_out +=
+            fmt::format("- {} segment {} ({}): {}\n", e.source, s.segment.index, s.dataset_task, s.reason);
     }
   }
   if (!left_out.empty()) md += "\nLeft out and notes:\n\n" + left_out;
@@ -455,7 +478,8 @@ std::vector<fs::path> ListInputs(const std::vector<fs::path>& in) {
         if (entry.is_regular_file() && entry.path().extension() == ".hdf5") found.push_back(entry.path());
       }
       if (found.empty()) {
-        throw std::invalid_argument(fmt::format("--in {}: the directory holds no *.hdf5 datasets", p.string()));
+        throw std::invalid_argument(
+            fmt::format("--in {}: the directory holds no *.hdf5 datasets", p.string()));
       }
       std::sort(found.begin(), found.end());
       files.insert(files.end(), found.begin(), found.end());
@@ -501,15 +525,16 @@ DecomposeReport Decompose(const std::vector<fs::path>& inputs, const fs::path& o
     }
     const dataset::DatasetInfo& info = reader->info();
     if (!registry.Find(info.task_id)) {
-      throw std::runtime_error(fmt::format(
-          "{}: task '{}' is not in the task registry (pass --tasks-dir with its task file)",
-          path.string(), info.task_id));
+      throw std::runtime_error(
+          fmt::format("{}: task '{}' is not in the task registry (pass --tasks-dir with its task file)",
+                      path.string(), info.task_id));
     }
     sim::ModelPtr model;
     try {
       model = sim::Model::FromXmlString(info.scene_xml, fs::path(kAssetDir) / "scenes", path.string());
     } catch (const std::exception& e) {
-      throw std::runtime_error(fmt::format("{}: the stored scene_xml does not compile: {}", path.string(), e.what()));
+      throw std::runtime_error(
+          fmt::format("{}: the stored scene_xml does not compile: {}", path.string(), e.what()));
     }
     EpisodeDecomposer decomposer(registry, model, options);
     const bool with_images = !info.cameras.empty();
@@ -531,6 +556,18 @@ DecomposeReport Decompose(const std::vector<fs::path>& inputs, const fs::path& o
       } else {
         d = decomposer.Decompose(episode, source);
       }
+      if (options.render_missing_images && info.images_at_keyframes_only) {
+        // Once per source frame: consecutive segments share their boundary frame.
+        std::vector<int> frames;
+        for (const LabelledSegment& s : d.segments) {
+          if (!s.valid) continue;
+          frames.push_back(s.segment.first_frame);
+          frames.insert(frames.end(), s.segment.keyframes.begin(), s.segment.keyframes.end());
+        }
+        std::sort(frames.begin(), frames.end());
+        frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
+        report.images_rendered += decomposer.RenderMissingImages(episode, frames, info.cameras);
+      }
       for (const LabelledSegment& s : d.segments) {
         if (!s.valid) continue;
         Output& out = outputs[s.dataset_task];
@@ -545,17 +582,12 @@ DecomposeReport Decompose(const std::vector<fs::path>& inputs, const fs::path& o
           out.info = atomic_info;
           out.first_source = path;
         } else if (const std::string diff = dataset::LayoutDifference(out.info, atomic_info); !diff.empty()) {
-          throw std::runtime_error(fmt::format(
-              "{}: its dataset layout differs from {}, the first source of atomic task {} ({}); "
-              "generate all sources with the same --images/--width/--height/--rate",
-              path.string(), out.first_source.string(), s.dataset_task, diff));
+          throw std::runtime_error(
+              fmt::format("{}: its dataset layout differs from {}, the first source of atomic task {} ({}); "
+                          "generate all sources with the same --images/--width/--height/--rate",
+                          path.string(), out.first_source.string(), s.dataset_task, diff));
         }
         dataset::Episode atomic = decomposer.AtomicEpisode(episode, d, s, out.next, out.next);
-        if (options.render_missing_images && info.images_at_keyframes_only) {
-          std::vector<int> frames = {0};
-          for (const auto& k : atomic.keyframes) frames.push_back(k.frame_index);
-          decomposer.RenderMissingImages(atomic, frames, info.cameras);
-        }
         out.writer->WriteEpisode(atomic);
         ++out.next;
       }

@@ -43,8 +43,9 @@ InstructionLibraryFile BuildLibrary(const DecomposeReport& report, const task::T
         v.fields = s.step.fields;
         v.full_instructions = atomic.InstructionsFor(s.step.fields);
         v.half_instructions = atomic.HalfInstructionsFor(s.step.fields);
-        v.instructions = s.segment.half < 0 ? v.full_instructions
-                                            : std::vector<std::string>{v.half_instructions.at(s.segment.half)};
+        v.instructions = s.segment.half < 0
+                             ? v.full_instructions
+                             : std::vector<std::string>{v.half_instructions.at(s.segment.half)};
         v.goal_frame = s.goal_frame;
         entry.variations.push_back(std::move(v));
         it = entry.variations.end() - 1;

@@ -31,7 +31,8 @@ ReplayTarget TargetOfEpisode(const task::TaskRegistry& registry, const dataset::
   }
   t.atomic_task = atomic->second;
   if (!registry.Find(t.atomic_task)) {
-    throw std::invalid_argument(fmt::format("{}: atomic_task '{}' is not in the task registry", where, t.atomic_task));
+    throw std::invalid_argument(
+        fmt::format("{}: atomic_task '{}' is not in the task registry", where, t.atomic_task));
   }
   auto fields = x.find("fields");
   auto half = x.find("half");
@@ -42,7 +43,8 @@ ReplayTarget TargetOfEpisode(const task::TaskRegistry& registry, const dataset::
     t.fields = nlohmann::json::parse(fields->second).get<task::Fields>();
     t.half = std::stoi(half->second) - 1;
   } catch (const std::exception& e) {
-    throw std::invalid_argument(fmt::format("{}: malformed 'fields' or 'half' attribute: {}", where, e.what()));
+    throw std::invalid_argument(
+        fmt::format("{}: malformed 'fields' or 'half' attribute: {}", where, e.what()));
   }
   if (t.half < -1 || t.half > 1) {
     throw std::invalid_argument(fmt::format("{}: attribute 'half' must be 0, 1 or 2", where));
@@ -60,7 +62,8 @@ struct Replayer::Impl {
 };
 
 Replayer::Replayer(const task::TaskRegistry& registry, sim::ModelPtr model, ReplayOptions options)
-    : registry_(registry), options_(std::move(options)),
+    : registry_(registry),
+      options_(std::move(options)),
       impl_(std::make_unique<Impl>(registry, std::move(model), options_.executor)) {}
 
 Replayer::~Replayer() = default;
@@ -132,11 +135,14 @@ std::map<std::string, std::pair<int, int>> ReplayReport::PerTask() const {
 
 std::string ReplayReport::ToMarkdown(const std::string& command) const {
   std::string md = "## Replay of atomic datasets\n\n";
-  md += fmt::format("Produced by `{}` in {:.1f} s: each episode's recorded start state is restored, its "
-                    "keyframes are re-executed with the keyframe executor and the atomic task is judged "
-                    "on the final state.\n\n",
-                    command, seconds);
-  md += "| atomic dataset | replayed | success | rate | mean sim s | mean wall s |\n|---|---|---|---|---|---|\n";
+  md += fmt::format(
+      "Produced by `{}` in {:.1f} s: each episode's recorded start state is restored, its "
+      "keyframes are re-executed with the keyframe executor and the atomic task is judged "
+      "on the final state.\n\n",
+      command, seconds);
+  md +=
+      "| atomic dataset | replayed | success | rate | mean sim s | mean wall s "
+      "|\n|---|---|---|---|---|---|\n";
   std::map<std::string, std::pair<double, double>> time;
   for (const auto& o : outcomes) {
     time[o.task].first += o.sim_seconds;
@@ -177,8 +183,8 @@ std::vector<fs::path> ListAtomicDatasets(const fs::path& dir, const std::string&
   }
   std::string known;
   for (const auto& p : all) known += " " + p.stem().string();
-  throw std::invalid_argument(fmt::format("--task {}: no {}.hdf5 in {} (datasets:{})", task, task,
-                                          dir.string(), known));
+  throw std::invalid_argument(
+      fmt::format("--task {}: no {}.hdf5 in {} (datasets:{})", task, task, dir.string(), known));
 }
 
 ReplayReport ReplayDatasets(const std::vector<fs::path>& files, const task::TaskRegistry& registry,
@@ -195,9 +201,11 @@ ReplayReport ReplayDatasets(const std::vector<fs::path>& files, const task::Task
     }
     sim::ModelPtr model;
     try {
-      model = sim::Model::FromXmlString(reader->info().scene_xml, fs::path(kAssetDir) / "scenes", file.string());
+      model =
+          sim::Model::FromXmlString(reader->info().scene_xml, fs::path(kAssetDir) / "scenes", file.string());
     } catch (const std::exception& e) {
-      throw std::runtime_error(fmt::format("{}: the stored scene_xml does not compile: {}", file.string(), e.what()));
+      throw std::runtime_error(
+          fmt::format("{}: the stored scene_xml does not compile: {}", file.string(), e.what()));
     }
     Replayer replayer(registry, model, options);
     int done = 0;

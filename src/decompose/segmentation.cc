@@ -43,8 +43,8 @@ Segment MakeSegment(int first, int last, const std::vector<int>& keyframes) {
 
 }  // namespace
 
-Segmentation SegmentInteractions(const std::vector<int>& gripper_open,
-                                 const std::vector<int>& keyframes, Granularity granularity) {
+Segmentation SegmentInteractions(const std::vector<int>& gripper_open, const std::vector<int>& keyframes,
+                                 Granularity granularity) {
   const int n = static_cast<int>(gripper_open.size());
   if (n == 0) throw std::invalid_argument("segmentation: the demonstration has no frames");
   for (size_t i = 0; i < keyframes.size(); ++i) {
@@ -87,8 +87,8 @@ Segmentation SegmentInteractions(const std::vector<int>& gripper_open,
   size_t c = 0;
   int first = 0;
   if (!changes[0].closes) {
-    out.problems.push_back(fmt::format(
-        "starts closed: the opening at frame {} completes no interaction", changes[0].frame));
+    out.problems.push_back(
+        fmt::format("starts closed: the opening at frame {} completes no interaction", changes[0].frame));
     first = changes[0].frame;
     c = 1;
   }
@@ -104,8 +104,8 @@ Segmentation SegmentInteractions(const std::vector<int>& gripper_open,
     first = changes[c + 1].frame;
   }
   if (c < changes.size()) {
-    out.problems.push_back(fmt::format(
-        "ends closed: the interaction that closes at frame {} is incomplete", changes[c].frame));
+    out.problems.push_back(
+        fmt::format("ends closed: the interaction that closes at frame {} is incomplete", changes[c].frame));
   }
   return out;
 }

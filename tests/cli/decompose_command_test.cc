@@ -64,7 +64,8 @@ TEST(DecomposeCommandTest, DecomposesReplaysAndReportsAtBothGranularities) {
   EXPECT_THAT(Read(In("decompose.md")), HasSubstr("2 validated (100.0 %)"));
   EXPECT_THAT(Read(In("atomic") / "instruction_library.json"), HasSubstr("\"open the bottom drawer\""));
 
-  const CliRun r = Decobench("replay --in " + In("atomic").string() + " --report " + In("replay.md").string());
+  const CliRun r =
+      Decobench("replay --in " + In("atomic").string() + " --report " + In("replay.md").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("| open_drawer | 1 | 1 | 100.0 % |"));
   EXPECT_THAT(r.output, HasSubstr("| put_in_opened_drawer | 1 | 1 | 100.0 % |"));
@@ -87,7 +88,8 @@ TEST(DecomposeCommandTest, DecomposesReplaysAndReportsAtBothGranularities) {
 
 TEST(DecomposeCommandTest, MissingInputFailsNamingIt) {
   Fresh("missing");
-  const CliRun d = Decobench("decompose --in " + Dir("nowhere").string() + " --out " + Dir("missing").string());
+  const CliRun d =
+      Decobench("decompose --in " + Dir("nowhere").string() + " --out " + Dir("missing").string());
   EXPECT_NE(d.exit_code, 0);
   EXPECT_THAT(d.output, HasSubstr(Dir("nowhere").string()));
   EXPECT_THAT(d.output, HasSubstr("no such file or directory"));
@@ -96,7 +98,8 @@ TEST(DecomposeCommandTest, MissingInputFailsNamingIt) {
 TEST(DecomposeCommandTest, CorruptInputFailsNamingTheFile) {
   Fresh("corrupt");
   std::ofstream(Dir("corrupt") / "put_item_in_drawer.hdf5") << "this is not HDF5";
-  const CliRun d = Decobench("decompose --in " + Dir("corrupt").string() + " --out " + Dir("corrupt_out").string());
+  const CliRun d =
+      Decobench("decompose --in " + Dir("corrupt").string() + " --out " + Dir("corrupt_out").string());
   EXPECT_NE(d.exit_code, 0);
   EXPECT_THAT(d.output, HasSubstr((Dir("corrupt") / "put_item_in_drawer.hdf5").string()));
   EXPECT_THAT(d.output, Not(HasSubstr("Segmentation fault")));

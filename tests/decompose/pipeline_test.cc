@@ -81,7 +81,8 @@ Decompositions Prepare() {
     dataset::DatasetWriter writer(DemoDir(), generator.Info("pipeline_test"), w);
     dataset::Episode episode;
     const demo::EpisodeOutcome out = generator.Run(s.episode, 0, &episode);
-    if (!out.success) throw std::runtime_error(s.task + ": the scripted demonstration failed: " + out.failure);
+    if (!out.success)
+      throw std::runtime_error(s.task + ": the scripted demonstration failed: " + out.failure);
     writer.WriteEpisode(episode);
     writer.Finalize(true);
   }
@@ -287,7 +288,8 @@ void MislabelledChainIsDetectedAndReported(const Decompositions& run) {
   const task::TaskRegistry swapped = task::TaskRegistry::Load(TasksWith(
       "tasks_swapped", "put_item_in_drawer.yaml",
       "  - {task: open_drawer, o: \"{o}\"}\n  - {task: put_in_opened_drawer, o: \"{o}\", object: block_a}\n",
-      "  - {task: put_in_opened_drawer, o: \"{o}\", object: block_a}\n  - {task: open_drawer, o: \"{o}\"}\n"));
+      "  - {task: put_in_opened_drawer, o: \"{o}\", object: block_a}\n  - {task: open_drawer, o: "
+      "\"{o}\"}\n"));
   const DecomposeReport r = Decompose({DemoDir() / "put_item_in_drawer.hdf5"}, Root() / "swapped", swapped,
                                       Options(Granularity::kFull));
   ASSERT_EQ(r.episodes.size(), 1u);
@@ -308,10 +310,11 @@ void MislabelledChainIsDetectedAndReported(const Decompositions& run) {
 }
 
 void ChainOfTheWrongLengthRejectsTheEpisode(const Decompositions& run) {
-  const task::TaskRegistry longer = task::TaskRegistry::Load(TasksWith(
-      "tasks_longer", "put_item_in_drawer.yaml",
-      "  - {task: put_in_opened_drawer, o: \"{o}\", object: block_a}\n",
-      "  - {task: put_in_opened_drawer, o: \"{o}\", object: block_a}\n  - {task: close_drawer, o: \"{o}\"}\n"));
+  const task::TaskRegistry longer =
+      task::TaskRegistry::Load(TasksWith("tasks_longer", "put_item_in_drawer.yaml",
+                                         "  - {task: put_in_opened_drawer, o: \"{o}\", object: block_a}\n",
+                                         "  - {task: put_in_opened_drawer, o: \"{o}\", object: block_a}\n  - "
+                                         "{task: close_drawer, o: \"{o}\"}\n"));
   const DecomposeReport r = Decompose({DemoDir() / "put_item_in_drawer.hdf5"}, Root() / "longer", longer,
                                       Options(Granularity::kFull));
   ASSERT_EQ(r.episodes.size(), 1u);
@@ -433,9 +436,10 @@ TEST(PipelineTest, KeyframesOnlyImagesAreRenderedAtEveryDiscoveredKeyframe) {
   writer.WriteEpisode(episode);
   writer.Finalize(true);
 
-  const DecomposeReport r = Decompose({demos / "open_drawer.hdf5"}, root / "images", Registry(),
-                                      Options(Granularity::kFull));
+  const DecomposeReport r =
+      Decompose({demos / "open_drawer.hdf5"}, root / "images", Registry(), Options(Granularity::kFull));
   ASSERT_EQ(r.NumValidSegments(), 1);
+  EXPECT_GT(r.images_rendered, 0);
   dataset::DatasetReader reader(root / "images" / "open_drawer.hdf5");
   EXPECT_TRUE(reader.info().images_at_keyframes_only);
   const dataset::Episode atomic = reader.ReadEpisode(0, true);
@@ -451,8 +455,8 @@ TEST(PipelineTest, KeyframesOnlyImagesAreRenderedAtEveryDiscoveredKeyframe) {
   copy.task_id = "copy";
   copy.frames = {episode.frames[f]};
   copy.frames[0].cameras.clear();
-  EpisodeDecomposer decomposer(Registry(), sim::Model::FromXmlString(reader.info().scene_xml,
-                                                                     fs::path(kAssetDir) / "scenes"));
+  EpisodeDecomposer decomposer(
+      Registry(), sim::Model::FromXmlString(reader.info().scene_xml, fs::path(kAssetDir) / "scenes"));
   decomposer.RenderMissingImages(copy, {0}, reader.info().cameras);
   ASSERT_EQ(copy.frames[0].cameras.size(), 4u);
   for (size_t c = 0; c < 4; ++c) {

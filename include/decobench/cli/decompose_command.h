@@ -2,7 +2,6 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
-
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -12,14 +11,14 @@ namespace decobench::cli {
 struct DecomposeArgs {
   std::vector<std::filesystem::path> in;  // dataset folders or files
   std::filesystem::path out_dir;
-  std::string granularity = "full";       // full | half
-  std::filesystem::path task_dir;         // defaults to the shipped tasks/
-  std::filesystem::path report;           // also write the Markdown summary here
-  double stop_velocity = 0.1;             // keyframe rule: rad/s
-  int stop_buffer = 4;                    // keyframe rule: frames
-  int min_gripper_run = 4;                // gripper flicker shorter than this is ignored
-  bool no_render = false;                 // do not render images at discovered keyframes
-  bool strict = false;                    // exit 1 when any episode or segment is left out
+  std::string granularity = "full";  // full | half
+  std::filesystem::path task_dir;    // defaults to the shipped tasks/
+  std::filesystem::path report;      // also write the Markdown summary here
+  double stop_velocity = 0.1;        // keyframe rule: rad/s
+  int stop_buffer = 4;               // keyframe rule: frames
+  int min_gripper_run = 4;           // gripper flicker shorter than this is ignored
+  bool no_render = false;            // do not render images at discovered keyframes
+  bool strict = false;               // exit 1 when any episode or segment is left out
   std::string command_line = "decobench decompose";
 };
 

@@ -59,17 +59,16 @@ class AtomicChecks {
   // True when every success predicate of `atomic_task` (bound for `fields`) holds in `sim`'s
   // current state; `explain` (optional) receives one line per predicate with its value. Throws
   // task::TaskSpecError when the task cannot be bound to this scene.
-  bool Succeeded(const sim::Simulation& sim, const std::string& atomic_task,
-                 const task::Fields& fields, std::string* explain = nullptr);
+  bool Succeeded(const sim::Simulation& sim, const std::string& atomic_task, const task::Fields& fields,
+                 std::string* explain = nullptr);
 
   // The closing half is right: the gripper is closed and engages the task's target body (see
   // InteractionTarget) in `sim`'s current state.
-  CheckResult Engaged(const sim::Simulation& sim, const std::string& atomic_task,
-                      const task::Fields& fields);
+  CheckResult Engaged(const sim::Simulation& sim, const std::string& atomic_task, const task::Fields& fields);
 
   // The world pose of the task's goal frame in `sim`'s current state, and its name.
-  Pose GoalFrame(const sim::Simulation& sim, const std::string& atomic_task,
-                 const task::Fields& fields, std::string* name = nullptr);
+  Pose GoalFrame(const sim::Simulation& sim, const std::string& atomic_task, const task::Fields& fields,
+                 std::string* name = nullptr);
 
  private:
   struct Bound;

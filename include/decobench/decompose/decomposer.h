@@ -51,11 +51,11 @@ struct LabelledSegment {
   task::AtomicStep step;
   std::string dataset_task;  // DatasetTaskId(step.task, segment.half)
   bool valid = false;
-  std::string reason;     // why the segment is left out ("" when valid)
-  int grasp_frame = -1;   // source frame at which the closed fingers had settled
-  Pose start_pose;        // TCP at the first frame, robot base frame
-  Pose goal_pose;         // TCP at the last keyframe, robot base frame
-  Pose goal_in_frame;     // the same TCP in the goal frame (AtomicChecks::GoalFrame)
+  std::string reason;    // why the segment is left out ("" when valid)
+  int grasp_frame = -1;  // source frame at which the closed fingers had settled
+  Pose start_pose;       // TCP at the first frame, robot base frame
+  Pose goal_pose;        // TCP at the last keyframe, robot base frame
+  Pose goal_in_frame;    // the same TCP in the goal frame (AtomicChecks::GoalFrame)
   std::string goal_frame;
 };
 
@@ -81,8 +81,7 @@ class EpisodeDecomposer {
  public:
   // `model` is the scene the episodes were recorded in (e.g. compiled from the dataset's
   // scene_xml).
-  EpisodeDecomposer(const task::TaskRegistry& registry, sim::ModelPtr model,
-                    DecomposeOptions options = {});
+  EpisodeDecomposer(const task::TaskRegistry& registry, sim::ModelPtr model, DecomposeOptions options = {});
   ~EpisodeDecomposer();
 
   // Discovers keyframes, segments, labels each segment from the task's declared chain and checks
@@ -96,9 +95,9 @@ class EpisodeDecomposer {
                                  const LabelledSegment& segment, int index, int instruction_choice);
 
   // Renders images at `frames` (indices into episode.frames) that have none, from their
-  // recorded states, with the given dataset cameras.
-  void RenderMissingImages(dataset::Episode& episode, const std::vector<int>& frames,
-                           const std::vector<dataset::CameraSpec>& cameras);
+  // recorded states, with the given dataset cameras; returns how many frames it rendered.
+  int RenderMissingImages(dataset::Episode& episode, const std::vector<int>& frames,
+                          const std::vector<dataset::CameraSpec>& cameras);
 
   // The checks bound to this decomposer's model.
   AtomicChecks& checks();
@@ -122,9 +121,9 @@ class EpisodeDecomposer {
 struct PoseStats {
   int count = 0;
   Eigen::Vector3d position_mean = Eigen::Vector3d::Zero();
-  Eigen::Vector3d position_std = Eigen::Vector3d::Zero();  // per axis, population std
+  Eigen::Vector3d position_std = Eigen::Vector3d::Zero();                // per axis, population std
   Eigen::Quaterniond orientation_mean = Eigen::Quaterniond::Identity();  // sign-aligned average
-  double orientation_std_deg = 0.0;  // RMS angle to the mean orientation
+  double orientation_std_deg = 0.0;                                      // RMS angle to the mean orientation
 };
 PoseStats ComputePoseStats(const std::vector<Pose>& poses);
 
@@ -137,6 +136,7 @@ struct DecomposeReport {
   std::map<std::string, int> episodes_written;         // dataset task id → atomic episodes
   std::map<std::string, std::filesystem::path> files;  // dataset task id → written file
   std::filesystem::path library;                       // the instruction library file
+  int images_rendered = 0;                             // source frames given images (render_missing_images)
   double seconds = 0.0;                                // wall time of the whole run
 
   int NumSegments() const;

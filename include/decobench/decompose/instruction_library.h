@@ -21,15 +21,15 @@ inline constexpr const char* kLibraryFormat = "decobench-instruction-library-v1"
 
 // One variation (distinct set of chain-step fields) of a library task.
 struct LibraryVariation {
-  std::string name;                              // the atomic task's variation name
-  task::Fields fields;                           // fields the segments were labelled with
-  std::vector<std::string> instructions;         // what this dataset's episodes are labelled with
-  std::vector<std::string> full_instructions;    // the atomic task's instructions
-  std::vector<std::string> half_instructions;    // the atomic task's two half instructions
-  std::string goal_frame;                        // e.g. "drawer_bottom_handle_site"
+  std::string name;                            // the atomic task's variation name
+  task::Fields fields;                         // fields the segments were labelled with
+  std::vector<std::string> instructions;       // what this dataset's episodes are labelled with
+  std::vector<std::string> full_instructions;  // the atomic task's instructions
+  std::vector<std::string> half_instructions;  // the atomic task's two half instructions
+  std::string goal_frame;                      // e.g. "drawer_bottom_handle_site"
   int episodes = 0;
-  PoseStats goal_in_frame;                       // goal pose in goal_frame
-  PoseStats goal_in_base;                        // goal pose in the robot base frame
+  PoseStats goal_in_frame;  // goal pose in goal_frame
+  PoseStats goal_in_base;   // goal pose in the robot base frame
 };
 
 // One dataset task of the library (an atomic task, or one half of one).
@@ -39,8 +39,8 @@ struct LibraryEntry {
   int half = -1;            // -1 full, 0 closing half, 1 opening half
   int cycles = 0;           // gripper changes per episode (2 full, 1 half)
   int episodes = 0;
-  std::string dataset;      // file name of the atomic dataset, relative to the library
-  std::string goal_frame;   // template, e.g. "drawer_{o}_handle_site"
+  std::string dataset;          // file name of the atomic dataset, relative to the library
+  std::string goal_frame;       // template, e.g. "drawer_{o}_handle_site"
   std::string goal_frame_kind;  // "site" or "body"
   PoseStats goal_in_frame;      // over every variation
   PoseStats goal_in_base;

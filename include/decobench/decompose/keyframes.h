@@ -39,7 +39,6 @@ std::vector<int> GripperSignal(const dataset::Episode& episode, const KeyframeOp
 
 // Keyframes of a recorded episode: DiscoverKeyframes on its debounced gripper signal and joint
 // velocities.
-std::vector<int> DiscoverKeyframes(const dataset::Episode& episode,
-                                   const KeyframeOptions& options = {});
+std::vector<int> DiscoverKeyframes(const dataset::Episode& episode, const KeyframeOptions& options = {});
 
 }  // namespace decobench::decompose

@@ -34,8 +34,8 @@ struct Segment {
   // Discovered keyframes k with first_frame < k <= last_frame (source frame indices); the last
   // one is always last_frame.
   std::vector<int> keyframes;
-  int cycles = 0;    // 2 for a full interaction, 1 for a half
-  int half = -1;     // -1 full; 0 = the closing half (open → closed), 1 = the opening half
+  int cycles = 0;  // 2 for a full interaction, 1 for a half
+  int half = -1;   // -1 full; 0 = the closing half (open → closed), 1 = the opening half
   // Frame of the open → closed change of the interaction (an opening half starts at it; -1 if
   // the demonstration starts closed) and of the closed → open change (-1 for a closing half).
   int close_frame = -1;
@@ -62,7 +62,7 @@ struct Segmentation {
 //   previous change, and the last runs to the last frame.
 // Throws std::invalid_argument when the signal length differs from num_frames or the keyframes
 // are out of range.
-Segmentation SegmentInteractions(const std::vector<int>& gripper_open,
-                                 const std::vector<int>& keyframes, Granularity granularity);
+Segmentation SegmentInteractions(const std::vector<int>& gripper_open, const std::vector<int>& keyframes,
+                                 Granularity granularity);
 
 }  // namespace decobench::decompose
