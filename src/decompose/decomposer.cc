@@ -373,7 +373,7 @@ int EpisodeDecomposer::RenderMissingImages(dataset::Episode& episode, const std:
   return rendered;
 }
 
-PoseStats ComputePoseStats(const std::vector<Pose>& poses) {
+PoseStats ComputePoseStats(const std::vector<Pose>& poses, bool symmetric_about_z) {
   PoseStats s;
   s.count = static_cast<int>(poses.size());
   if (poses.empty()) return s;
@@ -381,18 +381,30 @@ PoseStats ComputePoseStats(const std::vector<Pose>& poses) {
   s.position_mean /= s.count;
   for (const Pose& p : poses) s.position_std += (p.position - s.position_mean).cwiseAbs2();
   s.position_std = (s.position_std / s.count).cwiseSqrt();
-  // Quaternion average with signs aligned to the first (good for clustered orientations).
-  Eigen::Vector4d sum = Eigen::Vector4d::Zero();
-  const Eigen::Quaterniond& ref = poses.front().orientation;
-  for (const Pose& p : poses) {
-    Eigen::Vector4d q = p.orientation.coeffs();
-    if (q.dot(ref.coeffs()) < 0) q = -q;
-    sum += q;
+  // Each orientation as the equivalent one (q or q turned half a turn about its z axis when
+  // symmetric) nearest `ref`.
+  const Eigen::Quaterniond half_turn(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()));
+  auto nearest = [&](const Eigen::Quaterniond& q, const Eigen::Quaterniond& ref) {
+    if (!symmetric_about_z) return q;
+    const Eigen::Quaterniond turned = q * half_turn;
+    return AngleBetween(turned, ref) < AngleBetween(q, ref) ? turned : q;
+  };
+  // Quaternion average with signs aligned to the reference (good for clustered orientations),
+  // repeated once with the first mean as the reference.
+  Eigen::Quaterniond ref = poses.front().orientation;
+  for (int pass = 0; pass < 2; ++pass) {
+    Eigen::Vector4d sum = Eigen::Vector4d::Zero();
+    for (const Pose& p : poses) {
+      Eigen::Vector4d q = nearest(p.orientation, ref).coeffs();
+      if (q.dot(ref.coeffs()) < 0) q = -q;
+      sum += q;
+    }
+    ref = Eigen::Quaterniond(sum.normalized());
   }
-  s.orientation_mean = Eigen::Quaterniond(sum.normalized());
+  s.orientation_mean = ref;
   double sq = 0;
   for (const Pose& p : poses) {
-    const double a = AngleBetween(p.orientation, s.orientation_mean);
+    const double a = AngleBetween(nearest(p.orientation, ref), ref);
     sq += a * a;
   }
   s.orientation_std_deg = std::sqrt(sq / s.count) * 180.0 / M_PI;

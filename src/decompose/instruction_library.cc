@@ -59,12 +59,12 @@ InstructionLibraryFile BuildLibrary(const DecomposeReport& report, const task::T
     }
   }
   for (auto& [id, entry] : lib.tasks) {
-    entry.goal_in_frame = ComputePoseStats(task_poses[id].in_frame);
-    entry.goal_in_base = ComputePoseStats(task_poses[id].in_base);
+    entry.goal_in_frame = ComputePoseStats(task_poses[id].in_frame, true);
+    entry.goal_in_base = ComputePoseStats(task_poses[id].in_base, true);
     for (LibraryVariation& v : entry.variations) {
       const Poses& p = variation_poses[id][v.fields];
-      v.goal_in_frame = ComputePoseStats(p.in_frame);
-      v.goal_in_base = ComputePoseStats(p.in_base);
+      v.goal_in_frame = ComputePoseStats(p.in_frame, true);
+      v.goal_in_base = ComputePoseStats(p.in_base, true);
     }
     std::sort(entry.variations.begin(), entry.variations.end(),
               [](const LibraryVariation& a, const LibraryVariation& b) {

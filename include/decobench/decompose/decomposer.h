@@ -125,7 +125,10 @@ struct PoseStats {
   Eigen::Quaterniond orientation_mean = Eigen::Quaterniond::Identity();  // sign-aligned average
   double orientation_std_deg = 0.0;                                      // RMS angle to the mean orientation
 };
-PoseStats ComputePoseStats(const std::vector<Pose>& poses);
+// With symmetric_about_z, an orientation and the same turned half a turn about its own z axis
+// count as equal (the parallel gripper about its approach axis: TCP poses from either side of a
+// grasp are the same grasp) and the mean is taken over the nearest representatives.
+PoseStats ComputePoseStats(const std::vector<Pose>& poses, bool symmetric_about_z = false);
 
 // What one run of Decompose() did.
 struct DecomposeReport {
