@@ -523,6 +523,16 @@ DecomposeReport Decompose(const std::vector<fs::path>& inputs, const fs::path& o
   report.inputs = inputs;
   report.out_dir = out_dir;
   fs::create_directories(out_dir);
+  for (const fs::path& path : inputs) {
+    // Atomic datasets replace files of their name in out_dir: an atomic task's own demonstrations
+    // (box_out_of_opened_drawer.hdf5) would be overwritten while being read.
+    std::error_code ec;
+    if (fs::equivalent(fs::absolute(path).parent_path(), out_dir, ec)) {
+      throw std::invalid_argument(
+          fmt::format("--out {} holds the input {}: write the atomic datasets to another folder",
+                      out_dir.string(), path.string()));
+    }
+  }
   dataset::WriterOptions writer_options;
   writer_options.compression_level = options.compression_level;
   writer_options.durable = options.durable;

@@ -348,6 +348,13 @@ void UnknownTaskAndCorruptFileAreErrorsNamingTheFile(const Decompositions& run) 
     EXPECT_THAT(e.what(), HasSubstr(corrupt.string()));
   }
   EXPECT_THROW(ListInputs({Root() / "no_such_dir"}), std::invalid_argument);
+  try {
+    Decompose(ListInputs({DemoDir()}), DemoDir(), Registry(), Options(Granularity::kFull));
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("another folder"));
+  }
+  EXPECT_TRUE(fs::exists(DemoDir() / "box_out_of_opened_drawer.hdf5"));
 }
 
 void ReplayOfOneSegmentPerAtomicTaskReachesItsPredicate(const Decompositions& run) {

@@ -157,7 +157,8 @@ std::vector<std::filesystem::path> ListInputs(const std::vector<std::filesystem:
 
 // Decomposes every episode of `inputs` and writes <out_dir>/<dataset task>.hdf5 (replacing an
 // earlier decomposition of the same task in out_dir) and <out_dir>/instruction_library.json.
-// Throws std::runtime_error naming the file for an unreadable or corrupt input, a task missing
+// Throws std::invalid_argument when out_dir is the folder of an input, and std::runtime_error
+// naming the file for an unreadable or corrupt input, a task missing
 // from the registry, or sources of one atomic task with different layouts; episodes and segments
 // that fail their checks are reported in the result and left out.
 DecomposeReport Decompose(const std::vector<std::filesystem::path>& inputs,
