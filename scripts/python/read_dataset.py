@@ -6,8 +6,11 @@
   read_dataset.py --check FILE [...]     validate the schema; exit 0 if valid, 1 otherwise
   read_dataset.py --check --expect-demos 5 FILE
 
-Works on the merged <task_id>.hdf5 and on per-episode files <task_id>/demo_<i>.hdf5.
+Works on the merged <task_id>.hdf5 and on per-episode files <task_id>/demo_<i>.hdf5, of format
+version 2 (depth as uint16 millimetres, 0 = no surface) and 1 (depth as float32 metres).
 Only h5py and numpy are needed (Debian: python3-h5py python3-numpy).
+
+Depth in metres, whatever the version: depth_metres(f, demo, camera, row).
 """
 
 import argparse
@@ -21,7 +24,8 @@ try:
 except ImportError as e:  # pragma: no cover
     sys.exit(f"read_dataset.py: needs h5py and numpy ({e}); apt-get install python3-h5py")
 
-FORMAT_VERSION = 1
+FORMAT_VERSIONS = (1, 2)  # 2: depth uint16 millimetres; 1: depth float32 metres
+DEPTH_SCALE = 0.001      # metres per stored unit in format 2
 DEMO_RE = re.compile(r"^demo_(0|[1-9][0-9]*)$")
 
 
@@ -101,8 +105,8 @@ def check_file(path, expect_demos=None):
         return c.errors, None
     with f:
         version = c.attr(f, "format_version", "int")
-        if version is not None and version != FORMAT_VERSION:
-            c.fail("/", f"format_version {version}, this checker knows {FORMAT_VERSION}")
+        if version is not None and version not in FORMAT_VERSIONS:
+            c.fail("/", f"format_version {version}, this checker knows {FORMAT_VERSIONS}")
         task_id = c.attr(f, "task_id", "str")
         c.attr(f, "scene_xml", "str")
         rate = c.attr(f, "control_rate_hz", "float")
@@ -145,8 +149,10 @@ def check_file(path, expect_demos=None):
         if expect_demos is not None and len(demos) != expect_demos:
             c.fail("/data", f"{len(demos)} demos, expected {expect_demos}")
         frames = 0
+        depth_dtype = "f4" if version == 1 else "u2"
         for index, key in demos:
-            frames += check_demo(c, data[key], index, task_id, cameras, names, keyframes_only)
+            frames += check_demo(c, data[key], index, task_id, cameras, names, keyframes_only,
+                                 depth_dtype)
         if total is not None and total != frames:
             c.fail("/data", f"total {total} != sum of num_samples {frames}")
         summary = dict(task_id=task_id, demos=len(demos), frames=frames, cameras=names,
@@ -154,7 +160,7 @@ def check_file(path, expect_demos=None):
     return c.errors, summary
 
 
-def check_demo(c, d, index, task_id, cameras, names, keyframes_only):
+def check_demo(c, d, index, task_id, cameras, names, keyframes_only, depth_dtype="u2"):
     n = c.attr(d, "num_samples", "int")
     if n is None or n <= 0:
         c.fail(d.name, f"num_samples {n} is not a positive integer")
@@ -228,7 +234,8 @@ def check_demo(c, d, index, task_id, cameras, names, keyframes_only):
         if name not in cameras:
             continue
         h, w = cameras[name]
-        for suffix, shape, dtype in (("rgb", (rows, h, w, 3), "u1"), ("depth", (rows, h, w), "f4"),
+        for suffix, shape, dtype in (("rgb", (rows, h, w, 3), "u1"),
+                                     ("depth", (rows, h, w), depth_dtype),
                                      ("mask", (rows, h, w), "i4")):
             ds = c.dataset(obs, f"{name}_{suffix}", shape, dtype)
             if ds is None or not rows:
@@ -239,10 +246,24 @@ def check_demo(c, d, index, task_id, cameras, names, keyframes_only):
                 c.fail(ds.name, f"compression {ds.compression} shuffle {ds.shuffle}, expected gzip + shuffle")
             if suffix == "mask" and ds[0].min() < -1:
                 c.fail(ds.name, "geom ids below -1")
+            if suffix == "depth" and depth_dtype == "u2" and ds.attrs.get("scale") != DEPTH_SCALE:
+                c.fail(ds.name, f"attribute 'scale' is {ds.attrs.get('scale')!r}, expected {DEPTH_SCALE}")
         e = c.dataset(obs, f"{name}_extrinsics", (rows, 4, 4), "f8")
         if e is not None and rows and not np.allclose(e[:, 3, :], [0, 0, 0, 1]):
             c.fail(e.name, "last row of a camera-to-world transform is not [0 0 0 1]")
     return n
+
+
+def depth_metres(f, demo, camera, row):
+    """Depth image `row` of `camera` in demo `demo` in metres (no surface = the camera's far)."""
+    ds = f[f"data/demo_{demo}/obs/{camera}_depth"]
+    far = float(f[f"cameras/{camera}"].attrs["far"])
+    image = ds[row]
+    if f.attrs["format_version"] == 1:
+        return image
+    metres = image.astype(np.float32) * np.float32(ds.attrs["scale"])
+    metres[image == 0] = far
+    return metres
 
 
 def describe(obj, indent="  "):

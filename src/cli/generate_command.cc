@@ -4,17 +4,33 @@
 #include <decobench/demo/generator.h>
 
 #include <fmt/format.h>
+#include <poll.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <system_error>
 
 namespace decobench::cli {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 task::TaskRegistry LoadRegistry(const GenerateArgs& args) {
   return task::TaskRegistry::Load(args.task_dir.empty() ? std::filesystem::path(kTaskDir) : args.task_dir);
@@ -25,8 +41,247 @@ demo::GeneratorOptions Options(const GenerateArgs& args) {
   o.recorder.rate_hz = args.rate_hz;
   o.recorder.images = demo::ParseImageMode(args.images);
   o.recorder.cameras = render::RlbenchCameras(args.width, args.height);
+  // Compress while recording: only compressed chunks are kept, the writer stores them as they are.
+  o.recorder.compression_level = args.compression_level;
   o.record = !args.check;
   return o;
+}
+
+dataset::WriterOptions WriterOptionsOf(const GenerateArgs& args) {
+  dataset::WriterOptions o;
+  o.compression_level = args.compression_level;
+  return o;
+}
+
+// One finished episode, as a worker reports it to the parent.
+struct Result {
+  int index = 0;
+  bool success = false;
+  double sim_seconds = 0.0, wall_seconds = 0.0, cpu_seconds = 0.0;
+  std::string failure;
+};
+
+// One line of the worker protocol: "R <index> <success> <sim> <wall> <cpu> <failure>\n".
+std::string EncodeResult(const Result& r) {
+  std::string failure = r.failure.substr(0, 2000);  // a line stays below PIPE_BUF
+  std::replace(failure.begin(), failure.end(), '\n', ' ');
+  return fmt::format("R {} {} {:.6f} {:.6f} {:.6f} {}\n", r.index, r.success ? 1 : 0, r.sim_seconds,
+                     r.wall_seconds, r.cpu_seconds, failure);
+}
+
+std::optional<Result> DecodeResult(const std::string& line) {
+  std::istringstream in(line);
+  std::string tag;
+  Result r;
+  int success = 0;
+  if (!(in >> tag >> r.index >> success >> r.sim_seconds >> r.wall_seconds >> r.cpu_seconds) ||
+      tag != "R") {
+    return std::nullopt;
+  }
+  r.success = success != 0;
+  std::getline(in >> std::ws, r.failure);
+  return r;
+}
+
+Result ResultOf(const demo::EpisodeOutcome& o) {
+  return {o.index, o.success, o.sim_seconds, o.wall_seconds, o.cpu_seconds, o.failure};
+}
+
+// Makes episodes `jobs` of `spec` in this process, writing each through `writer` (null: only run
+// and judge); `report` gets every result. `after_commit` runs after each episode (fault injection).
+void MakeEpisodes(const GenerateArgs& args, const task::TaskRegistry& registry,
+                  const task::TaskSpec& spec, dataset::DatasetWriter* writer,
+                  const std::vector<int>& jobs, const std::function<void(const Result&)>& report,
+                  const std::function<void(int)>& after_commit = nullptr) {
+  demo::DemoGenerator gen(registry, spec, Options(args));
+  for (int k : jobs) {
+    dataset::Episode episode;
+    demo::EpisodeOutcome o = gen.Run(k, args.seed, writer ? &episode : nullptr);
+    if (writer) writer->WriteEpisode(episode);
+    report(ResultOf(o));
+    if (after_commit) after_commit(k);
+  }
+}
+
+void WriteAll(int fd, const std::string& text) {
+  size_t done = 0;
+  while (done < text.size()) {
+    ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return;  // the parent is gone; nothing left to tell
+    done += static_cast<size_t>(n);
+  }
+}
+
+// Body of a worker process: its own generator (model, simulation, renderer, GL context) and
+// dataset writer. Returns the process exit code.
+int WorkerMain(const GenerateArgs& args, const task::TaskRegistry& registry,
+               const task::TaskSpec& spec, const dataset::DatasetInfo* info,
+               const std::vector<int>& jobs, int fd) {
+  std::optional<int> crash_after;
+  if (const char* v = std::getenv("DECOBENCH_GENERATE_CRASH_AFTER")) crash_after = std::atoi(v);
+  try {
+    std::optional<dataset::DatasetWriter> writer;
+    if (info) writer.emplace(args.out_dir, *info, WriterOptionsOf(args));
+    MakeEpisodes(
+        args, registry, spec, writer ? &*writer : nullptr, jobs,
+        [fd](const Result& r) { WriteAll(fd, EncodeResult(r)); },
+        [&](int k) {
+          if (crash_after && *crash_after == k) ::raise(SIGKILL);
+        });
+  } catch (const std::exception& e) {
+    std::string what = e.what();
+    std::replace(what.begin(), what.end(), '\n', ' ');
+    WriteAll(fd, "E " + what.substr(0, 3000) + "\n");
+    return 1;
+  }
+  return 0;
+}
+
+// A worker that did not finish: who, why, and the episodes it left undone.
+struct WorkerFailure {
+  std::string description;
+  std::vector<int> unfinished;
+};
+
+// Makes `jobs` in `n` forked worker processes (job j goes to worker j mod n); `on_result` runs
+// here, in the parent, for every finished episode. Returns the workers that crashed or failed.
+std::vector<WorkerFailure> RunWorkers(const GenerateArgs& args, const task::TaskRegistry& registry,
+                                      const task::TaskSpec& spec, const dataset::DatasetInfo* info,
+                                      const std::vector<int>& jobs, int n,
+                                      const std::function<void(const Result&)>& on_result) {
+  struct Worker {
+    pid_t pid = -1;
+    int fd = -1;
+    std::vector<int> jobs;
+    std::set<int> done;
+    std::string pending, error;
+  };
+  std::vector<Worker> workers(n);
+  for (size_t j = 0; j < jobs.size(); ++j) workers[j % n].jobs.push_back(jobs[j]);
+  std::cout.flush();
+  std::cerr.flush();
+  std::fflush(nullptr);  // a child must not inherit (and later repeat) buffered output
+
+  auto stop_started = [&] {
+    for (Worker& w : workers) {
+      if (w.pid > 0) ::kill(w.pid, SIGTERM);
+    }
+    for (Worker& w : workers) {
+      if (w.pid > 0) ::waitpid(w.pid, nullptr, 0);
+      if (w.fd >= 0) ::close(w.fd);
+    }
+  };
+  for (int i = 0; i < n; ++i) {
+    int fds[2];
+    if (::pipe(fds) != 0) {
+      const int err = errno;
+      stop_started();
+      throw std::system_error(err, std::generic_category(), "cannot create a pipe for a worker");
+    }
+    const pid_t pid = ::fork();
+    if (pid < 0) {
+      const int err = errno;
+      ::close(fds[0]);
+      ::close(fds[1]);
+      stop_started();
+      throw std::system_error(err, std::generic_category(), "cannot fork a worker process");
+    }
+    if (pid == 0) {  // the worker: report through fds[1] only, then leave without cleanup
+      ::close(fds[0]);
+      for (int j = 0; j < i; ++j) ::close(workers[j].fd);
+      ::_exit(WorkerMain(args, registry, spec, info, workers[i].jobs, fds[1]));
+    }
+    ::close(fds[1]);
+    workers[i].pid = pid;
+    workers[i].fd = fds[0];
+  }
+
+  // Collect results until every worker has closed its pipe (exited).
+  for (;;) {
+    std::vector<pollfd> polls;
+    std::vector<int> owners;
+    for (int i = 0; i < n; ++i) {
+      if (workers[i].fd >= 0) {
+        polls.push_back({workers[i].fd, POLLIN, 0});
+        owners.push_back(i);
+      }
+    }
+    if (polls.empty()) break;
+    if (::poll(polls.data(), polls.size(), -1) < 0) {
+      if (errno == EINTR) continue;
+      throw std::system_error(errno, std::generic_category(), "poll on the worker pipes");
+    }
+    for (size_t p = 0; p < polls.size(); ++p) {
+      if (polls[p].revents == 0) continue;
+      Worker& w = workers[owners[p]];
+      char buffer[4096];
+      const ssize_t got = ::read(w.fd, buffer, sizeof(buffer));
+      if (got < 0 && errno == EINTR) continue;
+      if (got <= 0) {
+        ::close(w.fd);
+        w.fd = -1;
+        continue;
+      }
+      w.pending.append(buffer, static_cast<size_t>(got));
+      for (size_t eol; (eol = w.pending.find('\n')) != std::string::npos;) {
+        const std::string line = w.pending.substr(0, eol);
+        w.pending.erase(0, eol + 1);
+        if (line.rfind("E ", 0) == 0) {
+          w.error = line.substr(2);
+        } else if (std::optional<Result> r = DecodeResult(line)) {
+          w.done.insert(r->index);
+          on_result(*r);
+        }
+      }
+    }
+  }
+
+  std::vector<WorkerFailure> failures;
+  for (int i = 0; i < n; ++i) {
+    Worker& w = workers[i];
+    int status = 0;
+    while (::waitpid(w.pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && w.done.size() == w.jobs.size()) continue;
+    std::string why;
+    if (WIFSIGNALED(status)) {
+      why = fmt::format("was killed by signal {} ({})", WTERMSIG(status), strsignal(WTERMSIG(status)));
+    } else if (WIFEXITED(status) && WEXITSTATUS(status) != 0) {
+      why = fmt::format("exited with code {}", WEXITSTATUS(status));
+    } else {
+      why = "exited without finishing its episodes";
+    }
+    if (!w.error.empty()) why += ": " + w.error;
+    WorkerFailure f;
+    f.description = fmt::format("worker {} of {} (pid {}) {}", i, n, w.pid, why);
+    for (int k : w.jobs) {
+      if (!w.done.count(k)) f.unfinished.push_back(k);
+    }
+    failures.push_back(std::move(f));
+  }
+  return failures;
+}
+
+// Makes `jobs` with `workers` processes (in this process when 1); returns the failed workers.
+std::vector<WorkerFailure> MakeJobs(const GenerateArgs& args, const task::TaskRegistry& registry,
+                                    const task::TaskSpec& spec, const dataset::DatasetInfo* info,
+                                    dataset::DatasetWriter* writer, const std::vector<int>& jobs,
+                                    int workers, const std::function<void(const Result&)>& on_result) {
+  if (jobs.empty()) return {};
+  if (workers <= 1) {
+    MakeEpisodes(args, registry, spec, writer, jobs, on_result);
+    return {};
+  }
+  return RunWorkers(args, registry, spec, info, jobs, workers, on_result);
+}
+
+void ReportFailures(const std::vector<WorkerFailure>& failures) {
+  for (const WorkerFailure& f : failures) {
+    std::cerr << fmt::format("\ndecobench generate: {}; episodes not made: {}\n", f.description,
+                             f.unfinished.empty() ? std::string("none")
+                                                  : fmt::format("{}", fmt::join(f.unfinished, ", ")));
+  }
 }
 
 // One table row per task (and per variation in --check).
@@ -53,77 +308,102 @@ int RunCheck(const GenerateArgs& args, const task::TaskRegistry& registry,
       "|---|---|---|---|---|---|---|---|\n",
       args.command_line, args.episodes);
   int all_ok = 0, all_total = 0;
+  bool crashed = false;
   for (const std::string& id : ids) {
     const task::TaskSpec& spec = registry.Get(id);
-    demo::DemoGenerator gen(registry, spec, Options(args));
+    const int variations = std::max(1, spec.num_variations());
+    // Episode index k = e * V + v has variation v (see demo::PlanEpisode).
+    std::vector<int> jobs;
+    for (int e = 0; e < args.episodes; ++e) {
+      for (int v = 0; v < variations; ++v) jobs.push_back(e * variations + v);
+    }
+    std::map<int, Result> results;
+    int ok = 0;
+    auto on_result = [&](const Result& r) {
+      results[r.index] = r;
+      ok += r.success;
+      if (!r.success) std::cerr << fmt::format("\n  episode {} failed: {}\n", r.index, r.failure);
+      std::cerr << fmt::format("\r{}: {}/{} episodes, {} ok   ", id, results.size(), jobs.size(), ok);
+    };
+    const int workers = ResolveWorkers(args.workers, static_cast<int>(jobs.size()));
+    const auto failures = MakeJobs(args, registry, spec, nullptr, nullptr, jobs, workers, on_result);
+    std::cerr << "\n";
+    ReportFailures(failures);
+    crashed = crashed || !failures.empty();
     for (int v = 0; v < spec.num_variations(); ++v) {
       Tally t;
       for (int e = 0; e < args.episodes; ++e) {
-        // Episode index k = e * V + v has variation v (see demo::PlanEpisode).
-        const int k = e * spec.num_variations() + v;
-        demo::EpisodeOutcome o = gen.Run(k, args.seed, nullptr);
+        auto it = results.find(e * variations + v);
+        if (it == results.end()) continue;  // lost with a crashed worker
+        const Result& r = it->second;
         ++t.total;
-        t.ok += o.success;
-        t.wall += o.wall_seconds;
-        t.sim += o.sim_seconds;
-        if (!o.success) {
-          ++t.failures[o.failure.substr(0, 60)];
-          std::cerr << fmt::format("\n  episode {} failed: {}\n", k, o.failure);
-        }
-        std::cerr << fmt::format("\r{} [{}] {}/{} ok {}   ", id, spec.variations[v].name, e + 1,
-                                 args.episodes, t.ok);
+        t.ok += r.success;
+        t.wall += r.wall_seconds;
+        t.sim += r.sim_seconds;
+        if (!r.success) ++t.failures[r.failure.substr(0, 60)];
       }
-      std::string failures;
-      for (const auto& [why, n] : t.failures) failures += fmt::format("{}× {}; ", n, why);
+      std::string failure_text;
+      for (const auto& [why, count] : t.failures) failure_text += fmt::format("{}× {}; ", count, why);
       md += fmt::format("| {} | {} | {} | {}/{} | {:.0f}% | {:.1f} | {:.2f} | {} |\n", id,
                         task::TaskKindName(spec.kind), spec.variations[v].name, t.ok, t.total,
-                        100.0 * t.ok / t.total, t.sim / t.total, t.wall / t.total, failures);
+                        t.total ? 100.0 * t.ok / t.total : 0.0, t.total ? t.sim / t.total : 0.0,
+                        t.total ? t.wall / t.total : 0.0, failure_text);
       all_ok += t.ok;
       all_total += t.total;
-      std::cerr << "\n";
     }
   }
   md += fmt::format("\nOverall: {}/{} ({:.1f}%).\n", all_ok, all_total,
                     all_total ? 100.0 * all_ok / all_total : 0.0);
   std::cout << md;
   if (!args.report.empty()) AtomicWrite(args.report, md);
-  return 0;
+  return crashed ? 1 : 0;
 }
 
 int RunDatasets(const GenerateArgs& args, const task::TaskRegistry& registry,
                 const std::vector<std::string>& ids) {
   int failed = 0;
+  bool crashed = false;
   for (const std::string& id : ids) {
     const task::TaskSpec& spec = registry.Get(id);
-    demo::DemoGenerator gen(registry, spec, Options(args));
-    dataset::DatasetWriter writer(args.out_dir, gen.Info(args.command_line));
-    const auto t0 = Clock::now();
-    int made = 0, skipped = 0, ok = 0;
+    // The dataset is described without a renderer, so that no GL context exists before a fork.
+    const dataset::DatasetInfo info = demo::DescribeDataset(spec, Options(args), args.command_line);
+    dataset::DatasetWriter writer(args.out_dir, info, WriterOptionsOf(args));
+    std::vector<int> todo;
     for (int k = 0; k < args.episodes; ++k) {
-      if (writer.IsFinished(k)) {
-        ++skipped;
-        continue;
-      }
-      dataset::Episode episode;
-      demo::EpisodeOutcome o = gen.Run(k, args.seed, &episode);
-      writer.WriteEpisode(episode);
-      ++made;
-      ok += o.success;
-      if (!o.success) std::cerr << fmt::format("\n  episode {} failed: {}\n", k, o.failure);
-      const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
-      std::cerr << fmt::format("\r{}: episode {}/{} ({} new, {} resumed, {} ok) {:.1f} s/episode   ",
-                               id, k + 1, args.episodes, made, skipped, ok, elapsed / made);
+      if (!writer.IsFinished(k)) todo.push_back(k);
     }
+    const int skipped = args.episodes - static_cast<int>(todo.size());
+    const int workers = ResolveWorkers(args.workers, static_cast<int>(todo.size()));
+    const auto t0 = Clock::now();
+    int made = 0, ok = 0;
+    auto on_result = [&](const Result& r) {
+      ++made;
+      ok += r.success;
+      if (!r.success) std::cerr << fmt::format("\n  episode {} failed: {}\n", r.index, r.failure);
+      std::cerr << fmt::format(
+          "\r{}: {}/{} episodes ({} new, {} resumed, {} ok; {} worker{}) {:.1f} s/episode   ", id,
+          made + skipped, args.episodes, made, skipped, ok, workers, workers == 1 ? "" : "s",
+          Since(t0) / made);
+    };
+    const auto failures = MakeJobs(args, registry, spec, &info, &writer, todo, workers, on_result);
     std::cerr << "\n";
+    ReportFailures(failures);
+    crashed = crashed || !failures.empty();
+    // Everything finished is merged, including the episodes of a crashed worker.
     std::filesystem::path file = writer.Finalize();
-    std::cout << fmt::format("{}: {} episodes in {} ({} generated now, {} resumed, {} failed)\n",
-                             id, args.episodes, file.string(), made, skipped, made - ok);
+    std::cout << fmt::format("{}: {} of {} episodes in {} ({} generated now, {} resumed, {} failed)\n",
+                             id, made + skipped, args.episodes, file.string(), made, skipped,
+                             made - ok);
     failed += made - ok;
   }
   // Failed demonstrations are kept (success=false, with the reason) and reported above; the run
-  // itself succeeded.
+  // itself succeeded unless a worker crashed.
   if (failed > 0) std::cout << fmt::format("{} demonstration(s) failed; see the lines above\n", failed);
-  return 0;
+  if (crashed) {
+    std::cerr << "decobench generate: a worker process crashed (see above); re-run the same "
+                 "command to make the missing episodes\n";
+  }
+  return crashed ? 1 : 0;
 }
 
 }  // namespace
@@ -151,6 +431,15 @@ std::vector<std::string> ResolveTasks(const std::vector<std::string>& names,
   return out;
 }
 
+int ResolveWorkers(int requested, int jobs) {
+  if (requested < 0) {
+    throw std::invalid_argument(fmt::format("--workers {}: must be >= 0 (0 = one per core)", requested));
+  }
+  int n = requested;
+  if (n == 0) n = static_cast<int>(std::max(1L, ::sysconf(_SC_NPROCESSORS_ONLN)));
+  return std::max(1, std::min(n, jobs));
+}
+
 int RunGenerate(const GenerateArgs& args) {
   task::TaskRegistry registry = LoadRegistry(args);
   std::vector<std::string> ids, kinds;
@@ -160,6 +449,7 @@ int RunGenerate(const GenerateArgs& args) {
   }
   std::vector<std::string> selected = ResolveTasks(args.tasks, ids, kinds);
   demo::ParseImageMode(args.images);  // fail before any work on a bad value
+  ResolveWorkers(args.workers, 1);
   return args.check ? RunCheck(args, registry, selected) : RunDatasets(args, registry, selected);
 }
 
@@ -176,13 +466,19 @@ void AddGenerateCommands(CLI::App& app, int& exit_code) {
   gen->add_option("--width", args->width, "Image width")->check(CLI::PositiveNumber);
   gen->add_option("--height", args->height, "Image height")->check(CLI::PositiveNumber);
   gen->add_option("--rate", args->rate_hz, "Recording rate in Hz")->check(CLI::PositiveNumber);
+  gen->add_option("--compression", args->compression_level, "Deflate level of image chunks (0-9)")
+      ->check(CLI::Range(0, 9));
+  gen->add_option("--workers", args->workers,
+                  "Worker processes (default 1; 0 = one per core); episodes are the same for any number")
+      ->check(CLI::NonNegativeNumber);
   gen->add_flag("--check", args->check, "Only run and judge; print a success-rate table");
   gen->add_option("--report", args->report, "With --check: write the table to this file");
   gen->add_option("--tasks-dir", args->task_dir, "Task folder (default: the shipped tasks/)");
   gen->callback([args, &exit_code, &app] {
     args->command_line = "decobench generate";
     for (const auto& o : app.get_subcommand("generate")->get_options()) {
-      if (o->count() > 0 && o->get_name() != "--help") {
+      // --workers changes how fast, not what: it is left out so that datasets are identical.
+      if (o->count() > 0 && o->get_name() != "--help" && o->get_name() != "--workers") {
         args->command_line += " " + o->get_name();
         if (o->get_expected_max() > 0) {
           std::string joined;

@@ -1,5 +1,6 @@
 #include <decobench/dataset/dataset_reader.h>
 #include <decobench/dataset/hdf5_util.h>
+#include <decobench/dataset/image_codec.h>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -227,7 +228,14 @@ Episode ReadEpisodeGroup(const Loc& data, const DatasetInfo& info, int index, bo
     rgb.ExpectClass(H5T_INTEGER, "integer");
     DatasetIn depth(o, cam.name + "_depth");
     depth.ExpectShape({r, h, w});
-    depth.ExpectClass(H5T_FLOAT, "floating-point");
+    // Format 1 stores metres as float32, format 2 millimetres as uint16 (0 = no surface).
+    const bool depth_in_mm = info.format_version >= 2;
+    if (depth_in_mm) {
+      depth.ExpectClass(H5T_INTEGER, "integer (uint16 millimetres, format 2)");
+    } else {
+      depth.ExpectClass(H5T_FLOAT, "floating-point (metres, format 1)");
+    }
+    std::vector<std::uint16_t> depth_mm(depth_in_mm ? h * w : 0);
     DatasetIn mask(o, cam.name + "_mask");
     mask.ExpectShape({r, h, w});
     mask.ExpectClass(H5T_INTEGER, "integer");
@@ -238,7 +246,12 @@ Episode ReadEpisodeGroup(const Loc& data, const DatasetInfo& info, int index, bo
       cf.depth.resize(h * w);
       cf.mask.resize(h * w);
       rgb.ReadRow(row, H5T_NATIVE_UINT8, cf.rgb.data());
-      depth.ReadRow(row, H5T_NATIVE_FLOAT, cf.depth.data());
+      if (depth_in_mm) {
+        depth.ReadRow(row, H5T_NATIVE_UINT16, depth_mm.data());
+        for (size_t i = 0; i < depth_mm.size(); ++i) cf.depth[i] = DecodeDepth(depth_mm[i], cam.far);
+      } else {
+        depth.ReadRow(row, H5T_NATIVE_FLOAT, cf.depth.data());
+      }
       mask.ReadRow(row, H5T_NATIVE_INT32, cf.mask.data());
       cf.extrinsics = Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(
           extrinsics.data() + row * 16);

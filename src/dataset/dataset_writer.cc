@@ -1,6 +1,7 @@
 #include <decobench/dataset/dataset_reader.h>
 #include <decobench/dataset/dataset_writer.h>
 #include <decobench/dataset/hdf5_util.h>
+#include <decobench/dataset/image_codec.h>
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <sys/file.h>
@@ -158,20 +159,32 @@ void WriteEpisodeGroup(const Loc& data, const DatasetInfo& info, const Episode& 
   Handle obs = h5::CreateGroup(d, "obs");
   Loc o{obs.get(), d.file, d.Child("obs")};
   const h5::Layout images{.chunk_rows = true, .deflate_level = compression_level};
+  // Image chunks are encoded here (or were at record time) and written as they are.
+  std::optional<ImageEncoder> encoder;
   for (size_t c = 0; c < info.cameras.size(); ++c) {
     const CameraSpec& cam = info.cameras[c];
     const auto h = static_cast<hsize_t>(cam.height), w = static_cast<hsize_t>(cam.width);
-    h5::RowWriter rgb(o, cam.name + "_rgb", H5T_STD_U8LE, H5T_NATIVE_UINT8, {r, h, w, 3}, images);
-    h5::RowWriter depth(o, cam.name + "_depth", H5T_IEEE_F32LE, H5T_NATIVE_FLOAT, {r, h, w},
-                        images);
-    h5::RowWriter mask(o, cam.name + "_mask", H5T_STD_I32LE, H5T_NATIVE_INT32, {r, h, w}, images);
+    h5::ChunkWriter rgb(o, cam.name + "_rgb", H5T_STD_U8LE, {r, h, w, 3}, images);
+    h5::ChunkWriter depth(o, cam.name + "_depth", H5T_STD_U16LE, {r, h, w}, images);
+    const double scale = kDepthScale;
+    h5::WriteNumericAttr(depth.loc(), "scale", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, &scale);
+    h5::ChunkWriter mask(o, cam.name + "_mask", H5T_STD_I32LE, {r, h, w}, images);
     std::vector<double> extrinsics;
     extrinsics.reserve(r * 16);
     for (hsize_t row = 0; row < r; ++row) {
       const CameraFrame& cf = ep.frames[image_frames[row]].cameras[c];
-      rgb.Write(row, cf.rgb.data());
-      depth.Write(row, cf.depth.data());
-      mask.Write(row, cf.mask.data());
+      if (cf.encoded) {
+        rgb.Write(row, cf.encoded->rgb.data(), cf.encoded->rgb.size());
+        depth.Write(row, cf.encoded->depth.data(), cf.encoded->depth.size());
+        mask.Write(row, cf.encoded->mask.data(), cf.encoded->mask.size());
+      } else {
+        if (!encoder) encoder.emplace(compression_level);
+        ImageEncoder::Chunks chunks =
+            encoder->EncodeInPlace(cam, cf.rgb.data(), cf.depth.data(), cf.mask.data());
+        rgb.Write(row, chunks.rgb->data(), chunks.rgb->size());
+        depth.Write(row, chunks.depth->data(), chunks.depth->size());
+        mask.Write(row, chunks.mask->data(), chunks.mask->size());
+      }
       Eigen::Matrix<double, 4, 4, Eigen::RowMajor> e = cf.extrinsics;
       extrinsics.insert(extrinsics.end(), e.data(), e.data() + 16);
     }
@@ -276,6 +289,21 @@ void CheckCompression(int level) {
   }
 }
 
+// Encoded images must have been compressed as this file declares.
+void CheckEncodedLevel(const Episode& episode, int compression_level) {
+  for (size_t t = 0; t < episode.frames.size(); ++t) {
+    for (size_t c = 0; c < episode.frames[t].cameras.size(); ++c) {
+      const auto& encoded = episode.frames[t].cameras[c].encoded;
+      if (encoded && encoded->compression_level != compression_level) {
+        throw std::invalid_argument(fmt::format(
+            "episode.frames[{}].cameras[{}].encoded: compressed at level {}, but the dataset is "
+            "written at level {} (WriterOptions::compression_level)",
+            t, c, encoded->compression_level, compression_level));
+      }
+    }
+  }
+}
+
 }  // namespace
 
 void WriteEpisodeFile(const fs::path& path, const DatasetInfo& info, const Episode& episode,
@@ -283,6 +311,7 @@ void WriteEpisodeFile(const fs::path& path, const DatasetInfo& info, const Episo
   ValidateInfo(info);
   ValidateEpisode(info, episode);
   CheckCompression(compression_level);
+  CheckEncodedLevel(episode, compression_level);
   h5::QuietErrors quiet;
   const std::string file_name = Name(path);
   Handle file = CreateFile(path);

@@ -147,6 +147,21 @@ void ValidateEpisode(const DatasetInfo& info, const Episode& episode) {
       const CameraFrame& cf = f.cameras[c];
       const std::string cfield = fmt::format("{}.cameras[{}] ({})", field, c, spec.name);
       const size_t pixels = static_cast<size_t>(spec.width) * spec.height;
+      if (!cf.extrinsics.allFinite()) Invalid(cfield + ".extrinsics", "contains NaN or infinity");
+      if (cf.encoded) {
+        const EncodedImages& e = *cf.encoded;
+        if (!cf.rgb.empty() || !cf.depth.empty() || !cf.mask.empty()) {
+          Invalid(cfield, "has both raw and encoded images");
+        }
+        if (e.width != spec.width || e.height != spec.height) {
+          Invalid(cfield + ".encoded", fmt::format("is {}x{}, the camera is {}x{}", e.width,
+                                                   e.height, spec.width, spec.height));
+        }
+        if (e.rgb.empty() || e.depth.empty() || e.mask.empty()) {
+          Invalid(cfield + ".encoded", "has an empty chunk");
+        }
+        continue;
+      }
       if (cf.rgb.size() != pixels * 3) {
         Invalid(cfield + ".rgb", fmt::format("has {} bytes, expected {}x{}x3 = {}", cf.rgb.size(),
                                              spec.height, spec.width, pixels * 3));
@@ -159,7 +174,6 @@ void ValidateEpisode(const DatasetInfo& info, const Episode& episode) {
         Invalid(cfield + ".mask", fmt::format("has {} values, expected {}x{} = {}", cf.mask.size(),
                                               spec.height, spec.width, pixels));
       }
-      if (!cf.extrinsics.allFinite()) Invalid(cfield + ".extrinsics", "contains NaN or infinity");
     }
   }
 

@@ -435,6 +435,22 @@ void RowWriter::Write(hsize_t row, const void* data) {
         file_, path_, fmt::format("cannot write row {}", row));
 }
 
+ChunkWriter::ChunkWriter(const Loc& loc, const std::string& name, hid_t file_type,
+                         const std::vector<hsize_t>& dims, const Layout& layout)
+    : file_(loc.file), path_(loc.Child(name)), dims_(dims) {
+  if (!layout.chunk_rows) throw Error(file_, path_, "ChunkWriter needs a row-chunked layout");
+  dataset_ = CreateDataset(loc, name, file_type, dims, layout);
+}
+
+void ChunkWriter::Write(hsize_t row, const void* chunk, size_t size) {
+  if (Product(dims_, 1) == 0) return;
+  if (dims_.empty() || row >= dims_[0]) throw Error(file_, path_, fmt::format("row {} out of range", row));
+  std::vector<hsize_t> offset(dims_.size(), 0);
+  offset[0] = row;
+  Check(H5Dwrite_chunk(dataset_.get(), H5P_DEFAULT, /*filters=*/0, offset.data(), size, chunk),
+        file_, path_, fmt::format("cannot write the chunk of row {}", row));
+}
+
 DatasetIn::DatasetIn(const Loc& loc, const std::string& name)
     : file_(loc.file), path_(loc.Child(name)) {
   // Walk the path so that a missing intermediate group is reported precisely.

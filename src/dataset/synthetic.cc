@@ -1,3 +1,4 @@
+#include <decobench/dataset/image_codec.h>
 #include <decobench/dataset/synthetic.h>
 
 #include <Eigen/Geometry>
@@ -49,7 +50,8 @@ CameraFrame RenderCamera(const CameraSpec& cam, int c, int t, int index) {
       const size_t p = static_cast<size_t>(y) * w + x;
       const double u = (x + 0.5) / w, v = (y + 0.5) / h;
       double r = 90 + 80 * u, g = 100 + 60 * v, b = 120 + 20 * c;
-      double depth = v < 0.4 ? 3.0 : 1.6 - 0.8 * (v - 0.4);
+      // Top rows: nothing within the far plane (depth = far); then a far wall and a floor.
+      double depth = v < 0.15 ? cam.far : v < 0.4 ? 3.0 + u : 1.6 - 0.8 * (v - 0.4);
       int id = v < 0.4 ? -1 : 0;
       for (const Box& box : boxes) {
         if (u >= box.x0 && u < box.x1 && v >= box.y0 && v < box.y1) {
@@ -64,7 +66,8 @@ CameraFrame RenderCamera(const CameraSpec& cam, int c, int t, int index) {
       f.rgb[3 * p + 0] = static_cast<std::uint8_t>(std::clamp(r + noise, 0.0, 255.0));
       f.rgb[3 * p + 1] = static_cast<std::uint8_t>(std::clamp(g + noise, 0.0, 255.0));
       f.rgb[3 * p + 2] = static_cast<std::uint8_t>(std::clamp(b + noise, 0.0, 255.0));
-      f.depth[p] = static_cast<float>(depth);
+      // At the stored precision (millimetres), so that a round trip is exact.
+      f.depth[p] = QuantizeDepth(static_cast<float>(depth), cam.far);
       f.mask[p] = id;
     }
   }

@@ -4,12 +4,33 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <ctime>
 
 namespace decobench::demo {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+dataset::DatasetInfo InfoFor(const sim::Model& model, const task::TaskSpec& spec,
+                             const GeneratorOptions& options, const std::string& created_by) {
+  dataset::DatasetInfo info;
+  info.task_id = spec.id;
+  info.scene_xml = model.xml();
+  info.control_rate_hz = options.recorder.rate_hz;
+  info.images_at_keyframes_only = options.recorder.images == ImageMode::kKeyframes;
+  info.created_by = created_by;
+  if (options.record && options.recorder.images != ImageMode::kNone) {
+    info.cameras = DescribeCameras(model, options.recorder.cameras);
+  }
+  return info;
+}
 
 // SplitMix64: decorrelates (seed, k) into a well-mixed initial-state seed.
 std::uint64_t Mix(std::uint64_t x) {
@@ -65,19 +86,18 @@ DemoGenerator::DemoGenerator(const task::TaskRegistry& registry, const task::Tas
 
 DemoGenerator::~DemoGenerator() = default;
 
+dataset::DatasetInfo DescribeDataset(const task::TaskSpec& spec, const GeneratorOptions& options,
+                                     const std::string& created_by) {
+  return InfoFor(*task::LoadSceneModel(spec, kAssetDir), spec, options, created_by);
+}
+
 dataset::DatasetInfo DemoGenerator::Info(const std::string& created_by) {
-  dataset::DatasetInfo info;
-  info.task_id = spec_.id;
-  info.scene_xml = sim_->model().xml();
-  info.control_rate_hz = options_.recorder.rate_hz;
-  info.images_at_keyframes_only = options_.recorder.images == ImageMode::kKeyframes;
-  info.created_by = created_by;
-  if (renderer_) info.cameras = DescribeCameras(*renderer_, sim_->d(), options_.recorder.cameras);
-  return info;
+  return InfoFor(sim_->model(), spec_, options_, created_by);
 }
 
 EpisodeOutcome DemoGenerator::Run(int k, std::uint64_t seed, dataset::Episode* episode) {
   const auto t0 = Clock::now();
+  const double cpu0 = ThreadCpuSeconds();
   const EpisodePlan plan = PlanEpisode(spec_, k, seed);
   EpisodeOutcome out;
   out.index = k;
@@ -96,16 +116,15 @@ EpisodeOutcome DemoGenerator::Run(int k, std::uint64_t seed, dataset::Episode* e
   const double sim_start = sim_->time();
   double step_seconds = 0.0;
   auto last_step_end = Clock::now();
-  // Physics time is measured between observer calls; rendering inside the recorder is
-  // subtracted, so the two add up to the time spent in stepping and recording.
-  double render_seconds = 0.0;
+  // Physics time is measured between observer calls; the recorder's time is excluded, so the
+  // two add up to the time spent in stepping and recording.
+  double record_seconds = 0.0;
   auto observer = [&](const sim::Simulation& s) {
     const auto now = Clock::now();
     step_seconds += std::chrono::duration<double>(now - last_step_end).count();
-    const auto before = Clock::now();
     recorder_->OnStep(s);
     last_step_end = Clock::now();
-    render_seconds += std::chrono::duration<double>(last_step_end - before).count();
+    record_seconds += std::chrono::duration<double>(last_step_end - now).count();
   };
   recorder_->Start();
   int skill_index = 0;
@@ -133,7 +152,9 @@ EpisodeOutcome DemoGenerator::Run(int k, std::uint64_t seed, dataset::Episode* e
   }
   out.sim_seconds = sim_->time() - sim_start;
   out.step_seconds = step_seconds;
-  out.render_seconds = render_seconds;
+  out.record_seconds = record_seconds;
+  out.render_seconds = recorder_->render_seconds();
+  out.encode_seconds = recorder_->encode_seconds();
 
   dataset::Episode ep = recorder_->TakeEpisode();
   out.frames = static_cast<int>(ep.frames.size());
@@ -154,6 +175,7 @@ EpisodeOutcome DemoGenerator::Run(int k, std::uint64_t seed, dataset::Episode* e
     *episode = std::move(ep);
   }
   out.wall_seconds = Since(t0);
+  out.cpu_seconds = ThreadCpuSeconds() - cpu0;
   return out;
 }
 

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <chrono>
 #include <stdexcept>
 
 namespace decobench::demo {
@@ -14,12 +15,29 @@ ImageMode ParseImageMode(const std::string& text) {
       fmt::format("image mode '{}': expected one of all, keyframes, none", text));
 }
 
-std::vector<dataset::CameraSpec> DescribeCameras(render::Renderer& renderer, const mjData* data,
+namespace {
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+}  // namespace
+
+std::vector<dataset::CameraSpec> DescribeCameras(const sim::Model& model,
                                                  const std::vector<render::CameraSpec>& cameras) {
+  const mjModel* m = model.get();
+  // The renderer's conventions: pinhole from the vertical field of view, clipping planes
+  // vis.map.znear/zfar times the model extent.
+  const double near = m->vis.map.znear * m->stat.extent;
+  const double far = m->vis.map.zfar * m->stat.extent;
   std::vector<dataset::CameraSpec> specs;
   for (const auto& c : cameras) {
-    render::CameraFrame f = renderer.Render(data, c.name, c.width, c.height, {false, false, false});
-    specs.push_back({c.name, c.width, c.height, f.intrinsics, f.near, f.far});
+    const int id = model.FindId(mjOBJ_CAMERA, c.name);
+    if (id < 0) {
+      std::string names;
+      for (int i = 0; i < m->ncam; ++i) names += (i ? ", " : "") + model.Name(mjOBJ_CAMERA, i);
+      throw render::RenderError(fmt::format("{}: no camera named '{}'; the model has cameras: {}",
+                                            model.source(), c.name, names));
+    }
+    specs.push_back({c.name, c.width, c.height,
+                     render::IntrinsicsFromFovy(m->cam_fovy[id], c.width, c.height), near, far});
   }
   return specs;
 }
@@ -35,11 +53,19 @@ Recorder::Recorder(sim::Simulation& sim, render::Renderer* renderer, RecorderOpt
   if (options_.rate_hz <= 0) {
     throw std::invalid_argument(fmt::format("recording rate {} Hz must be positive", options_.rate_hz));
   }
+  if (options_.images != ImageMode::kNone) {
+    camera_specs_ = DescribeCameras(sim.model(), options_.cameras);
+    if (options_.compression_level >= 0) {
+      encoder_ = std::make_unique<dataset::ImageEncoder>(options_.compression_level);
+    }
+  }
 }
 
 void Recorder::Start() {
   episode_ = {};
   skill_index_ = 0;
+  render_seconds_ = 0.0;
+  encode_seconds_ = 0.0;
   RecordFrame(options_.images != ImageMode::kNone);
   next_sample_time_ = sim_.time() + 1.0 / options_.rate_hz;
 }
@@ -91,8 +117,28 @@ void Recorder::RecordFrame(bool with_images) {
   f.sim_state = sim_.SaveState().Flatten();
   f.skill_index = skill_index_;
   if (with_images) {
-    for (render::CameraFrame& c : renderer_->RenderAll(d, options_.cameras)) {
-      f.cameras.push_back({std::move(c.rgb), std::move(c.depth), std::move(c.segmentation), c.extrinsics});
+    const auto t0 = Clock::now();
+    renderer_->RenderAllInto(d, options_.cameras, {}, rendered_);
+    render_seconds_ += Since(t0);
+    f.cameras.resize(rendered_.size());
+    if (encoder_) {
+      // Only the compressed chunks are kept; the render buffers are reused for the next frame.
+      const auto t1 = Clock::now();
+      for (size_t c = 0; c < rendered_.size(); ++c) {
+        const render::CameraFrame& r = rendered_[c];
+        f.cameras[c].extrinsics = r.extrinsics;
+        f.cameras[c].encoded = encoder_->Encode(camera_specs_[c], r.rgb.data(), r.depth.data(),
+                                                r.segmentation.data());
+      }
+      encode_seconds_ += Since(t1);
+    } else {
+      for (size_t c = 0; c < rendered_.size(); ++c) {
+        render::CameraFrame& r = rendered_[c];
+        f.cameras[c].rgb = std::move(r.rgb);
+        f.cameras[c].depth = std::move(r.depth);
+        f.cameras[c].mask = std::move(r.segmentation);
+        f.cameras[c].extrinsics = r.extrinsics;
+      }
     }
   }
   episode_.frames.push_back(std::move(f));

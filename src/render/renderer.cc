@@ -6,6 +6,9 @@
 #include <link.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <mutex>
 
@@ -43,6 +46,41 @@ std::string ForeignGlLibrary() {
       },
       &found);
   return found;
+}
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// llvmpipe reads LP_NUM_THREADS once, when the process creates its first GL context.
+void ConfigureRasterizerThreads(int threads) {
+  if (threads < 0 || std::getenv("LP_NUM_THREADS") != nullptr) return;
+  setenv("LP_NUM_THREADS", std::to_string(threads).c_str(), /*overwrite=*/0);
+}
+
+// Creates `context` for the model `m` with the quality overrides of `options`; `simple` builds
+// the untessellated geometry of the segmentation pass (one quad per box face, planes as 2 x 2).
+void MakeRenderContext(const mjModel* m, const RendererOptions& options, bool simple,
+                       mjrContext* context) {
+  // mjr_makeContext reads the offscreen buffer, tessellation and plane grids from the model; a
+  // shallow copy of the model struct carries the overrides (arrays are shared and untouched,
+  // except geom_size, which the simple geometry replaces by a modified copy).
+  mjModel quality = *m;
+  if (options.multisamples >= 0) quality.vis.quality.offsamples = options.multisamples;
+  if (options.primitive_slices > 0) quality.vis.quality.numslices = options.primitive_slices;
+  if (options.primitive_stacks > 0) quality.vis.quality.numstacks = options.primitive_stacks;
+  std::vector<mjtNum> sizes;
+  if (simple) {
+    quality.vis.quality.numquads = 1;
+    sizes.assign(m->geom_size, m->geom_size + 3 * m->ngeom);
+    for (int i = 0; i < m->ngeom; ++i) {
+      // A grid spacing beyond the plane's size leaves MuJoCo's minimum grid (2 x 2 cells).
+      if (m->geom_type[i] == mjGEOM_PLANE) {
+        sizes[3 * i + 2] = 1.0 + 2.0 * std::max(sizes[3 * i], sizes[3 * i + 1]);
+      }
+    }
+    quality.geom_size = sizes.data();
+  }
+  mjr_makeContext(&quality, context, mjFONTSCALE_50);
 }
 
 }  // namespace
@@ -83,7 +121,13 @@ Renderer::Renderer(sim::ModelPtr model, const RendererOptions& options)
   mjv_defaultPerturb(&perturb_);
   mjv_defaultScene(&scene_);
   mjr_defaultContext(&context_);
+  mjr_defaultContext(&segmentation_context_);
+  for (int i = 0; i < m->ncam; ++i) {
+    std::string name = model_->Name(mjOBJ_CAMERA, i);
+    camera_names_.push_back(name.empty() ? fmt::format("#{}", i) : name);
+  }
 
+  ConfigureRasterizerThreads(options.rasterizer_threads);
   gl_->context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
   if (!gl_->context) {
     throw RenderError(fmt::format("Renderer for {}: OSMesaCreateContextExt failed", source));
@@ -93,14 +137,13 @@ Renderer::Renderer(sim::ModelPtr model, const RendererOptions& options)
   try {
     std::lock_guard lock(ContextMutex());
     mjv_makeScene(m, &scene_, options.max_geoms);
-    // mjr_makeContext reads the offscreen buffer and tessellation settings from m->vis; a shallow
-    // copy of the model struct carries the overrides (the arrays stay shared and untouched).
-    mjModel quality = *m;
-    if (options.multisamples >= 0) quality.vis.quality.offsamples = options.multisamples;
-    if (options.primitive_slices > 0) quality.vis.quality.numslices = options.primitive_slices;
-    if (options.primitive_stacks > 0) quality.vis.quality.numstacks = options.primitive_stacks;
-    mjr_makeContext(&quality, &context_, mjFONTSCALE_50);
+    MakeRenderContext(m, options, false, &context_);
+    if (options.simple_segmentation_geometry) {
+      MakeRenderContext(m, options, true, &segmentation_context_);
+      separate_segmentation_context_ = true;
+    }
   } catch (const std::exception& e) {
+    mjr_freeContext(&segmentation_context_);
     mjr_freeContext(&context_);
     mjv_freeScene(&scene_);
     std::string hint;
@@ -113,12 +156,19 @@ Renderer::Renderer(sim::ModelPtr model, const RendererOptions& options)
     throw RenderError(fmt::format("Renderer for {}: cannot create the MuJoCo render context: {}{}",
                                   source, e.what(), hint));
   }
-  mjr_setBuffer(mjFB_OFFSCREEN, &context_);
-  if (context_.currentBuffer != mjFB_OFFSCREEN || context_.offFBO == 0) {
-    mjr_freeContext(&context_);
-    mjv_freeScene(&scene_);
-    throw RenderError(fmt::format("Renderer for {}: MuJoCo has no offscreen framebuffer", source));
+  for (mjrContext* context : {&segmentation_context_, &context_}) {
+    if (context == &segmentation_context_ && !separate_segmentation_context_) continue;
+    mjr_setBuffer(mjFB_OFFSCREEN, context);
+    if (context->currentBuffer != mjFB_OFFSCREEN || context->offFBO == 0) {
+      mjr_freeContext(&segmentation_context_);
+      mjr_freeContext(&context_);
+      mjv_freeScene(&scene_);
+      throw RenderError(
+          fmt::format("Renderer for {}: MuJoCo has no offscreen framebuffer", source));
+    }
   }
+  // Culling is exact only while no geom's appearance depends on others.
+  cull_ = options.frustum_culling && !options.shadows && !options.reflections;
 
   scene_.flags[mjRND_SHADOW] = options.shadows;
   scene_.flags[mjRND_REFLECTION] = options.reflections;
@@ -137,6 +187,7 @@ Renderer::~Renderer() {
   // (A failure here cannot be reported from a destructor; MuJoCo's CPU memory is freed anyway.)
   OSMesaMakeCurrent(gl_->context, gl_->buffer.data(), GL_UNSIGNED_BYTE, kDefaultBufferSize,
                     kDefaultBufferSize);
+  mjr_freeContext(&segmentation_context_);
   mjr_freeContext(&context_);
   mjv_freeScene(&scene_);
 }
@@ -149,14 +200,7 @@ void Renderer::MakeCurrent() {
   }
 }
 
-std::vector<std::string> Renderer::CameraNames() const {
-  std::vector<std::string> names;
-  for (int i = 0; i < model_->get()->ncam; ++i) {
-    std::string name = model_->Name(mjOBJ_CAMERA, i);
-    names.push_back(name.empty() ? fmt::format("#{}", i) : name);
-  }
-  return names;
-}
+std::vector<std::string> Renderer::CameraNames() const { return camera_names_; }
 
 int Renderer::ResolveCamera(const std::string& camera) const {
   int id = model_->FindId(mjOBJ_CAMERA, camera);
@@ -176,7 +220,7 @@ void Renderer::CheckRequest(int camera_id, int width, int height) const {
     throw RenderError(fmt::format("Renderer for {}: camera id {} out of range (model has {})",
                                   model_->source(), camera_id, m->ncam));
   }
-  std::string name = CameraNames()[camera_id];
+  const std::string& name = camera_names_[camera_id];
   if (width <= 0 || height <= 0) {
     throw RenderError(
         fmt::format("Renderer: camera '{}': invalid image size {}x{}", name, width, height));
@@ -203,19 +247,62 @@ void Renderer::UpdateGeoms(const mjData* data) {
         "Renderer for {}: the scene has more than {} visible geoms (RendererOptions::max_geoms)",
         model_->source(), scene_.maxgeom));
   }
+  all_geoms_.assign(scene_.geoms, scene_.geoms + scene_.ngeom);
+  // Segmentation colour = segid + 1; map each scene geom's segid to its model geom.
+  segid_to_geom_.assign(scene_.ngeom, kBackgroundId);
+  for (const mjvGeom& geom : all_geoms_) {
+    if (geom.segid >= 0 && geom.segid < scene_.ngeom && geom.objtype == mjOBJ_GEOM) {
+      segid_to_geom_[geom.segid] = geom.objid;
+    }
+  }
 }
 
-CameraFrame Renderer::RenderFromScene(const mjData* data, int camera_id, int width, int height,
-                                      const Channels& channels) {
+void Renderer::CullToCamera(const mjData* data, int camera_id, int width, int height) {
+  const mjModel* m = model_->get();
+  const int n = static_cast<int>(all_geoms_.size());
+  std::copy(all_geoms_.begin(), all_geoms_.end(), scene_.geoms);
+  scene_.ngeom = n;
+  if (!cull_) return;
+  // MuJoCo's fixed-camera frustum: vertical half-angle fovy / 2, horizontal from the viewport's
+  // aspect ratio, [znear, zfar] * extent. A 2 % wider frustum and slightly larger spheres keep
+  // the test conservative against float rounding.
+  const double tan_y = 1.02 * std::tan(0.5 * m->cam_fovy[camera_id] * M_PI / 180.0);
+  const double tan_x = tan_y * width / height;
+  const double scale_x = std::sqrt(1.0 + tan_x * tan_x), scale_y = std::sqrt(1.0 + tan_y * tan_y);
+  const mjtNum* p = data->cam_xpos + 3 * camera_id;
+  const mjtNum* r = data->cam_xmat + 9 * camera_id;  // columns: camera x right, y up, z back
+  int kept = 0;
+  for (int i = 0; i < n; ++i) {
+    const mjvGeom& g = all_geoms_[i];
+    bool visible = true;
+    if (g.objtype == mjOBJ_GEOM && g.objid >= 0 && g.type != mjGEOM_PLANE) {
+      const double radius = 1.01 * m->geom_rbound[g.objid] + 1e-3;
+      const double v[3] = {g.pos[0] - p[0], g.pos[1] - p[1], g.pos[2] - p[2]};
+      const double x = v[0] * r[0] + v[1] * r[3] + v[2] * r[6];
+      const double y = v[0] * r[1] + v[1] * r[4] + v[2] * r[7];
+      const double z = -(v[0] * r[2] + v[1] * r[5] + v[2] * r[8]);  // along the view direction
+      visible = z + radius >= near_ && z - radius <= far_ &&
+                std::abs(x) - tan_x * z <= radius * scale_x &&
+                std::abs(y) - tan_y * z <= radius * scale_y;
+      // geom_rbound = 0 marks geoms without a bound (e.g. infinite ones): always drawn.
+      visible = visible || m->geom_rbound[g.objid] <= 0;
+    }
+    if (visible) scene_.geoms[kept++] = g;
+  }
+  scene_.ngeom = kept;
+}
+
+void Renderer::RenderFromScene(const mjData* data, int camera_id, int width, int height,
+                               const Channels& channels, CameraFrame& frame) {
   const mjModel* m = model_->get();
   mjData* d = const_cast<mjData*>(data);
   camera_.type = mjCAMERA_FIXED;
   camera_.fixedcamid = camera_id;
   mjv_updateCamera(m, d, &camera_, &scene_);
   mjv_makeLights(m, d, &scene_);  // After the camera: the headlight follows it.
+  CullToCamera(data, camera_id, width, height);
 
-  CameraFrame frame;
-  frame.name = CameraNames()[camera_id];
+  frame.name = camera_names_[camera_id];
   frame.width = width;
   frame.height = height;
   frame.intrinsics = IntrinsicsFromFovy(m->cam_fovy[camera_id], width, height);
@@ -230,7 +317,12 @@ CameraFrame Renderer::RenderFromScene(const mjData* data, int camera_id, int wid
   depth_buffer_.resize(pixels);
   const size_t row_bytes = 3 * static_cast<size_t>(width);
 
+  if (!channels.rgb) frame.rgb.clear();
+  if (!channels.depth) frame.depth.clear();
+  if (!channels.segmentation) frame.segmentation.clear();
   if (channels.rgb || channels.depth) {
+    const auto t0 = Clock::now();
+    if (separate_segmentation_context_) mjr_setBuffer(mjFB_OFFSCREEN, &context_);
     scene_.flags[mjRND_SEGMENT] = 0;
     scene_.flags[mjRND_IDCOLOR] = 0;
     mjr_render(viewport, &scene_, &context_);
@@ -257,34 +349,33 @@ CameraFrame Renderer::RenderFromScene(const mjData* data, int camera_id, int wid
         }
       }
     }
+    stats_.color_seconds += Since(t0);
+    ++stats_.color_passes;
   }
 
   if (channels.segmentation) {
+    const auto t0 = Clock::now();
+    mjrContext* context = separate_segmentation_context_ ? &segmentation_context_ : &context_;
+    if (separate_segmentation_context_) mjr_setBuffer(mjFB_OFFSCREEN, context);
     scene_.flags[mjRND_SEGMENT] = 1;
     scene_.flags[mjRND_IDCOLOR] = 1;
-    mjr_render(viewport, &scene_, &context_);
-    mjr_readPixels(rgb_buffer_.data(), nullptr, viewport, &context_);
+    mjr_render(viewport, &scene_, context);
+    mjr_readPixels(rgb_buffer_.data(), nullptr, viewport, context);
     scene_.flags[mjRND_SEGMENT] = 0;
     scene_.flags[mjRND_IDCOLOR] = 0;
-    // Segmentation colour = segid + 1; map each scene geom's segid to its model geom.
-    std::vector<int32_t> segid_to_geom(scene_.ngeom, kBackgroundId);
-    for (int i = 0; i < scene_.ngeom; ++i) {
-      const mjvGeom& geom = scene_.geoms[i];
-      if (geom.segid >= 0 && geom.segid < scene_.ngeom && geom.objtype == mjOBJ_GEOM) {
-        segid_to_geom[geom.segid] = geom.objid;
-      }
-    }
+    const int32_t num_ids = static_cast<int32_t>(segid_to_geom_.size());
     frame.segmentation.resize(pixels);
     for (int row = 0; row < height; ++row) {
       const uint8_t* src = &rgb_buffer_[(height - 1 - row) * row_bytes];
       int32_t* dst = &frame.segmentation[static_cast<size_t>(row) * width];
       for (int col = 0; col < width; ++col) {
         const int32_t id = src[3 * col] + 256 * src[3 * col + 1] + 65536 * src[3 * col + 2] - 1;
-        dst[col] = (id >= 0 && id < scene_.ngeom) ? segid_to_geom[id] : kBackgroundId;
+        dst[col] = (id >= 0 && id < num_ids) ? segid_to_geom_[id] : kBackgroundId;
       }
     }
+    stats_.segmentation_seconds += Since(t0);
+    ++stats_.segmentation_passes;
   }
-  return frame;
 }
 
 CameraFrame Renderer::Render(const mjData* data, int camera_id, int width, int height,
@@ -292,7 +383,9 @@ CameraFrame Renderer::Render(const mjData* data, int camera_id, int width, int h
   CheckRequest(camera_id, width, height);
   MakeCurrent();
   UpdateGeoms(data);
-  return RenderFromScene(data, camera_id, width, height, channels);
+  CameraFrame frame;
+  RenderFromScene(data, camera_id, width, height, channels, frame);
+  return frame;
 }
 
 CameraFrame Renderer::Render(const mjData* data, const std::string& camera, int width, int height,
@@ -303,19 +396,25 @@ CameraFrame Renderer::Render(const mjData* data, const std::string& camera, int 
 std::vector<CameraFrame> Renderer::RenderAll(const mjData* data,
                                              const std::vector<CameraSpec>& cameras,
                                              const Channels& channels) {
+  std::vector<CameraFrame> frames;
+  RenderAllInto(data, cameras, channels, frames);
+  return frames;
+}
+
+void Renderer::RenderAllInto(const mjData* data, const std::vector<CameraSpec>& cameras,
+                             const Channels& channels, std::vector<CameraFrame>& frames) {
   std::vector<int> ids;
+  ids.reserve(cameras.size());
   for (const CameraSpec& spec : cameras) {
     ids.push_back(ResolveCamera(spec.name));
     CheckRequest(ids.back(), spec.width, spec.height);
   }
   MakeCurrent();
   UpdateGeoms(data);
-  std::vector<CameraFrame> frames;
-  frames.reserve(cameras.size());
+  frames.resize(cameras.size());
   for (size_t i = 0; i < cameras.size(); ++i) {
-    frames.push_back(RenderFromScene(data, ids[i], cameras[i].width, cameras[i].height, channels));
+    RenderFromScene(data, ids[i], cameras[i].width, cameras[i].height, channels, frames[i]);
   }
-  return frames;
 }
 
 }  // namespace decobench::render

@@ -1,5 +1,6 @@
 // The files are readable by plain h5py: scripts/python/read_dataset.py --check and value checks.
 #include <decobench/dataset/dataset_writer.h>
+#include <decobench/dataset/image_codec.h>
 #include <decobench/dataset/synthetic.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -116,11 +117,13 @@ o = d["obs"]
 assert list(o["image_frame_index"][()]) == {rows}
 rgb = o["left_shoulder_rgb"]
 assert rgb.shape == (4, 12, 16, 3) and rgb.dtype == np.uint8
-assert rgb.compression == "gzip" and rgb.compression_opts == 4 and rgb.shuffle
+assert rgb.compression == "gzip" and rgb.compression_opts == {level} and rgb.shuffle
 assert rgb.chunks == (1, 12, 16, 3)
 assert list(rgb[2, 5, 7]) == [{r}, {g}, {b}], rgb[2, 5, 7]
 depth = o["left_shoulder_depth"]
-assert depth.dtype == np.float32 and depth[2, 5, 7] == np.float32({depth})
+assert depth.dtype == np.uint16 and depth[2, 5, 7] == {depth_mm}, depth[2, 5, 7]
+assert depth.attrs["scale"] == 0.001 and depth.shuffle and depth.compression == "gzip"
+assert (depth[2] == 0).any(), "pixels without a surface are stored as 0"
 assert o["left_shoulder_mask"][2, 5, 7] == {mask}
 assert np.array_equal(o["left_shoulder_extrinsics"][2], np.array({extr}))
 assert np.array_equal(o["tcp_pose"][4], np.array({tcp}))
@@ -132,7 +135,8 @@ print("values ok")
       fmt::arg("success", ep.success ? "True" : "False"),
       fmt::arg("rows", fmt::format("[{}]", fmt::join(rows, ", "))), fmt::arg("r", cam.rgb[3 * px]),
       fmt::arg("g", cam.rgb[3 * px + 1]), fmt::arg("b", cam.rgb[3 * px + 2]),
-      fmt::arg("depth", static_cast<double>(cam.depth[px])), fmt::arg("mask", cam.mask[px]),
+      fmt::arg("depth_mm", EncodeDepth(cam.depth[px], info.cameras[1].far)),
+      fmt::arg("level", WriterOptions{}.compression_level), fmt::arg("mask", cam.mask[px]),
       fmt::arg("extr",
                [&] {
                  std::string s = "[";

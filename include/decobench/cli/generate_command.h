@@ -1,8 +1,9 @@
-// `decobench generate` (scripted demonstrations into HDF5, resumable; --check for success rates)
-// and `decobench tasks` (the task registry).
+// `decobench generate` (scripted demonstrations into HDF5, resumable, in parallel worker
+// processes; --check for success rates) and `decobench tasks` (the task registry).
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <decobench/dataset/dataset_writer.h>
 
 #include <cstdint>
 #include <filesystem>
@@ -19,9 +20,15 @@ struct GenerateArgs {
   std::string images = "all";      // all | keyframes | none
   int width = 128, height = 128;
   double rate_hz = 20.0;
+  int compression_level = dataset::kDefaultCompressionLevel;  // deflate level of image chunks
+  // Worker processes: 1 = generate in this process, 0 = one per core. Episode k is the same
+  // whatever the number of workers.
+  int workers = 1;
   bool check = false;              // only run and judge; print a success table
   std::filesystem::path report;    // --check: also write the table here (Markdown)
   std::filesystem::path task_dir;  // defaults to the shipped tasks/
+  // The command line recorded in the datasets (created_by), without --workers: how many
+  // processes made a dataset does not change its content.
   std::string command_line;
 };
 
@@ -31,7 +38,21 @@ std::vector<std::string> ResolveTasks(const std::vector<std::string>& names,
                                       const std::vector<std::string>& known_ids,
                                       const std::vector<std::string>& known_kinds);
 
-// Generates demonstrations (or checks success rates); returns the process exit code.
+// The number of worker processes for `requested` (0 = the number of online cores) and `jobs`
+// episodes to make: at least 1, at most `jobs`.
+int ResolveWorkers(int requested, int jobs);
+
+// Generates demonstrations (or checks success rates); returns the process exit code: non-zero
+// when a worker process crashed (its finished episodes are kept and merged, the rest are listed).
+//
+// With workers > 1 the parent prepares each task's dataset (without a GL context), forks the
+// workers, each of which builds its own model, simulation and renderer and writes its episodes
+// (episode i of the remaining ones goes to worker i mod N) through its own DatasetWriter,
+// reports every finished episode over a pipe, and exits; the parent prints the progress, waits
+// for all workers and finalizes the dataset once.
+//
+// Fault injection for tests: with DECOBENCH_GENERATE_CRASH_AFTER=<k> in the environment, the
+// worker that makes episode k kills itself (SIGKILL) right after committing it.
 int RunGenerate(const GenerateArgs& args);
 
 // Registers `generate` and `tasks` on `app`.

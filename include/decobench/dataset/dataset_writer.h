@@ -20,9 +20,13 @@
 
 namespace decobench::dataset {
 
+// Default deflate level of image chunks: level 1 is 1.5-2x faster to write than 4 for ~10 % more
+// bytes on rendered images (docs/dataset.md, "Performance").
+inline constexpr int kDefaultCompressionLevel = 1;
+
 struct WriterOptions {
   // Deflate level (0-9) for image datasets, always with the shuffle filter; 0 = uncompressed.
-  int compression_level = 4;
+  int compression_level = kDefaultCompressionLevel;
   // fsync every file before renaming it (and its folder after): survives power loss.
   bool durable = true;
   // Called after a temporary file is complete and closed, just before it is renamed to its final
@@ -99,6 +103,6 @@ class DatasetWriter {
 // Writes one self-contained dataset file holding only `episode` to `path` (not atomic; the
 // writer uses it on temporary files). Validates like DatasetWriter::WriteEpisode.
 void WriteEpisodeFile(const std::filesystem::path& path, const DatasetInfo& info,
-                      const Episode& episode, int compression_level = 4);
+                      const Episode& episode, int compression_level = kDefaultCompressionLevel);
 
 }  // namespace decobench::dataset

@@ -6,13 +6,16 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace decobench::dataset {
 
 // The version of the HDF5 layout written by DatasetWriter (file attribute `format_version`).
-inline constexpr int kFormatVersion = 1;
+// 1: depth stored as float32 metres. 2: depth stored as uint16 millimetres (0 = no surface).
+// DatasetReader reads both; DatasetWriter writes only the current one.
+inline constexpr int kFormatVersion = 2;
 
 // A camera of the dataset: image size and pinhole parameters (OpenCV convention).
 struct CameraSpec {
@@ -26,12 +29,27 @@ struct CameraSpec {
   bool operator==(const CameraSpec& other) const = default;
 };
 
+// One camera's images at one frame in their stored form: one HDF5 chunk per image, filtered as
+// the dataset declares (shuffle, then deflate at `compression_level`; no filters at level 0),
+// with depth already converted to uint16 millimetres. Made by EncodeCameraFrame (image_codec.h)
+// so that a recorder can compress while recording; DatasetWriter stores the chunks as they are.
+struct EncodedImages {
+  int width = 0;
+  int height = 0;
+  int compression_level = 0;
+  std::vector<std::uint8_t> rgb, depth, mask;  // chunk bytes
+
+  bool operator==(const EncodedImages& other) const = default;
+};
+
 // One camera's images at one frame.
 struct CameraFrame {
   std::vector<std::uint8_t> rgb;   // H*W*3, row-major, row 0 = top of the image
-  std::vector<float> depth;        // H*W, metres along the optical axis
+  std::vector<float> depth;        // H*W, metres along the optical axis; `far` = no surface
   std::vector<std::int32_t> mask;  // H*W, MuJoCo geom id, -1 = background
   Eigen::Matrix4d extrinsics = Eigen::Matrix4d::Identity();  // camera-to-world, OpenCV axes
+  // Set (and rgb, depth, mask empty) when the images were encoded at record time.
+  std::optional<EncodedImages> encoded;
 
   bool operator==(const CameraFrame& other) const = default;
 };

@@ -156,6 +156,25 @@ class RowWriter {
   Handle dataset_, file_space_, mem_space_;
 };
 
+// A chunked dataset (one row per chunk) whose chunks are written already filtered, bypassing
+// HDF5's filter pipeline (H5Dwrite_chunk): the bytes must be what the dataset's filters produce.
+class ChunkWriter {
+ public:
+  // Creates the dataset of shape `dims` (dims[0] = number of rows) with `layout`
+  // (layout.chunk_rows must be true).
+  ChunkWriter(const Loc& loc, const std::string& name, hid_t file_type,
+              const std::vector<hsize_t>& dims, const Layout& layout);
+  // Writes row `row`'s chunk (`size` bytes, every filter applied).
+  void Write(hsize_t row, const void* chunk, size_t size);
+  // The dataset as a location for attributes.
+  Loc loc() const { return Loc{dataset_.get(), file_, path_}; }
+
+ private:
+  std::string file_, path_;
+  std::vector<hsize_t> dims_;
+  Handle dataset_;
+};
+
 // An open dataset for reading, with its shape.
 class DatasetIn {
  public:

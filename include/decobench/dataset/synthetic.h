@@ -15,7 +15,8 @@ DatasetInfo SyntheticInfo(const std::string& task_id, int num_cameras, int width
 
 // A valid episode for `info`: `num_frames` frames, `num_keyframes` evenly spaced keyframes (the
 // last at the final frame), two skills, a state of `state_size` values. Images look like renders
-// (smooth gradients, a few moving boxes, mild noise) so compression figures are meaningful; with
+// (smooth gradients, a few moving boxes, mild noise, depth at the stored millimetre precision with
+// some pixels at `far`) so compression figures are meaningful and round trips exact; with
 // info.images_at_keyframes_only they are present at frame 0 and at every keyframe only. The
 // same arguments always give the same episode.
 Episode SyntheticEpisode(const DatasetInfo& info, int index, int num_frames = 20,

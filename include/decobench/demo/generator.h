@@ -42,8 +42,11 @@ struct EpisodeOutcome {
   std::string failure;       // "" on success: the failed skill and keyframe, or the false predicate
   double sim_seconds = 0.0;  // simulated duration
   double wall_seconds = 0.0;
-  double step_seconds = 0.0;    // wall time inside physics stepping
-  double render_seconds = 0.0;  // wall time inside rendering
+  double cpu_seconds = 0.0;     // CPU time of the calling thread during Run
+  double step_seconds = 0.0;    // wall time inside physics stepping (controller steps)
+  double record_seconds = 0.0;  // wall time inside the recorder (low-dim state, images)
+  double render_seconds = 0.0;  // ... of which rendering images
+  double encode_seconds = 0.0;  // ... of which compressing images
   int frames = 0;
   int keyframes = 0;
 };
@@ -53,6 +56,12 @@ struct GeneratorOptions {
   int settle_steps = 150;  // physics steps after placing objects, before recording starts
   bool record = true;      // false: only run and judge (success checks), no frames kept
 };
+
+// The dataset description of `spec`'s demonstrations recorded with `options` (scene XML,
+// cameras, rate), without creating a renderer: a parent process can prepare a dataset before it
+// forks the workers that render. Equal to DemoGenerator::Info.
+dataset::DatasetInfo DescribeDataset(const task::TaskSpec& spec, const GeneratorOptions& options,
+                                     const std::string& created_by);
 
 // Runs demonstrations of one task; owns the simulation, executor and renderer. Not thread-safe.
 class DemoGenerator {

@@ -3,10 +3,12 @@
 #pragma once
 
 #include <decobench/dataset/episode.h>
+#include <decobench/dataset/image_codec.h>
 #include <decobench/motion/keyframe_executor.h>
 #include <decobench/render/renderer.h>
 #include <decobench/sim/simulation.h>
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -25,10 +27,16 @@ struct RecorderOptions {
   double rate_hz = 20.0;  // as RLBench
   ImageMode images = ImageMode::kEveryFrame;
   std::vector<render::CameraSpec> cameras = render::RlbenchCameras();
+  // >= 0: compress the images while recording (dataset::ImageEncoder, this deflate level) and
+  // keep only the compressed chunks (dataset::CameraFrame::encoded): ~10x less memory, and the
+  // bytes are written as they are, so the dataset writer must use the same compression level.
+  // -1: keep raw images.
+  int compression_level = -1;
 };
 
-// Dataset camera descriptions (intrinsics, near/far) of `cameras` in `renderer`'s model.
-std::vector<dataset::CameraSpec> DescribeCameras(render::Renderer& renderer, const mjData* data,
+// Dataset camera descriptions (intrinsics, near/far) of `cameras` in `model`, computed as the
+// renderer does, without a GL context. Throws render::RenderError for an unknown camera.
+std::vector<dataset::CameraSpec> DescribeCameras(const sim::Model& model,
                                                  const std::vector<render::CameraSpec>& cameras);
 
 // Not thread-safe; one per simulation. `renderer` may be null when images are kNone.
@@ -50,6 +58,9 @@ class Recorder {
   dataset::Episode TakeEpisode();
 
   const RecorderOptions& options() const { return options_; }
+  // Wall time spent rendering and encoding images since Start().
+  double render_seconds() const { return render_seconds_; }
+  double encode_seconds() const { return encode_seconds_; }
 
  private:
   void RecordFrame(bool with_images);
@@ -58,9 +69,14 @@ class Recorder {
   render::Renderer* renderer_;
   RecorderOptions options_;
   robot::PandaHandles handles_;
+  std::vector<dataset::CameraSpec> camera_specs_;   // for the encoder (sizes, far)
+  std::unique_ptr<dataset::ImageEncoder> encoder_;  // when compression_level >= 0
+  std::vector<render::CameraFrame> rendered_;       // reused render buffers
   dataset::Episode episode_;
   double next_sample_time_ = 0.0;
   int skill_index_ = 0;
+  double render_seconds_ = 0.0;
+  double encode_seconds_ = 0.0;
 };
 
 }  // namespace decobench::demo

@@ -51,10 +51,35 @@ struct RendererOptions {
   int primitive_stacks = 8;
   // Capacity of the abstract scene; models with more visible geoms are rejected at render time.
   int max_geoms = 10000;
+  // Skip geoms whose bounding sphere lies outside a camera's view frustum. Exact: such a geom
+  // cannot cover a pixel, and without shadows or reflections (where culling is never applied) no
+  // geom's shading depends on another geom.
+  bool frustum_culling = true;
+  // Draw the segmentation pass with boxes as one quad per face and planes as a 2 x 2 grid instead
+  // of MuJoCo's tessellation, which only serves per-vertex lighting (segmentation is unlit).
+  // Silhouettes are the same; only where two geoms have coinciding faces (z-fighting, e.g.
+  // touching boxes of one fixture) a pixel may name the other geom than the RGB image shows
+  // (0.6 % of the pixels of the drawer scene's four cameras, all on the chest's own boxes). About
+  // 2.5x cheaper on llvmpipe.
+  bool simple_segmentation_geometry = true;
+  // llvmpipe rasterizer threads, exported as LP_NUM_THREADS before the process's first GL context
+  // unless that variable is already set (it is read once per process). 0 rasterizes in the
+  // calling thread: for 128 x 128 images the hand-off to helper threads costs more CPU than it
+  // saves, and parallel generation uses processes. -1 keeps llvmpipe's default (one per core).
+  int rasterizer_threads = 0;
+};
+
+// Wall time spent in the two render passes since construction or ResetStats().
+struct RenderStats {
+  double color_seconds = 0.0;         // RGB + depth pass: render and read back
+  double segmentation_seconds = 0.0;  // segmentation pass: render and read back
+  long color_passes = 0;
+  long segmentation_passes = 0;
 };
 
 // Renders a model's cameras off-screen with OSMesa (llvmpipe). Owns one OSMesa context, one
-// mjvScene/mjvOption and one mjrContext, reused for every frame.
+// mjvScene/mjvOption and one mjrContext (two with simple_segmentation_geometry), reused for every
+// frame. Each camera costs two passes: RGB + depth, then segmentation.
 //
 // Thread-safety: a Renderer is not thread-safe. Create, use and destroy each Renderer on one
 // thread; renderers on different threads run concurrently. Every call first makes the
@@ -86,6 +111,9 @@ class Renderer {
   // Renders every camera of `cameras` from one scene update (one observation).
   std::vector<CameraFrame> RenderAll(const mjData* data, const std::vector<CameraSpec>& cameras,
                                      const Channels& channels = {});
+  // As RenderAll, into `frames` (resized to cameras.size()), reusing its buffers.
+  void RenderAllInto(const mjData* data, const std::vector<CameraSpec>& cameras,
+                     const Channels& channels, std::vector<CameraFrame>& frames);
 
   // Names of the model's cameras in id order (unnamed cameras appear as "#<id>").
   std::vector<std::string> CameraNames() const;
@@ -99,6 +127,9 @@ class Renderer {
   const sim::Model& model() const { return *model_; }
   // The visualisation options (geom groups, flags), adjustable between renders.
   mjvOption& option() { return option_; }
+  // Time spent rendering (for profiling).
+  const RenderStats& stats() const { return stats_; }
+  void ResetStats() { stats_ = {}; }
 
  private:
   struct GlContext;
@@ -111,24 +142,36 @@ class Renderer {
   void CheckRequest(int camera_id, int width, int height) const;
   // Fills scene_ with the geoms and lights of `data`; camera-independent.
   void UpdateGeoms(const mjData* data);
-  // Renders camera `camera_id` from the current scene geoms.
-  CameraFrame RenderFromScene(const mjData* data, int camera_id, int width, int height,
-                              const Channels& channels);
+  // Restricts scene_ to the geoms that may be visible from camera `camera_id` (in scene order).
+  void CullToCamera(const mjData* data, int camera_id, int width, int height);
+  // Renders camera `camera_id` from the current scene geoms into `frame`.
+  void RenderFromScene(const mjData* data, int camera_id, int width, int height,
+                       const Channels& channels, CameraFrame& frame);
 
   sim::ModelPtr model_;
   std::unique_ptr<GlContext> gl_;
   mjvOption option_;
   mjvScene scene_;
   mjrContext context_;
+  // Second render context for the segmentation pass (simple_segmentation_geometry), else unused.
+  mjrContext segmentation_context_;
+  bool separate_segmentation_context_ = false;
+  bool cull_ = false;
   mjvCamera camera_;
   mjvPerturb perturb_;
   int max_width_ = 0;
   int max_height_ = 0;
   double near_ = 0.0;
   double far_ = 0.0;
+  std::vector<std::string> camera_names_;
+  // The scene's geoms after UpdateGeoms (scene_ may hold a per-camera subset), and the model
+  // geom of each segmentation id.
+  std::vector<mjvGeom> all_geoms_;
+  std::vector<int32_t> segid_to_geom_;
   // Reused readback buffers (bottom-up, as OpenGL returns them).
   std::vector<uint8_t> rgb_buffer_;
   std::vector<float> depth_buffer_;
+  RenderStats stats_;
 };
 
 }  // namespace decobench::render
