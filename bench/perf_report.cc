@@ -1,5 +1,7 @@
 // Writes results/perf.md: the foundation's performance figures on this machine.
 //   build/bench/perf_report --out results/perf.md
+// (--episodes N: demonstrations per source task, default 3; --throughput-episodes N: per
+// `decobench generate` throughput run, default two per core.)
 // Every figure is measured here, in this process; ratios compare runs of the same process.
 #include <decobench/config.h>
 #include <decobench/motion/collision_world.h>
@@ -13,10 +15,14 @@
 #include <decobench/sim/simulation.h>
 
 #include <fmt/format.h>
+#include <sys/resource.h>
 #include <sys/utsname.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -32,6 +38,33 @@ using namespace decobench;
 using Clock = std::chrono::steady_clock;
 
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// CPU time of this process (all threads), seconds.
+double ProcessCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+// User + system CPU time of the waited-for child processes, seconds.
+double ChildrenCpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_CHILDREN, &u);
+  return u.ru_utime.tv_sec + 1e-6 * u.ru_utime.tv_usec + u.ru_stime.tv_sec + 1e-6 * u.ru_stime.tv_usec;
+}
+
+// "1.09 (1 min), 1.58 (5 min)" from /proc/loadavg.
+std::string LoadAverage() {
+  std::ifstream load("/proc/loadavg");
+  std::string one, five;
+  load >> one >> five;
+  return fmt::format("{} (1 min), {} (5 min)", one, five);
+}
+
+// The decobench program next to this one (build/bench/perf_report -> build/decobench).
+std::filesystem::path DecobenchPath() {
+  return std::filesystem::read_symlink("/proc/self/exe").parent_path().parent_path() / "decobench";
+}
 
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -64,11 +97,9 @@ std::string MachineDescription() {
   s << "- OS: " << u.sysname << " " << u.release << " " << u.machine << "\n";
   s << "- Compiler: GCC " << __VERSION__ << ", C++" << __cplusplus / 100 % 100 << "\n";
   s << "- MuJoCo " << mj_versionString() << "; rendering: OSMesa (llvmpipe, software)\n";
-  std::ifstream load("/proc/loadavg");
-  std::string one, five;
-  load >> one >> five;
-  s << "- Load average when the run started: " << one << " (1 min), " << five
-    << " (5 min); figures taken on a busy machine are slower than on an idle one\n";
+  s << "- Load average when the run started: " << LoadAverage()
+    << "; figures taken on a busy machine are slower than on an idle one (other processes also "
+       "share the cores' caches and hyperthreads, so even CPU seconds grow with the load)\n";
   return s.str();
 }
 
@@ -88,8 +119,12 @@ robot::ArmConfig RandomConfig(std::mt19937& rng) {
 
 int main(int argc, char** argv) {
   std::filesystem::path out = "results/perf.md";
+  int demo_episodes = 3;         // per source task
+  int throughput_episodes = 0;   // per throughput run; 0 = two per core
   for (int i = 1; i + 1 < argc; ++i) {
     if (std::string(argv[i]) == "--out") out = argv[i + 1];
+    if (std::string(argv[i]) == "--episodes") demo_episodes = std::max(1, std::atoi(argv[i + 1]));
+    if (std::string(argv[i]) == "--throughput-episodes") throughput_episodes = std::atoi(argv[i + 1]);
   }
   const std::string scene = std::string(kAssetDir) + "/scenes/workspace.xml";
   auto model = sim::Model::FromFile(scene);
@@ -143,6 +178,36 @@ int main(int argc, char** argv) {
     rows.push_back({"observation: 4 cameras × (RGB + depth + segmentation), 128 × 128",
                     fmt::format("{:.1f} ms (p90 {:.1f})", med, Percentile(ms, 0.9)), "≤ 25 ms",
                     med <= 25 ? "met" : "NOT met"});
+  }
+  {
+    // The drawer domain's scene (54 geoms) in a task's initial state, with the pass split.
+    auto registry = task::TaskRegistry::Load(kTaskDir);
+    const task::TaskSpec& spec = registry.Get("take_item_out_of_drawer");
+    auto drawer = task::LoadSceneModel(spec, kAssetDir);
+    task::BoundTask bound(spec, drawer);
+    sim::Simulation s(drawer);
+    bound.ApplyInitialState(s, 0, 1);
+    render::Renderer renderer(drawer);
+    auto cams = render::RlbenchCameras(128, 128);
+    std::vector<render::CameraFrame> frames;
+    for (int i = 0; i < 5; ++i) renderer.RenderAllInto(s.d(), cams, {}, frames);
+    renderer.ResetStats();
+    std::vector<double> ms;
+    const double cpu0 = ProcessCpuSeconds();
+    const int kRenders = 60;
+    for (int i = 0; i < kRenders; ++i) {
+      auto t0 = Clock::now();
+      renderer.RenderAllInto(s.d(), cams, {}, frames);
+      ms.push_back(Since(t0) * 1e3);
+    }
+    const double cpu_ms = (ProcessCpuSeconds() - cpu0) / kRenders * 1e3;
+    const render::RenderStats& st = renderer.stats();
+    rows.push_back({"observation, drawer scene (54 geoms), same channels",
+                    fmt::format("{:.1f} ms median, {:.1f} CPU ms (RGB + depth passes {:.1f} ms, "
+                                "segmentation passes {:.1f} ms)",
+                                Median(ms), cpu_ms, st.color_seconds / kRenders * 1e3,
+                                st.segmentation_seconds / kRenders * 1e3),
+                    "", ""});
   }
 
   // 3. IK: local targets (the executor's case) and global targets from the home seed.
@@ -245,10 +310,14 @@ int main(int argc, char** argv) {
   // 6. Scripted demonstrations of the source tasks: with and without four-camera recording.
   struct DemoRow {
     std::string task;
-    double wall_rec = 0, floor = 0, wall_plain = 0, sim = 0, bytes = 0;
-    int cycles = 0, n = 0;
+    double wall_rec = 0, cpu_rec = 0, floor = 0, wall_plain = 0, sim = 0, bytes = 0;
+    // Where the recorded runs' wall time goes.
+    double step = 0, plan = 0, render_color = 0, render_seg = 0, encode = 0, record_other = 0,
+           write = 0;
+    int cycles = 0, n = 0, frames = 0;
   };
   std::vector<DemoRow> demo_rows;
+  const int kEpisodes = demo_episodes;
   {
     auto registry = task::TaskRegistry::Load(kTaskDir);
     auto out_dir = std::filesystem::temp_directory_path() / "decobench_perf_demos";
@@ -258,21 +327,34 @@ int main(int argc, char** argv) {
       DemoRow row;
       row.task = spec.id;
       row.cycles = 2 * static_cast<int>(demo::DemoSteps(registry, spec, 0).size());
-      demo::GeneratorOptions rec;  // four cameras, 128 x 128, RGB + depth + mask at 20 Hz
+      // Four cameras, 128 x 128, RGB + depth + mask at 20 Hz, compressed while recording, as
+      // `decobench generate` does.
+      demo::GeneratorOptions rec;
+      rec.recorder.compression_level = dataset::kDefaultCompressionLevel;
       demo::DemoGenerator with_images(registry, spec, rec);
       dataset::DatasetWriter writer(out_dir, with_images.Info("perf_report"));
       demo::GeneratorOptions plain;
       plain.record = false;
       demo::DemoGenerator without(registry, spec, plain);
-      const int kEpisodes = 3;
       for (int k = 0; k < kEpisodes; ++k) {
         dataset::Episode ep;
+        const double cpu0 = ProcessCpuSeconds();
         auto t0 = Clock::now();
         demo::EpisodeOutcome o = with_images.Run(k, 0, &ep);
+        auto t1 = Clock::now();
         writer.WriteEpisode(ep);
+        row.write += Since(t1);
         row.wall_rec += Since(t0);
-        row.floor += o.step_seconds + o.render_seconds;
+        row.cpu_rec += ProcessCpuSeconds() - cpu0;
+        row.floor += o.step_seconds + o.render_seconds;  // mj_step (controller steps) + rendering
+        row.step += o.step_seconds;
+        row.plan += o.plan_seconds;
+        row.render_color += o.render_color_seconds;
+        row.render_seg += o.render_segmentation_seconds;
+        row.encode += o.encode_seconds;
+        row.record_other += o.record_seconds - o.render_seconds - o.encode_seconds;
         row.sim += o.sim_seconds;
+        row.frames += o.frames;
         row.bytes += std::filesystem::file_size(writer.EpisodePath(k));
         row.wall_plain += without.Run(k, 0, nullptr).wall_seconds;
         ++row.n;
@@ -280,6 +362,37 @@ int main(int argc, char** argv) {
       demo_rows.push_back(row);
     }
     std::filesystem::remove_all(out_dir);
+  }
+
+  // 7. Demonstrations per minute: `decobench generate` with one worker and with one per core.
+  struct Throughput {
+    int workers = 0, episodes = 0, exit_code = 0;
+    double wall = 0, cpu = 0;
+    std::string load;
+  };
+  std::vector<Throughput> throughput;
+  const std::string kThroughputTask = "take_item_out_of_drawer";
+  const int cores = static_cast<int>(std::max(1L, sysconf(_SC_NPROCESSORS_ONLN)));
+  if (throughput_episodes <= 0) throughput_episodes = 2 * cores;
+  for (int workers : {1, cores}) {
+    auto dir = std::filesystem::temp_directory_path() / fmt::format("decobench_perf_w{}", workers);
+    std::filesystem::remove_all(dir);
+    Throughput t;
+    t.workers = workers;
+    t.episodes = throughput_episodes;
+    t.load = LoadAverage();
+    const std::string command = fmt::format(
+        "{} generate --task {} --episodes {} --seed 0 --out {} --workers {} > /dev/null 2>&1",
+        DecobenchPath().string(), kThroughputTask, throughput_episodes, dir.string(), workers);
+    const double cpu0 = ChildrenCpuSeconds();
+    const auto t0 = Clock::now();
+    const int status = std::system(command.c_str());
+    t.wall = Since(t0);
+    t.cpu = ChildrenCpuSeconds() - cpu0;
+    t.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    throughput.push_back(t);
+    std::filesystem::remove_all(dir);
+    if (cores == 1) break;
   }
 
   std::ostringstream md;
@@ -291,21 +404,68 @@ int main(int argc, char** argv) {
   md << "| measurement | value | target | verdict |\n|---|---|---|---|\n";
   for (const auto& r : rows) md << "| " << r.what << " | " << r.value << " | " << r.target << " | " << r.verdict << " |\n";
   md << "\nScene: `assets/scenes/workspace.xml` (Panda + table) for stepping, IK and planning; "
-        "`tests/data/robot/grasp_objects.xml` (two objects) for rendering. Medians over "
+        "`tests/data/robot/grasp_objects.xml` (two objects) and the drawer scene for rendering. Medians over "
         "repeated runs; the controller ratio compares interleaved runs of the same loop.\n";
 
-  md << "\n## Scripted demonstrations (source tasks)\n\n"
-        "One core; 3 episodes each; four cameras (RGB + depth + mask, 128 × 128) at 20 Hz written "
-        "to HDF5, versus the same episodes without recording. The floor is the time spent inside "
-        "physics stepping plus rendering the recorded frames; target: generation ≤ 1.5 × floor, "
-        "and a 6-cycle source task ≤ 4 s.\n\n"
-        "| source task | cycles | sim s / demo | recorded: s / demo | floor s | ratio to floor | "
-        "without recording: s / demo | MB / demo |\n|---|---|---|---|---|---|---|---|\n";
+  md << fmt::format(
+      "\n## Scripted demonstrations (source tasks)\n\n"
+      "One core (rendering in the calling thread); {} episodes each; four cameras (RGB + depth + "
+      "mask, 128 × 128) at 20 Hz, compressed while recording (deflate level {}) and written to "
+      "HDF5, versus the same episodes without recording. Seconds are wall time per demonstration "
+      "(run + write), CPU the process's CPU time for the same. The floor is the time spent inside "
+      "physics stepping plus rendering the recorded frames; target: generation ≤ 1.5 × floor, and "
+      "a 6-cycle source task ≤ 4 s of one core.\n\n"
+      "| source task | cycles | sim s / demo | frames / demo | recorded: s / demo | CPU s / demo | "
+      "floor s | ratio to floor | without recording: s / demo | MB / demo |\n"
+      "|---|---|---|---|---|---|---|---|---|---|\n",
+      kEpisodes, dataset::kDefaultCompressionLevel);
   for (const auto& r : demo_rows) {
-    md << fmt::format("| {} | {} | {:.1f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.1f} |\n", r.task,
-                      r.cycles, r.sim / r.n, r.wall_rec / r.n, r.floor / r.n, r.wall_rec / r.floor,
-                      r.wall_plain / r.n, r.bytes / r.n / 1e6);
+    md << fmt::format("| {} | {} | {:.1f} | {:.0f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.1f} |\n",
+                      r.task, r.cycles, r.sim / r.n, 1.0 * r.frames / r.n, r.wall_rec / r.n,
+                      r.cpu_rec / r.n, r.floor / r.n, r.wall_rec / r.floor, r.wall_plain / r.n,
+                      r.bytes / r.n / 1e6);
   }
+  for (const auto& r : demo_rows) {
+    if (r.cycles != 6) continue;
+    const double cpu = r.cpu_rec / r.n;
+    md << fmt::format(
+        "\n**6-cycle source task ({}): {:.2f} CPU s and {:.2f} wall s per demonstration "
+        "(target ≤ 4 CPU s of one core: {}).**\n",
+        r.task, cpu, r.wall_rec / r.n, cpu <= 4.0 ? "met" : "NOT met");
+  }
+  md << "\nWhere the recorded runs' wall time goes, seconds per demonstration (physics = the "
+        "controller steps; planning = skill logic, IK and RRT-Connect between keyframes; low-dim "
+        "= per-frame state, poses and the simulator state; other = episode set-up and judging):\n\n"
+        "| source task | physics | planning | RGB + depth passes | segmentation passes | "
+        "compression | low-dim | HDF5 write | other | total |\n"
+        "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& r : demo_rows) {
+    const double n = r.n;
+    const double other = r.wall_rec - r.step - r.plan - r.render_color - r.render_seg - r.encode -
+                         r.record_other - r.write;
+    md << fmt::format(
+        "| {} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} | {:.2f} |\n",
+        r.task, r.step / n, r.plan / n, r.render_color / n, r.render_seg / n, r.encode / n,
+        r.record_other / n, r.write / n, other / n, r.wall_rec / n);
+  }
+
+  md << fmt::format(
+      "\n## Demonstrations per minute\n\n"
+      "`decobench generate --task {} --episodes {} --workers N` (four cameras, 20 Hz; process "
+      "start, writing and the final merge included), one worker versus one per core ({} cores), in "
+      "this run. CPU is the user + system time of the worker processes.\n\n"
+      "| workers | demos | wall s | demos / min | CPU s / demo | load average before | exit |\n"
+      "|---|---|---|---|---|---|---|\n",
+      kThroughputTask, throughput_episodes, cores);
+  for (const auto& t : throughput) {
+    md << fmt::format("| {} | {} | {:.1f} | {:.1f} | {:.2f} | {} | {} |\n", t.workers, t.episodes,
+                      t.wall, 60.0 * t.episodes / t.wall, t.cpu / t.episodes, t.load, t.exit_code);
+  }
+  if (throughput.size() == 2) {
+    md << fmt::format("\nSpeed-up with {} workers: {:.2f}×.\n", cores,
+                      throughput[0].wall / throughput[1].wall);
+  }
+  md << "\nLoad average when the run ended: " << LoadAverage() << ".\n";
 
   std::filesystem::create_directories(out.parent_path().empty() ? "." : out.parent_path());
   std::filesystem::path tmp = out;

@@ -10,14 +10,20 @@
 
 namespace decobench::dataset {
 
-std::uint16_t EncodeDepth(float depth, double far) {
+namespace {
+inline std::uint16_t EncodeDepthInline(float depth, float far) {
   // Renderers store "no surface" as `far` rounded to float; NaN counts as no surface too.
-  if (!(depth < static_cast<float>(far))) return kNoDepth;
+  if (!(depth < far)) return kNoDepth;
   // Round half up (depth >= 0); cheaper than std::round, which is a libm call per pixel.
   const double units = static_cast<double>(depth) * (1.0 / kDepthScale) + 0.5;
   if (units < 2.0) return 1;
   if (units >= 65535.0) return 65535;
   return static_cast<std::uint16_t>(units);
+}
+}  // namespace
+
+std::uint16_t EncodeDepth(float depth, double far) {
+  return EncodeDepthInline(depth, static_cast<float>(far));
 }
 
 float DecodeDepth(std::uint16_t value, double far) {
@@ -60,10 +66,27 @@ struct Zlib {
   }
 };
 
-// HDF5's shuffle filter: byte j of element i goes to position j * n + i.
+// HDF5's shuffle filter: byte j of element i goes to position j * n + i. One pass over the
+// elements (the 2- and 4-byte cases are the depth and mask images).
 void Shuffle(const std::uint8_t* in, std::size_t bytes, std::size_t element_size,
              std::uint8_t* out) {
   const std::size_t n = bytes / element_size;
+  if (element_size == 2) {
+    for (std::size_t i = 0; i < n; ++i) {
+      out[i] = in[2 * i];
+      out[n + i] = in[2 * i + 1];
+    }
+    return;
+  }
+  if (element_size == 4) {
+    for (std::size_t i = 0; i < n; ++i) {
+      out[i] = in[4 * i];
+      out[n + i] = in[4 * i + 1];
+      out[2 * n + i] = in[4 * i + 2];
+      out[3 * n + i] = in[4 * i + 3];
+    }
+    return;
+  }
   for (std::size_t j = 0; j < element_size; ++j) {
     std::uint8_t* dst = out + j * n;
     const std::uint8_t* src = in + j;
@@ -170,7 +193,8 @@ ImageEncoder::Chunks ImageEncoder::EncodeInPlace(const CameraSpec& camera, const
   static_assert(sizeof(std::int32_t) == 4 && sizeof(std::uint16_t) == 2);
   const std::size_t pixels = static_cast<std::size_t>(camera.width) * camera.height;
   depth_.resize(pixels);
-  for (std::size_t i = 0; i < pixels; ++i) depth_[i] = EncodeDepth(depth[i], camera.far);
+  const float far = static_cast<float>(camera.far);
+  for (std::size_t i = 0; i < pixels; ++i) depth_[i] = EncodeDepthInline(depth[i], far);
   EncodeChunk(rgb, 3 * pixels, 1, rgb_out_);
   EncodeChunk(depth_.data(), 2 * pixels, 2, depth_out_);
   EncodeChunk(mask, 4 * pixels, 4, mask_out_);

@@ -103,6 +103,7 @@ EpisodeOutcome DemoGenerator::Run(int k, std::uint64_t seed, dataset::Episode* e
   out.index = k;
   out.variation = plan.variation;
 
+  if (renderer_) renderer_->ResetStats();
   bound_->ApplyInitialState(*sim_, plan.variation, plan.init_seed);
   executor_->ResetToSimulation();
   executor_->Idle(options_.settle_steps);
@@ -114,17 +115,19 @@ EpisodeOutcome DemoGenerator::Run(int k, std::uint64_t seed, dataset::Episode* e
 
   const std::vector<DemoStep> steps = DemoSteps(registry_, spec_, plan.variation);
   const double sim_start = sim_->time();
-  double step_seconds = 0.0;
+  double step_seconds = 0.0, plan_seconds = 0.0;
   auto last_step_end = Clock::now();
-  // Physics time is measured between observer calls; the recorder's time is excluded, so the
-  // two add up to the time spent in stepping and recording.
-  double record_seconds = 0.0;
+  // Time is measured between observer calls, so it excludes the recorder's. The interval that
+  // follows a skill's start or a finished keyframe holds the skill's logic and the executor's IK
+  // and planning for the next keyframe; every other interval is one controller step.
+  bool planning = true;
   auto observer = [&](const sim::Simulation& s) {
     const auto now = Clock::now();
-    step_seconds += std::chrono::duration<double>(now - last_step_end).count();
+    (planning ? plan_seconds : step_seconds) +=
+        std::chrono::duration<double>(now - last_step_end).count();
+    planning = false;
     recorder_->OnStep(s);
     last_step_end = Clock::now();
-    record_seconds += std::chrono::duration<double>(last_step_end - now).count();
   };
   recorder_->Start();
   int skill_index = 0;
@@ -134,8 +137,10 @@ EpisodeOutcome DemoGenerator::Run(int k, std::uint64_t seed, dataset::Episode* e
                      [&](const motion::KeyframeAction& a, const std::string&) {
                        recorder_->OnKeyframe(a, skill_index);
                        last_step_end = Clock::now();
+                       planning = true;
                      }};
     last_step_end = Clock::now();
+    planning = true;
     SkillResult r = SkillRegistry::BuiltIn().Get(step.skill)(ctx);
     recorder_->EndSkill();
     out.keyframes += r.keyframes;
@@ -152,9 +157,14 @@ EpisodeOutcome DemoGenerator::Run(int k, std::uint64_t seed, dataset::Episode* e
   }
   out.sim_seconds = sim_->time() - sim_start;
   out.step_seconds = step_seconds;
-  out.record_seconds = record_seconds;
+  out.plan_seconds = plan_seconds;
+  out.record_seconds = recorder_->record_seconds();
   out.render_seconds = recorder_->render_seconds();
   out.encode_seconds = recorder_->encode_seconds();
+  if (renderer_) {
+    out.render_color_seconds = renderer_->stats().color_seconds;
+    out.render_segmentation_seconds = renderer_->stats().segmentation_seconds;
+  }
 
   dataset::Episode ep = recorder_->TakeEpisode();
   out.frames = static_cast<int>(ep.frames.size());

@@ -64,6 +64,7 @@ Recorder::Recorder(sim::Simulation& sim, render::Renderer* renderer, RecorderOpt
 void Recorder::Start() {
   episode_ = {};
   skill_index_ = 0;
+  record_seconds_ = 0.0;
   render_seconds_ = 0.0;
   encode_seconds_ = 0.0;
   RecordFrame(options_.images != ImageMode::kNone);
@@ -102,6 +103,7 @@ void Recorder::EndSkill() {
 dataset::Episode Recorder::TakeEpisode() { return std::move(episode_); }
 
 void Recorder::RecordFrame(bool with_images) {
+  const auto start = Clock::now();
   const mjData* d = sim_.d();
   dataset::Frame f;
   f.time = d->time;
@@ -142,6 +144,7 @@ void Recorder::RecordFrame(bool with_images) {
     }
   }
   episode_.frames.push_back(std::move(f));
+  record_seconds_ += Since(start);
 }
 
 }  // namespace decobench::demo

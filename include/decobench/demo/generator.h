@@ -44,8 +44,11 @@ struct EpisodeOutcome {
   double wall_seconds = 0.0;
   double cpu_seconds = 0.0;     // CPU time of the calling thread during Run
   double step_seconds = 0.0;    // wall time inside physics stepping (controller steps)
+  double plan_seconds = 0.0;    // wall time in skill logic, IK and planning between keyframes
   double record_seconds = 0.0;  // wall time inside the recorder (low-dim state, images)
-  double render_seconds = 0.0;  // ... of which rendering images
+  double render_seconds = 0.0;  // ... of which rendering images:
+  double render_color_seconds = 0.0;         // RGB + depth passes
+  double render_segmentation_seconds = 0.0;  // segmentation passes
   double encode_seconds = 0.0;  // ... of which compressing images
   int frames = 0;
   int keyframes = 0;

@@ -58,7 +58,9 @@ class Recorder {
   dataset::Episode TakeEpisode();
 
   const RecorderOptions& options() const { return options_; }
-  // Wall time spent rendering and encoding images since Start().
+  // Wall time spent recording frames since Start() (everything), and the parts of it spent
+  // rendering and encoding images.
+  double record_seconds() const { return record_seconds_; }
   double render_seconds() const { return render_seconds_; }
   double encode_seconds() const { return encode_seconds_; }
 
@@ -75,6 +77,7 @@ class Recorder {
   dataset::Episode episode_;
   double next_sample_time_ = 0.0;
   int skill_index_ = 0;
+  double record_seconds_ = 0.0;
   double render_seconds_ = 0.0;
   double encode_seconds_ = 0.0;
 };
