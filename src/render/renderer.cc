@@ -169,6 +169,7 @@ Renderer::Renderer(sim::ModelPtr model, const RendererOptions& options)
   }
   // Culling is exact only while no geom's appearance depends on others.
   cull_ = options.frustum_culling && !options.shadows && !options.reflections;
+  planes_last_ = options.planes_last;
 
   scene_.flags[mjRND_SHADOW] = options.shadows;
   scene_.flags[mjRND_REFLECTION] = options.reflections;
@@ -260,9 +261,11 @@ void Renderer::UpdateGeoms(const mjData* data) {
 void Renderer::CullToCamera(const mjData* data, int camera_id, int width, int height) {
   const mjModel* m = model_->get();
   const int n = static_cast<int>(all_geoms_.size());
-  std::copy(all_geoms_.begin(), all_geoms_.end(), scene_.geoms);
-  scene_.ngeom = n;
-  if (!cull_) return;
+  if (!cull_ && !planes_last_) {
+    std::copy(all_geoms_.begin(), all_geoms_.end(), scene_.geoms);
+    scene_.ngeom = n;
+    return;
+  }
   // MuJoCo's fixed-camera frustum: vertical half-angle fovy / 2, horizontal from the viewport's
   // aspect ratio, [znear, zfar] * extent. A 2 % wider frustum and slightly larger spheres keep
   // the test conservative against float rounding.
@@ -274,8 +277,9 @@ void Renderer::CullToCamera(const mjData* data, int camera_id, int width, int he
   int kept = 0;
   for (int i = 0; i < n; ++i) {
     const mjvGeom& g = all_geoms_[i];
+    if (planes_last_ && g.type == mjGEOM_PLANE) continue;  // appended below
     bool visible = true;
-    if (g.objtype == mjOBJ_GEOM && g.objid >= 0 && g.type != mjGEOM_PLANE) {
+    if (cull_ && g.objtype == mjOBJ_GEOM && g.objid >= 0 && g.type != mjGEOM_PLANE) {
       const double radius = 1.01 * m->geom_rbound[g.objid] + 1e-3;
       const double v[3] = {g.pos[0] - p[0], g.pos[1] - p[1], g.pos[2] - p[2]};
       const double x = v[0] * r[0] + v[1] * r[3] + v[2] * r[6];
@@ -288,6 +292,11 @@ void Renderer::CullToCamera(const mjData* data, int camera_id, int width, int he
       visible = visible || m->geom_rbound[g.objid] <= 0;
     }
     if (visible) scene_.geoms[kept++] = g;
+  }
+  if (planes_last_) {
+    for (const mjvGeom& g : all_geoms_) {
+      if (g.type == mjGEOM_PLANE) scene_.geoms[kept++] = g;
+    }
   }
   scene_.ngeom = kept;
 }

@@ -1,5 +1,6 @@
 // Renderer: depth accuracy, segmentation labels, orientation, errors, determinism and the use of
 // several renderers from one thread or several threads.
+#include <decobench/config.h>
 #include <decobench/render/render_error.h>
 #include <decobench/render/renderer.h>
 #include <decobench/sim/simulation.h>
@@ -8,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <string>
 #include <thread>
 
@@ -328,4 +330,110 @@ TEST(RendererMultiTest, RlbenchCameraSet) {
 }
 
 }  // namespace
+// The speed-ups (frustum culling, planes drawn last, the untessellated segmentation geometry)
+// against a renderer without them.
+RendererOptions Unoptimized() {
+  RendererOptions o;
+  o.frustum_culling = false;
+  o.planes_last = false;
+  o.simple_segmentation_geometry = false;
+  return o;
+}
+
+TEST(RendererOptimizationTest, CullingAndPlanesLastKeepEveryPixel) {
+  auto model = sim::Model::FromFile(std::string(kAssetDir) + "/scenes/drawer.xml");
+  sim::Simulation sim(model);
+  sim.Reset(model->Id(mjOBJ_KEY, "home"));
+  RendererOptions fast = Unoptimized();
+  fast.frustum_culling = true;
+  fast.planes_last = true;
+  Renderer reference(model, Unoptimized()), renderer(model, fast);
+  // Two arm poses: home, and the wrist swung so that its camera sees other geoms.
+  for (int pose = 0; pose < 2; ++pose) {
+    if (pose == 1) {
+      for (int j = 0; j < 7; ++j) sim.d()->qpos[j] += 0.3 * (j % 2 ? -1 : 1);
+      mj_forward(sim.m(), sim.d());
+    }
+    const auto expected = reference.RenderAll(sim.d(), RlbenchCameras(96, 96));
+    const auto frames = renderer.RenderAll(sim.d(), RlbenchCameras(96, 96));
+    for (size_t c = 0; c < frames.size(); ++c) {
+      EXPECT_EQ(frames[c].rgb, expected[c].rgb) << frames[c].name << " pose " << pose;
+      EXPECT_EQ(frames[c].depth, expected[c].depth) << frames[c].name << " pose " << pose;
+      EXPECT_EQ(frames[c].segmentation, expected[c].segmentation) << frames[c].name;
+    }
+  }
+}
+
+// Counts mask pixels that differ between `frames` and `expected`: `same_body` where both name
+// geoms of one body (boxes of one fixture with coinciding faces), `other` elsewhere.
+void CountMaskDifferences(const sim::Model& model, const std::vector<CameraFrame>& frames,
+                          const std::vector<CameraFrame>& expected, long& same_body, long& other,
+                          long& pixels) {
+  ASSERT_EQ(frames.size(), expected.size());
+  const auto body = [&](int32_t geom) { return geom < 0 ? -1 : model.get()->geom_bodyid[geom]; };
+  for (size_t c = 0; c < frames.size(); ++c) {
+    EXPECT_EQ(frames[c].rgb, expected[c].rgb) << frames[c].name;  // the lit pass is unchanged
+    EXPECT_EQ(frames[c].depth, expected[c].depth) << frames[c].name;
+    for (int i = 0; i < frames[c].pixel_count(); ++i) {
+      const int32_t a = frames[c].segmentation[i], b = expected[c].segmentation[i];
+      if (a != b) ++(body(a) == body(b) ? same_body : other);
+    }
+    pixels += frames[c].pixel_count();
+  }
+}
+
+TEST(RendererOptimizationTest, SimpleSegmentationGeometryKeepsSilhouettes) {
+  // The drawer scene: the chest is built of overlapping boxes whose coinciding faces z-fight;
+  // there the two geometries may pick different boxes of the chest. Elsewhere only a rare
+  // silhouette pixel may flip (the tessellated edges are not exactly straight in float).
+  auto model = sim::Model::FromFile(std::string(kAssetDir) + "/scenes/drawer.xml");
+  sim::Simulation sim(model);
+  sim.Reset(model->Id(mjOBJ_KEY, "home"));
+  Renderer reference(model, Unoptimized()), renderer(model);  // defaults: every speed-up
+  long same_body = 0, other = 0, pixels = 0;
+  CountMaskDifferences(*model, renderer.RenderAll(sim.d(), RlbenchCameras()),
+                       reference.RenderAll(sim.d(), RlbenchCameras()), same_body, other, pixels);
+  EXPECT_LT(same_body, pixels / 100) << "more than 1 % of the mask pixels changed";
+  EXPECT_LT(other, pixels / 2000) << "more than 0.05 % of the mask pixels changed across bodies";
+
+  auto box_model = sim::Model::FromFile(DataPath("box_scene.xml"));
+  sim::Simulation box_sim(box_model);
+  Renderer box_reference(box_model, Unoptimized()), box_renderer(box_model);
+  same_body = other = pixels = 0;
+  const std::vector<CameraSpec> cameras = {{"top", 160, 120}, {"oblique", 160, 120}};
+  CountMaskDifferences(*box_model, box_renderer.RenderAll(box_sim.d(), cameras),
+                       box_reference.RenderAll(box_sim.d(), cameras), same_body, other, pixels);
+  EXPECT_EQ(same_body, 0);
+  EXPECT_LT(other, pixels / 2000);
+}
+
+TEST(RendererOptimizationTest, RenderAllIntoReusesBuffersAndCountsPasses) {
+  auto model = sim::Model::FromFile(DataPath("clutter_scene.xml"));
+  sim::Simulation sim(model);
+  Renderer renderer(model);
+  const std::vector<CameraFrame> expected = renderer.RenderAll(sim.d(), RlbenchCameras(64, 48));
+  renderer.ResetStats();
+  std::vector<CameraFrame> frames;
+  for (int i = 0; i < 2; ++i) {
+    renderer.RenderAllInto(sim.d(), RlbenchCameras(64, 48), {}, frames);
+    const uint8_t* rgb = frames[0].rgb.data();
+    renderer.RenderAllInto(sim.d(), RlbenchCameras(64, 48), {}, frames);
+    EXPECT_EQ(frames[0].rgb.data(), rgb) << "the buffers are reused";
+  }
+  ASSERT_EQ(frames.size(), expected.size());
+  for (size_t c = 0; c < frames.size(); ++c) {
+    EXPECT_EQ(frames[c].rgb, expected[c].rgb);
+    EXPECT_EQ(frames[c].depth, expected[c].depth);
+    EXPECT_EQ(frames[c].segmentation, expected[c].segmentation);
+  }
+  EXPECT_EQ(renderer.stats().color_passes, 4 * 4);
+  EXPECT_EQ(renderer.stats().segmentation_passes, 4 * 4);
+  EXPECT_GT(renderer.stats().color_seconds, 0.0);
+  // A request without segmentation drops the old mask instead of leaving it stale.
+  renderer.RenderAllInto(sim.d(), RlbenchCameras(64, 48), {true, true, false}, frames);
+  EXPECT_TRUE(frames[0].segmentation.empty());
+  // llvmpipe was told to rasterize in the calling thread (unless the environment said otherwise).
+  EXPECT_NE(std::getenv("LP_NUM_THREADS"), nullptr);
+}
+
 }  // namespace decobench::render

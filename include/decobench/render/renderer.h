@@ -55,12 +55,22 @@ struct RendererOptions {
   // cannot cover a pixel, and without shadows or reflections (where culling is never applied) no
   // geom's shading depends on another geom.
   bool frustum_culling = true;
+  // Draw planes (the floor) after the other opaque geoms instead of first, so that the depth
+  // test rejects the floor's textured fragments where the table, furniture and robot cover it
+  // (the floor otherwise shades the whole image first: a third of the RGB pass). The images are
+  // the same: only a fragment of exactly equal depth could resolve differently, and the faces of
+  // other geoms that lie in a plane face away from the cameras (bottoms of things standing on
+  // the floor, culled as back faces); no pixel differed over 767 recorded frames of the drawer,
+  // cupboard and rubbish domains.
+  bool planes_last = true;
   // Draw the segmentation pass with boxes as one quad per face and planes as a 2 x 2 grid instead
   // of MuJoCo's tessellation, which only serves per-vertex lighting (segmentation is unlit).
-  // Silhouettes are the same; only where two geoms have coinciding faces (z-fighting, e.g.
-  // touching boxes of one fixture) a pixel may name the other geom than the RGB image shows
-  // (0.6 % of the pixels of the drawer scene's four cameras, all on the chest's own boxes). About
-  // 2.5x cheaper on llvmpipe.
+  // Silhouettes are the same up to float rounding of the tessellated edges; where two geoms have
+  // coinciding faces (z-fighting, e.g. the overlapping boxes of one fixture) a pixel may name the
+  // other of the two. Measured over the recorded frames of source-task episodes: 0.34 % of the
+  // mask pixels in the drawer domain (the chest's own boxes), 0.003 % in the cupboard and rubbish
+  // domains; across different bodies 0.001-0.003 % (silhouette pixels). About 2.5x cheaper on
+  // llvmpipe.
   bool simple_segmentation_geometry = true;
   // llvmpipe rasterizer threads, exported as LP_NUM_THREADS before the process's first GL context
   // unless that variable is already set (it is read once per process). 0 rasterizes in the
@@ -142,7 +152,8 @@ class Renderer {
   void CheckRequest(int camera_id, int width, int height) const;
   // Fills scene_ with the geoms and lights of `data`; camera-independent.
   void UpdateGeoms(const mjData* data);
-  // Restricts scene_ to the geoms that may be visible from camera `camera_id` (in scene order).
+  // Restricts scene_ to the geoms that may be visible from camera `camera_id` (in scene order,
+  // planes last with planes_last).
   void CullToCamera(const mjData* data, int camera_id, int width, int height);
   // Renders camera `camera_id` from the current scene geoms into `frame`.
   void RenderFromScene(const mjData* data, int camera_id, int width, int height,
@@ -157,6 +168,7 @@ class Renderer {
   mjrContext segmentation_context_;
   bool separate_segmentation_context_ = false;
   bool cull_ = false;
+  bool planes_last_ = false;
   mjvCamera camera_;
   mjvPerturb perturb_;
   int max_width_ = 0;
