@@ -4,12 +4,33 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <ctime>
 
 namespace decobench::demo {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+dataset::DatasetInfo InfoFor(const sim::Model& model, const task::TaskSpec& spec,
+                             const GeneratorOptions& options, const std::string& created_by) {
+  dataset::DatasetInfo info;
+  info.task_id = spec.id;
+  info.scene_xml = model.xml();
+  info.control_rate_hz = options.recorder.rate_hz;
+  info.images_at_keyframes_only = options.recorder.images == ImageMode::kKeyframes;
+  info.created_by = created_by;
+  if (options.record && options.recorder.images != ImageMode::kNone) {
+    info.cameras = DescribeCameras(model, options.recorder.cameras);
+  }
+  return info;
+}
 
 // SplitMix64: decorrelates (seed, k) into a well-mixed initial-state seed.
 std::uint64_t Mix(std::uint64_t x) {
@@ -65,24 +86,24 @@ DemoGenerator::DemoGenerator(const task::TaskRegistry& registry, const task::Tas
 
 DemoGenerator::~DemoGenerator() = default;
 
+dataset::DatasetInfo DescribeDataset(const task::TaskSpec& spec, const GeneratorOptions& options,
+                                     const std::string& created_by) {
+  return InfoFor(*task::LoadSceneModel(spec, kAssetDir), spec, options, created_by);
+}
+
 dataset::DatasetInfo DemoGenerator::Info(const std::string& created_by) {
-  dataset::DatasetInfo info;
-  info.task_id = spec_.id;
-  info.scene_xml = sim_->model().xml();
-  info.control_rate_hz = options_.recorder.rate_hz;
-  info.images_at_keyframes_only = options_.recorder.images == ImageMode::kKeyframes;
-  info.created_by = created_by;
-  if (renderer_) info.cameras = DescribeCameras(*renderer_, sim_->d(), options_.recorder.cameras);
-  return info;
+  return InfoFor(sim_->model(), spec_, options_, created_by);
 }
 
 EpisodeOutcome DemoGenerator::Run(int k, std::uint64_t seed, dataset::Episode* episode) {
   const auto t0 = Clock::now();
+  const double cpu0 = ThreadCpuSeconds();
   const EpisodePlan plan = PlanEpisode(spec_, k, seed);
   EpisodeOutcome out;
   out.index = k;
   out.variation = plan.variation;
 
+  if (renderer_) renderer_->ResetStats();
   bound_->ApplyInitialState(*sim_, plan.variation, plan.init_seed);
   executor_->ResetToSimulation();
   executor_->Idle(options_.settle_steps);
@@ -94,18 +115,19 @@ EpisodeOutcome DemoGenerator::Run(int k, std::uint64_t seed, dataset::Episode* e
 
   const std::vector<DemoStep> steps = DemoSteps(registry_, spec_, plan.variation);
   const double sim_start = sim_->time();
-  double step_seconds = 0.0;
+  double step_seconds = 0.0, plan_seconds = 0.0;
   auto last_step_end = Clock::now();
-  // Physics time is measured between observer calls; rendering inside the recorder is
-  // subtracted, so the two add up to the time spent in stepping and recording.
-  double render_seconds = 0.0;
+  // Time is measured between observer calls, so it excludes the recorder's. The interval that
+  // follows a skill's start or a finished keyframe holds the skill's logic and the executor's IK
+  // and planning for the next keyframe; every other interval is one controller step.
+  bool planning = true;
   auto observer = [&](const sim::Simulation& s) {
     const auto now = Clock::now();
-    step_seconds += std::chrono::duration<double>(now - last_step_end).count();
-    const auto before = Clock::now();
+    (planning ? plan_seconds : step_seconds) +=
+        std::chrono::duration<double>(now - last_step_end).count();
+    planning = false;
     recorder_->OnStep(s);
     last_step_end = Clock::now();
-    render_seconds += std::chrono::duration<double>(last_step_end - before).count();
   };
   recorder_->Start();
   int skill_index = 0;
@@ -115,8 +137,10 @@ EpisodeOutcome DemoGenerator::Run(int k, std::uint64_t seed, dataset::Episode* e
                      [&](const motion::KeyframeAction& a, const std::string&) {
                        recorder_->OnKeyframe(a, skill_index);
                        last_step_end = Clock::now();
+                       planning = true;
                      }};
     last_step_end = Clock::now();
+    planning = true;
     SkillResult r = SkillRegistry::BuiltIn().Get(step.skill)(ctx);
     recorder_->EndSkill();
     out.keyframes += r.keyframes;
@@ -133,7 +157,14 @@ EpisodeOutcome DemoGenerator::Run(int k, std::uint64_t seed, dataset::Episode* e
   }
   out.sim_seconds = sim_->time() - sim_start;
   out.step_seconds = step_seconds;
-  out.render_seconds = render_seconds;
+  out.plan_seconds = plan_seconds;
+  out.record_seconds = recorder_->record_seconds();
+  out.render_seconds = recorder_->render_seconds();
+  out.encode_seconds = recorder_->encode_seconds();
+  if (renderer_) {
+    out.render_color_seconds = renderer_->stats().color_seconds;
+    out.render_segmentation_seconds = renderer_->stats().segmentation_seconds;
+  }
 
   dataset::Episode ep = recorder_->TakeEpisode();
   out.frames = static_cast<int>(ep.frames.size());
@@ -154,6 +185,7 @@ EpisodeOutcome DemoGenerator::Run(int k, std::uint64_t seed, dataset::Episode* e
     *episode = std::move(ep);
   }
   out.wall_seconds = Since(t0);
+  out.cpu_seconds = ThreadCpuSeconds() - cpu0;
   return out;
 }
 
