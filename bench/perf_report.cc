@@ -61,6 +61,30 @@ std::string LoadAverage() {
   return fmt::format("{} (1 min), {} (5 min)", one, five);
 }
 
+// Cores this process can get right now: `threads` threads spin for `seconds`; returns their total
+// CPU time over the wall time (other processes' load shows as less than `threads`).
+double AvailableCores(int threads, double seconds = 0.5) {
+  std::vector<double> cpu(threads, 0.0);
+  std::vector<std::thread> pool;
+  const auto t0 = Clock::now();
+  for (int i = 0; i < threads; ++i) {
+    pool.emplace_back([&, i] {
+      timespec a{}, b{};
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &a);
+      volatile double x = 0;
+      while (Since(t0) < seconds) {
+        for (int k = 0; k < 10000; ++k) x = x + k * 1e-9;
+      }
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &b);
+      cpu[i] = (b.tv_sec - a.tv_sec) + 1e-9 * (b.tv_nsec - a.tv_nsec);
+    });
+  }
+  for (auto& t : pool) t.join();
+  double total = 0;
+  for (double c : cpu) total += c;
+  return total / Since(t0);
+}
+
 // The decobench program next to this one (build/bench/perf_report -> build/decobench).
 std::filesystem::path DecobenchPath() {
   return std::filesystem::read_symlink("/proc/self/exe").parent_path().parent_path() / "decobench";
@@ -87,7 +111,7 @@ std::string ReadFirstMatch(const std::string& path, const std::string& key) {
   return "unknown";
 }
 
-std::string MachineDescription() {
+std::string MachineDescription(const std::string& start_load) {
   utsname u{};
   uname(&u);
   std::ostringstream s;
@@ -97,7 +121,7 @@ std::string MachineDescription() {
   s << "- OS: " << u.sysname << " " << u.release << " " << u.machine << "\n";
   s << "- Compiler: GCC " << __VERSION__ << ", C++" << __cplusplus / 100 % 100 << "\n";
   s << "- MuJoCo " << mj_versionString() << "; rendering: OSMesa (llvmpipe, software)\n";
-  s << "- Load average when the run started: " << LoadAverage()
+  s << "- Load average when the run started: " << start_load
     << "; figures taken on a busy machine are slower than on an idle one (other processes also "
        "share the cores' caches and hyperthreads, so even CPU seconds grow with the load)\n";
   return s.str();
@@ -118,6 +142,7 @@ robot::ArmConfig RandomConfig(std::mt19937& rng) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const std::string start_load = LoadAverage();
   std::filesystem::path out = "results/perf.md";
   int demo_episodes = 3;         // per source task
   int throughput_episodes = 0;   // per throughput run; 0 = two per core
@@ -367,7 +392,7 @@ int main(int argc, char** argv) {
   // 7. Demonstrations per minute: `decobench generate` with one worker and with one per core.
   struct Throughput {
     int workers = 0, episodes = 0, exit_code = 0;
-    double wall = 0, cpu = 0;
+    double wall = 0, cpu = 0, available = 0;
     std::string load;
   };
   std::vector<Throughput> throughput;
@@ -381,6 +406,7 @@ int main(int argc, char** argv) {
     t.workers = workers;
     t.episodes = throughput_episodes;
     t.load = LoadAverage();
+    t.available = AvailableCores(cores);
     const std::string command = fmt::format(
         "{} generate --task {} --episodes {} --seed 0 --out {} --workers {} > /dev/null 2>&1",
         DecobenchPath().string(), kThroughputTask, throughput_episodes, dir.string(), workers);
@@ -399,7 +425,7 @@ int main(int argc, char** argv) {
   md << "# DeCoBench performance\n\n";
   md << "Produced by `build/bench/perf_report --out results/perf.md` (see README, \"Benchmarks\"). "
         "Do not edit by hand; re-run after changing the code it measures.\n\n";
-  md << "## Machine\n\n" << MachineDescription() << "\n";
+  md << "## Machine\n\n" << MachineDescription(start_load) << "\n";
   md << "## Foundation: simulation, rendering, kinematics, planning\n\n";
   md << "| measurement | value | target | verdict |\n|---|---|---|---|\n";
   for (const auto& r : rows) md << "| " << r.what << " | " << r.value << " | " << r.target << " | " << r.verdict << " |\n";
@@ -453,13 +479,17 @@ int main(int argc, char** argv) {
       "\n## Demonstrations per minute\n\n"
       "`decobench generate --task {} --episodes {} --workers N` (four cameras, 20 Hz; process "
       "start, writing and the final merge included), one worker versus one per core ({} cores), in "
-      "this run. CPU is the user + system time of the worker processes.\n\n"
-      "| workers | demos | wall s | demos / min | CPU s / demo | load average before | exit |\n"
-      "|---|---|---|---|---|---|---|\n",
-      kThroughputTask, throughput_episodes, cores);
+      "this run. CPU is the user + system time of the worker processes; cores used = CPU s / wall "
+      "s. The speed-up is bounded by the cores other processes leave free: \"cores free\" is "
+      "what {} spinning threads of this program got just before the run (CPU s over wall s; {} "
+      "on an idle machine).\n\n"
+      "| workers | demos | wall s | demos / min | CPU s / demo | cores used | cores free before | "
+      "load average before | exit |\n|---|---|---|---|---|---|---|---|---|\n",
+      kThroughputTask, throughput_episodes, cores, cores, cores);
   for (const auto& t : throughput) {
-    md << fmt::format("| {} | {} | {:.1f} | {:.1f} | {:.2f} | {} | {} |\n", t.workers, t.episodes,
-                      t.wall, 60.0 * t.episodes / t.wall, t.cpu / t.episodes, t.load, t.exit_code);
+    md << fmt::format("| {} | {} | {:.1f} | {:.1f} | {:.2f} | {:.2f} | {:.2f} | {} | {} |\n",
+                      t.workers, t.episodes, t.wall, 60.0 * t.episodes / t.wall,
+                      t.cpu / t.episodes, t.cpu / t.wall, t.available, t.load, t.exit_code);
   }
   if (throughput.size() == 2) {
     md << fmt::format("\nSpeed-up with {} workers: {:.2f}×.\n", cores,
