@@ -55,8 +55,9 @@ add_library(decobench_ompl INTERFACE)  # OMPL 1.5 ships variables, not a target
 target_include_directories(decobench_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
 target_link_libraries(decobench_ompl INTERFACE ${OMPL_LIBRARIES})
 decobench_room(motion DEPS decobench_robot fcl decobench_ompl)
+find_package(ZLIB REQUIRED)
 pkg_check_modules(HDF5_C REQUIRED IMPORTED_TARGET hdf5)  # Debian's serial HDF5 (C API)
-decobench_room(dataset DEPS decobench_sim PkgConfig::HDF5_C nlohmann_json::nlohmann_json)
+decobench_room(dataset DEPS decobench_sim PkgConfig::HDF5_C nlohmann_json::nlohmann_json ZLIB::ZLIB)
 decobench_room(demo DEPS decobench_motion decobench_render decobench_dataset decobench_task)
 # Decomposition reads datasets and validates segments on the recorded simulator state.
 decobench_room(decompose DEPS decobench_demo decobench_dataset decobench_task)
