@@ -6,7 +6,7 @@
 #   3. evaluates the oracle atomic-skill policy alone and with -> out/eval/episodes.jsonl,
 #      DeCo on the 12 (+1) long-horizon tasks and the atomic      results/eval_*.{md,csv,tex}
 #      tasks, and writes the paper-shaped tables
-#   4. refreshes the performance figures                        -> results/perf.md
+#   4. refreshes the performance figures                        -> results/perf*.md
 # DECOBENCH_PRESET=quick (default) keeps it to minutes; DECOBENCH_PRESET=paper runs the paper's
 # protocol (50 demonstrations per atomic task; 20 episodes x 3 seeds per task).
 set -euo pipefail
@@ -29,4 +29,6 @@ fi
 ./build/decobench eval --policy oracle --deco both --tasks long_horizon,atomic \
   --episodes "$episodes" --seeds "$seeds" --out "out/eval_$preset" --tables "results/eval_$preset"
 ./build/bench/perf_report --out results/perf.md
+./build/bench/decompose_bench --out results/perf_decompose.md
+{ echo "Produced by \`build/bench/chaining_bench\` (scripts/run.sh)."; echo; ./build/bench/chaining_bench; } > results/perf_chaining.md
 echo "run.sh: tables in results/eval_${preset}_{long_horizon,atomic}.{md,csv,tex}, figures in results/perf.md"
