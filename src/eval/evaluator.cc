@@ -139,8 +139,13 @@ EvalSummary RunEvaluation(const task::TaskRegistry& registry, const EvalOptions&
   }
   summary.aggregation = Aggregate(loaded.records);
   if (!options.tables_stem.empty()) {
-    summary.tables =
-        WriteEvalTables(registry, loaded.records, options.tables_stem, options.created_by);
+    // Only the tasks of this command: a table states the command that produced it, so the
+    // tables of other tasks in the same log are left as their own commands wrote them.
+    std::vector<EpisodeRecord> evaluated;
+    for (const EpisodeRecord& r : loaded.records) {
+      if (std::find(tasks.begin(), tasks.end(), r.task) != tasks.end()) evaluated.push_back(r);
+    }
+    summary.tables = WriteEvalTables(registry, evaluated, options.tables_stem, options.created_by);
   }
   return summary;
 }
