@@ -351,6 +351,11 @@ int RunCheck(const GenerateArgs& args, const task::TaskRegistry& registry,
       all_ok += t.ok;
       all_total += t.total;
     }
+    // A long check keeps what it has judged so far on disk, in case it is interrupted.
+    if (!args.report.empty() && &id != &ids.back()) {
+      AtomicWrite(args.report, md + fmt::format("\nIncomplete: {} of {} tasks judged so far.\n",
+                                                &id - &ids.front() + 1, ids.size()));
+    }
   }
   md += fmt::format("\nOverall: {}/{} ({:.1f}%).\n", all_ok, all_total,
                     all_total ? 100.0 * all_ok / all_total : 0.0);

@@ -287,8 +287,8 @@ void MislabelledChainIsDetectedAndReported(const Decompositions& run) {
   // The declared steps in the wrong order: put first, then open.
   const task::TaskRegistry swapped = task::TaskRegistry::Load(TasksWith(
       "tasks_swapped", "put_item_in_drawer.yaml",
-      "  - {task: open_drawer, o: \"{o}\"}\n  - {task: put_in_opened_drawer, o: \"{o}\", object: block_a}\n",
-      "  - {task: put_in_opened_drawer, o: \"{o}\", object: block_a}\n  - {task: open_drawer, o: "
+      "  - {task: open_drawer, o: \"{o}\"}\n  - {task: put_in_opened_drawer, o: \"{o}\", object: \"{item}\"}\n",
+      "  - {task: put_in_opened_drawer, o: \"{o}\", object: \"{item}\"}\n  - {task: open_drawer, o: "
       "\"{o}\"}\n"));
   const DecomposeReport r = Decompose({DemoDir() / "put_item_in_drawer.hdf5"}, Root() / "swapped", swapped,
                                       Options(Granularity::kFull));
@@ -312,8 +312,8 @@ void MislabelledChainIsDetectedAndReported(const Decompositions& run) {
 void ChainOfTheWrongLengthRejectsTheEpisode(const Decompositions& run) {
   const task::TaskRegistry longer =
       task::TaskRegistry::Load(TasksWith("tasks_longer", "put_item_in_drawer.yaml",
-                                         "  - {task: put_in_opened_drawer, o: \"{o}\", object: block_a}\n",
-                                         "  - {task: put_in_opened_drawer, o: \"{o}\", object: block_a}\n  - "
+                                         "  - {task: put_in_opened_drawer, o: \"{o}\", object: \"{item}\"}\n",
+                                         "  - {task: put_in_opened_drawer, o: \"{o}\", object: \"{item}\"}\n  - "
                                          "{task: close_drawer, o: \"{o}\"}\n"));
   const DecomposeReport r = Decompose({DemoDir() / "put_item_in_drawer.hdf5"}, Root() / "longer", longer,
                                       Options(Granularity::kFull));
