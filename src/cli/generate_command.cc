@@ -2,19 +2,16 @@
 #include <decobench/config.h>
 #include <decobench/dataset/dataset_writer.h>
 #include <decobench/demo/generator.h>
+#include <decobench/parallel/worker_pool.h>
 
 #include <fmt/format.h>
-#include <poll.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <fstream>
 #include <functional>
 #include <iostream>
@@ -23,7 +20,6 @@
 #include <optional>
 #include <set>
 #include <sstream>
-#include <system_error>
 
 namespace decobench::cli {
 namespace {
@@ -88,182 +84,23 @@ Result ResultOf(const demo::EpisodeOutcome& o) {
 }
 
 // Makes episodes `jobs` of `spec` in this process, writing each through `writer` (null: only run
-// and judge); `report` gets every result. `after_commit` runs after each episode (fault injection).
+// and judge); `report` gets every result.
 void MakeEpisodes(const GenerateArgs& args, const task::TaskRegistry& registry,
                   const task::TaskSpec& spec, dataset::DatasetWriter* writer,
-                  const std::vector<int>& jobs, const std::function<void(const Result&)>& report,
-                  const std::function<void(int)>& after_commit = nullptr) {
+                  const std::vector<int>& jobs, const std::function<void(const Result&)>& report) {
   demo::DemoGenerator gen(registry, spec, Options(args));
   for (int k : jobs) {
     dataset::Episode episode;
     demo::EpisodeOutcome o = gen.Run(k, args.seed, writer ? &episode : nullptr);
     if (writer) writer->WriteEpisode(episode);
     report(ResultOf(o));
-    if (after_commit) after_commit(k);
   }
 }
 
-void WriteAll(int fd, const std::string& text) {
-  size_t done = 0;
-  while (done < text.size()) {
-    ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return;  // the parent is gone; nothing left to tell
-    done += static_cast<size_t>(n);
-  }
-}
+using parallel::WorkerFailure;
 
-// Body of a worker process: its own generator (model, simulation, renderer, GL context) and
-// dataset writer. Returns the process exit code.
-int WorkerMain(const GenerateArgs& args, const task::TaskRegistry& registry,
-               const task::TaskSpec& spec, const dataset::DatasetInfo* info,
-               const std::vector<int>& jobs, int fd) {
-  std::optional<int> crash_after;
-  if (const char* v = std::getenv("DECOBENCH_GENERATE_CRASH_AFTER")) crash_after = std::atoi(v);
-  try {
-    std::optional<dataset::DatasetWriter> writer;
-    if (info) writer.emplace(args.out_dir, *info, WriterOptionsOf(args));
-    MakeEpisodes(
-        args, registry, spec, writer ? &*writer : nullptr, jobs,
-        [fd](const Result& r) { WriteAll(fd, EncodeResult(r)); },
-        [&](int k) {
-          if (crash_after && *crash_after == k) ::raise(SIGKILL);
-        });
-  } catch (const std::exception& e) {
-    std::string what = e.what();
-    std::replace(what.begin(), what.end(), '\n', ' ');
-    WriteAll(fd, "E " + what.substr(0, 3000) + "\n");
-    return 1;
-  }
-  return 0;
-}
-
-// A worker that did not finish: who, why, and the episodes it left undone.
-struct WorkerFailure {
-  std::string description;
-  std::vector<int> unfinished;
-};
-
-// Makes `jobs` in `n` forked worker processes (job j goes to worker j mod n); `on_result` runs
-// here, in the parent, for every finished episode. Returns the workers that crashed or failed.
-std::vector<WorkerFailure> RunWorkers(const GenerateArgs& args, const task::TaskRegistry& registry,
-                                      const task::TaskSpec& spec, const dataset::DatasetInfo* info,
-                                      const std::vector<int>& jobs, int n,
-                                      const std::function<void(const Result&)>& on_result) {
-  struct Worker {
-    pid_t pid = -1;
-    int fd = -1;
-    std::vector<int> jobs;
-    std::set<int> done;
-    std::string pending, error;
-  };
-  std::vector<Worker> workers(n);
-  for (size_t j = 0; j < jobs.size(); ++j) workers[j % n].jobs.push_back(jobs[j]);
-  std::cout.flush();
-  std::cerr.flush();
-  std::fflush(nullptr);  // a child must not inherit (and later repeat) buffered output
-
-  auto stop_started = [&] {
-    for (Worker& w : workers) {
-      if (w.pid > 0) ::kill(w.pid, SIGTERM);
-    }
-    for (Worker& w : workers) {
-      if (w.pid > 0) ::waitpid(w.pid, nullptr, 0);
-      if (w.fd >= 0) ::close(w.fd);
-    }
-  };
-  for (int i = 0; i < n; ++i) {
-    int fds[2];
-    if (::pipe(fds) != 0) {
-      const int err = errno;
-      stop_started();
-      throw std::system_error(err, std::generic_category(), "cannot create a pipe for a worker");
-    }
-    const pid_t pid = ::fork();
-    if (pid < 0) {
-      const int err = errno;
-      ::close(fds[0]);
-      ::close(fds[1]);
-      stop_started();
-      throw std::system_error(err, std::generic_category(), "cannot fork a worker process");
-    }
-    if (pid == 0) {  // the worker: report through fds[1] only, then leave without cleanup
-      ::close(fds[0]);
-      for (int j = 0; j < i; ++j) ::close(workers[j].fd);
-      ::_exit(WorkerMain(args, registry, spec, info, workers[i].jobs, fds[1]));
-    }
-    ::close(fds[1]);
-    workers[i].pid = pid;
-    workers[i].fd = fds[0];
-  }
-
-  // Collect results until every worker has closed its pipe (exited).
-  for (;;) {
-    std::vector<pollfd> polls;
-    std::vector<int> owners;
-    for (int i = 0; i < n; ++i) {
-      if (workers[i].fd >= 0) {
-        polls.push_back({workers[i].fd, POLLIN, 0});
-        owners.push_back(i);
-      }
-    }
-    if (polls.empty()) break;
-    if (::poll(polls.data(), polls.size(), -1) < 0) {
-      if (errno == EINTR) continue;
-      throw std::system_error(errno, std::generic_category(), "poll on the worker pipes");
-    }
-    for (size_t p = 0; p < polls.size(); ++p) {
-      if (polls[p].revents == 0) continue;
-      Worker& w = workers[owners[p]];
-      char buffer[4096];
-      const ssize_t got = ::read(w.fd, buffer, sizeof(buffer));
-      if (got < 0 && errno == EINTR) continue;
-      if (got <= 0) {
-        ::close(w.fd);
-        w.fd = -1;
-        continue;
-      }
-      w.pending.append(buffer, static_cast<size_t>(got));
-      for (size_t eol; (eol = w.pending.find('\n')) != std::string::npos;) {
-        const std::string line = w.pending.substr(0, eol);
-        w.pending.erase(0, eol + 1);
-        if (line.rfind("E ", 0) == 0) {
-          w.error = line.substr(2);
-        } else if (std::optional<Result> r = DecodeResult(line)) {
-          w.done.insert(r->index);
-          on_result(*r);
-        }
-      }
-    }
-  }
-
-  std::vector<WorkerFailure> failures;
-  for (int i = 0; i < n; ++i) {
-    Worker& w = workers[i];
-    int status = 0;
-    while (::waitpid(w.pid, &status, 0) < 0 && errno == EINTR) {
-    }
-    if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && w.done.size() == w.jobs.size()) continue;
-    std::string why;
-    if (WIFSIGNALED(status)) {
-      why = fmt::format("was killed by signal {} ({})", WTERMSIG(status), strsignal(WTERMSIG(status)));
-    } else if (WIFEXITED(status) && WEXITSTATUS(status) != 0) {
-      why = fmt::format("exited with code {}", WEXITSTATUS(status));
-    } else {
-      why = "exited without finishing its episodes";
-    }
-    if (!w.error.empty()) why += ": " + w.error;
-    WorkerFailure f;
-    f.description = fmt::format("worker {} of {} (pid {}) {}", i, n, w.pid, why);
-    for (int k : w.jobs) {
-      if (!w.done.count(k)) f.unfinished.push_back(k);
-    }
-    failures.push_back(std::move(f));
-  }
-  return failures;
-}
-
-// Makes `jobs` with `workers` processes (in this process when 1); returns the failed workers.
+// Makes `jobs` with `workers` processes (in this process, through `writer`, when 1); in a worker
+// each process has its own generator and writer for `info`. Returns the failed workers.
 std::vector<WorkerFailure> MakeJobs(const GenerateArgs& args, const task::TaskRegistry& registry,
                                     const task::TaskSpec& spec, const dataset::DatasetInfo* info,
                                     dataset::DatasetWriter* writer, const std::vector<int>& jobs,
@@ -273,7 +110,28 @@ std::vector<WorkerFailure> MakeJobs(const GenerateArgs& args, const task::TaskRe
     MakeEpisodes(args, registry, spec, writer, jobs, on_result);
     return {};
   }
-  return RunWorkers(args, registry, spec, info, jobs, workers, on_result);
+  // Worker state, made after the fork: each process has its own GL context and writer.
+  std::optional<demo::DemoGenerator> gen;
+  std::optional<dataset::DatasetWriter> own_writer;
+  std::optional<int> crash_after;  // fault injection for the tests
+  if (const char* v = std::getenv("DECOBENCH_GENERATE_CRASH_AFTER")) crash_after = std::atoi(v);
+  parallel::WorkerBody body;
+  body.setup = [&] {
+    gen.emplace(registry, spec, Options(args));
+    if (info) own_writer.emplace(args.out_dir, *info, WriterOptionsOf(args));
+  };
+  body.run = [&](int k) {
+    dataset::Episode episode;
+    const demo::EpisodeOutcome o = gen->Run(k, args.seed, own_writer ? &episode : nullptr);
+    if (own_writer) own_writer->WriteEpisode(episode);
+    return EncodeResult(ResultOf(o));
+  };
+  body.after_report = [&](int k) {
+    if (crash_after && *crash_after == k) ::raise(SIGKILL);
+  };
+  return parallel::RunInWorkers(jobs, workers, body, [&](int, const std::string& line) {
+    if (std::optional<Result> r = DecodeResult(line)) on_result(*r);
+  });
 }
 
 void ReportFailures(const std::vector<WorkerFailure>& failures) {
@@ -325,7 +183,7 @@ int RunCheck(const GenerateArgs& args, const task::TaskRegistry& registry,
       if (!r.success) std::cerr << fmt::format("\n  episode {} failed: {}\n", r.index, r.failure);
       std::cerr << fmt::format("\r{}: {}/{} episodes, {} ok   ", id, results.size(), jobs.size(), ok);
     };
-    const int workers = ResolveWorkers(args.workers, static_cast<int>(jobs.size()));
+    const int workers = parallel::ResolveWorkers(args.workers, static_cast<int>(jobs.size()));
     const auto failures = MakeJobs(args, registry, spec, nullptr, nullptr, jobs, workers, on_result);
     std::cerr << "\n";
     ReportFailures(failures);
@@ -378,7 +236,7 @@ int RunDatasets(const GenerateArgs& args, const task::TaskRegistry& registry,
       if (!writer.IsFinished(k)) todo.push_back(k);
     }
     const int skipped = args.episodes - static_cast<int>(todo.size());
-    const int workers = ResolveWorkers(args.workers, static_cast<int>(todo.size()));
+    const int workers = parallel::ResolveWorkers(args.workers, static_cast<int>(todo.size()));
     const auto t0 = Clock::now();
     int made = 0, ok = 0;
     auto on_result = [&](const Result& r) {
@@ -436,15 +294,6 @@ std::vector<std::string> ResolveTasks(const std::vector<std::string>& names,
   return out;
 }
 
-int ResolveWorkers(int requested, int jobs) {
-  if (requested < 0) {
-    throw std::invalid_argument(fmt::format("--workers {}: must be >= 0 (0 = one per core)", requested));
-  }
-  int n = requested;
-  if (n == 0) n = static_cast<int>(std::max(1L, ::sysconf(_SC_NPROCESSORS_ONLN)));
-  return std::max(1, std::min(n, jobs));
-}
-
 int RunGenerate(const GenerateArgs& args) {
   task::TaskRegistry registry = LoadRegistry(args);
   std::vector<std::string> ids, kinds;
@@ -454,7 +303,7 @@ int RunGenerate(const GenerateArgs& args) {
   }
   std::vector<std::string> selected = ResolveTasks(args.tasks, ids, kinds);
   demo::ParseImageMode(args.images);  // fail before any work on a bad value
-  ResolveWorkers(args.workers, 1);
+  parallel::ResolveWorkers(args.workers, 1);
   return args.check ? RunCheck(args, registry, selected) : RunDatasets(args, registry, selected);
 }
 

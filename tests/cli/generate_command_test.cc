@@ -96,13 +96,7 @@ TEST(GenerateWorkersTest, CrashedWorkerIsNamedAndItsFinishedEpisodesKept) {
             (std::vector<int>{0, 1, 2, 3}));
 }
 
-TEST(GenerateWorkersTest, WorkerCountFollowsCoresAndJobs) {
-  const int cores = static_cast<int>(sysconf(_SC_NPROCESSORS_ONLN));
-  EXPECT_EQ(ResolveWorkers(0, 1000), cores);
-  EXPECT_EQ(ResolveWorkers(0, 1), 1);
-  EXPECT_EQ(ResolveWorkers(4, 3), 3);
-  EXPECT_EQ(ResolveWorkers(1, 0), 1);
-  EXPECT_THROW(ResolveWorkers(-1, 5), std::invalid_argument);
+TEST(GenerateWorkersTest, NegativeWorkerCountIsRefused) {
   CliRun r = Decobench(std::string(kArgs) + "--workers -2 --out " + FreshDir("neg").string());
   EXPECT_NE(r.exit_code, 0);
   EXPECT_THAT(r.output, HasSubstr("--workers"));

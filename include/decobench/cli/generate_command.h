@@ -38,10 +38,6 @@ std::vector<std::string> ResolveTasks(const std::vector<std::string>& names,
                                       const std::vector<std::string>& known_ids,
                                       const std::vector<std::string>& known_kinds);
 
-// The number of worker processes for `requested` (0 = the number of online cores) and `jobs`
-// episodes to make: at least 1, at most `jobs`.
-int ResolveWorkers(int requested, int jobs);
-
 // Generates demonstrations (or checks success rates); returns the process exit code: non-zero
 // when a worker process crashed (its finished episodes are kept and merged, the rest are listed).
 //
