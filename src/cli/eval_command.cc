@@ -25,9 +25,10 @@ std::string Reproduce(const EvalArgs& a) {
   for (const std::string& t : a.options.tasks) tasks += (tasks.empty() ? "" : ",") + t;
   return fmt::format(
       "decobench eval --policy {} --deco {} --tasks {} --episodes {} --seeds {} --first-seed {} "
-      "--planner {} --chaining-poses {}{}",
+      "--planner {} --chaining-poses {}{}{}",
       a.options.policy, a.deco, tasks, a.options.episodes, a.options.seeds, a.options.first_seed,
       a.options.planner, a.chaining_poses,
+      a.options.policy_label.empty() ? "" : " --policy-name " + a.options.policy_label,
       a.options.variant.empty() ? "" : " --variant " + a.options.variant);
 }
 
@@ -38,7 +39,14 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
   args->options.tables_stem = "results/eval";
   CLI::App* cmd = app.add_subcommand(
       "eval", "Evaluate a policy alone and with DeCo; resumable; writes success tables");
-  cmd->add_option("--policy", args->options.policy, "Policy: oracle");
+  cmd->add_option("--policy", args->options.policy,
+                  "Policy: oracle, learned:MODEL or remote:ws://HOST:PORT");
+  cmd->add_option("--policy-name", args->options.policy_label,
+                  "Name of the policy in the log and tables (default: the kind of --policy)");
+  args->options.workers = 0;
+  cmd->add_option("--workers", args->options.workers,
+                  "Worker processes (default 0 = one per core); results are the same for any number")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--deco", args->deco, "DeCo on, off or both")
       ->check(CLI::IsMember({"on", "off", "both"}));
   cmd->add_option("--tasks", args->options.tasks,
@@ -99,7 +107,12 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
                                c.average, c.average_std, c.tasks.size());
     }
     for (const auto& f : summary.tables) std::cout << "wrote " << f.string() << "\n";
-    exit_code = 0;
+    for (const parallel::WorkerFailure& f : summary.worker_failures) {
+      std::cerr << fmt::format("decobench eval: {}; {} episodes not run (re-run the same command "
+                               "to run them)\n",
+                               f.description, f.unfinished.size());
+    }
+    exit_code = summary.worker_failures.empty() ? 0 : 1;
   });
 }
 

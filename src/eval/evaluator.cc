@@ -2,9 +2,11 @@
 #include <decobench/deco/vlm_planner.h>
 #include <decobench/demo/generator.h>
 #include <decobench/eval/evaluator.h>
+#include <decobench/parallel/worker_pool.h>
 #include <decobench/policy/oracle_policy.h>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <map>
@@ -83,6 +85,20 @@ std::vector<std::filesystem::path> WriteEvalTables(const task::TaskRegistry& reg
   return written;
 }
 
+std::string PolicyLabel(const std::string& policy) { return policy.substr(0, policy.find(':')); }
+
+namespace {
+
+// One episode of the evaluation grid.
+struct EvalJob {
+  int task = 0;  // index into the resolved task ids
+  bool deco = false;
+  std::uint64_t seed = 0;
+  int episode = 0;
+};
+
+}  // namespace
+
 EvalSummary RunEvaluation(const task::TaskRegistry& registry, const EvalOptions& options,
                           const EvalProgress& progress) {
   if (options.episodes <= 0 || options.seeds <= 0) {
@@ -91,52 +107,80 @@ EvalSummary RunEvaluation(const task::TaskRegistry& registry, const EvalOptions&
   const std::vector<std::string> tasks = ResolveEvalTasks(registry, options.tasks);
   const deco::InstructionLibrary library = deco::LibraryFromRegistry(registry);
   const PolicyFactory factory = MakePolicyFactory(options.policy, registry, library);
-  std::unique_ptr<deco::Planner> planner;
-  if (std::find(options.deco.begin(), options.deco.end(), true) != options.deco.end()) {
-    planner = MakePlanner(options.planner);
-  }
+  const bool any_deco =
+      std::find(options.deco.begin(), options.deco.end(), true) != options.deco.end();
+  if (any_deco) MakePlanner(options.planner);  // a bad planner fails before any work
+  const std::string label =
+      options.policy_label.empty() ? PolicyLabel(options.policy) : options.policy_label;
 
   EvalSummary summary;
   LoadedLog loaded = LoadJsonl(options.log);
-  std::set<std::string> done = CompletedKeys(loaded.records);
-  JsonlLog log(options.log);
-  const int total = static_cast<int>(tasks.size() * options.deco.size()) * options.seeds *
-                    options.episodes;
-  int count = 0;
-  for (const std::string& id : tasks) {
-    const task::TaskSpec& spec = registry.Get(id);
+  const std::set<std::string> done = CompletedKeys(loaded.records);
+  std::vector<EvalJob> grid;
+  for (size_t t = 0; t < tasks.size(); ++t) {
     for (bool deco : options.deco) {
-      std::unique_ptr<EpisodeRunner> runner;  // built on the first episode that must run
       for (int s = 0; s < options.seeds; ++s) {
-        const std::uint64_t seed = options.first_seed + s;
-        for (int k = 0; k < options.episodes; ++k, ++count) {
-          const std::string key =
-              EpisodeKey(options.policy, options.variant, deco, id, seed, k);
-          if (done.count(key)) {
+        for (int k = 0; k < options.episodes; ++k) {
+          const EvalJob job{static_cast<int>(t), deco, options.first_seed + s, k};
+          if (done.count(EpisodeKey(label, options.variant, deco, tasks[t], job.seed, k))) {
             ++summary.skipped;
-            continue;
+          } else {
+            grid.push_back(job);
           }
-          if (!runner) {
-            RunnerOptions runner_options = options.runner;
-            runner_options.deco = deco;
-            runner = std::make_unique<EpisodeRunner>(registry, spec, library, factory,
-                                                     planner.get(), runner_options);
-          }
-          const demo::EpisodePlan plan = demo::PlanEpisode(spec, k, seed);
-          const std::vector<std::string> instructions = spec.Instructions(plan.variation);
-          EpisodeRecord record =
-              runner->Run(plan.variation, plan.init_seed, instructions.at(plan.instruction_index));
-          record.eval_seed = seed;
-          record.episode = k;
-          record.variant = options.variant;
-          log.Append(record);
-          loaded.records.push_back(record);
-          ++summary.ran;
-          if (progress) progress(count + 1, total, record);
         }
       }
     }
   }
+
+  // Each process (the parent with one worker) builds its planner and one runner per (task,
+  // DeCo on/off) on the first episode that needs it. An episode depends only on its job, so the
+  // log holds the same records whatever the number of workers.
+  std::unique_ptr<deco::Planner> planner;
+  std::map<std::pair<int, bool>, std::unique_ptr<EpisodeRunner>> runners;
+  auto run_job = [&](int j) {
+    const EvalJob& job = grid[j];
+    const task::TaskSpec& spec = registry.Get(tasks[job.task]);
+    if (job.deco && !planner) planner = MakePlanner(options.planner);
+    std::unique_ptr<EpisodeRunner>& runner = runners[{job.task, job.deco}];
+    if (!runner) {
+      RunnerOptions runner_options = options.runner;
+      runner_options.deco = job.deco;
+      runner = std::make_unique<EpisodeRunner>(registry, spec, library, factory, planner.get(),
+                                               runner_options);
+    }
+    const demo::EpisodePlan plan = demo::PlanEpisode(spec, job.episode, job.seed);
+    const std::vector<std::string> instructions = spec.Instructions(plan.variation);
+    EpisodeRecord record =
+        runner->Run(plan.variation, plan.init_seed, instructions.at(plan.instruction_index));
+    record.policy = label;
+    record.eval_seed = job.seed;
+    record.episode = job.episode;
+    record.variant = options.variant;
+    return record;
+  };
+
+  JsonlLog log(options.log);
+  const int total = static_cast<int>(grid.size()) + summary.skipped;
+  auto keep = [&](EpisodeRecord record) {
+    log.Append(record);  // durable before the next episode is reported
+    loaded.records.push_back(record);
+    ++summary.ran;
+    if (progress) progress(summary.skipped + summary.ran, total, loaded.records.back());
+  };
+  std::vector<int> jobs(grid.size());
+  for (size_t j = 0; j < grid.size(); ++j) jobs[j] = static_cast<int>(j);
+  const int workers = parallel::ResolveWorkers(options.workers, static_cast<int>(jobs.size()));
+  if (workers <= 1) {
+    for (int j : jobs) keep(run_job(j));
+  } else {
+    parallel::WorkerBody body;
+    body.run = [&](int j) { return nlohmann::json(run_job(j)).dump(); };
+    summary.worker_failures = parallel::RunInWorkers(
+        jobs, workers, body, [&](int, const std::string& text) {
+          keep(nlohmann::json::parse(text).get<EpisodeRecord>());
+        });
+  }
+
   summary.aggregation = Aggregate(loaded.records);
   if (!options.tables_stem.empty()) {
     // Only the tasks of this command: a table states the command that produced it, so the

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
 #include <iterator>
 
 namespace decobench::eval {
@@ -82,6 +83,61 @@ TEST(EvaluatorTest, CrossDomainTasksComposeWithDeco) {
   for (const EpisodeRecord& r : LoadJsonl(options.log).records) {
     EXPECT_TRUE(r.success) << r.task << ": " << r.failure_reason;
   }
+}
+
+// The records of a log by episode key, without the wall-clock times (the only thing that may
+// differ between runs).
+std::map<std::string, EpisodeRecord> ByKey(const std::filesystem::path& log) {
+  std::map<std::string, EpisodeRecord> out;
+  for (EpisodeRecord r : LoadJsonl(log).records) {
+    r.wall_seconds = 0;
+    for (SkillOutcome& s : r.skills) s.wall_seconds = 0;
+    out.emplace(EpisodeKey(r), r);
+  }
+  return out;
+}
+
+EvalOptions TwoTasksTwoEpisodes(const std::filesystem::path& dir, int workers) {
+  EvalOptions options;
+  options.tasks = {"put_in_without_close", "take_out_without_close"};
+  options.deco = {true};
+  options.episodes = 2;
+  options.seeds = 1;
+  options.workers = workers;
+  options.log = dir / "episodes.jsonl";
+  return options;
+}
+
+// Two tasks x two episodes with DeCo: the same records with one worker and with two, and an
+// evaluation interrupted mid-line resumes to exactly the uninterrupted result.
+TEST(EvaluatorTest, WorkersAndResumeGiveTheSameRecords) {
+  const auto root = std::filesystem::path(testing::TempDir()) / "eval_workers";
+  std::filesystem::remove_all(root);
+  const EvalOptions one = TwoTasksTwoEpisodes(root / "one", 1);
+  const EvalOptions two = TwoTasksTwoEpisodes(root / "two", 2);
+  EXPECT_EQ(RunEvaluation(Registry(), one).ran, 4);
+  const EvalSummary parallel = RunEvaluation(Registry(), two);
+  EXPECT_EQ(parallel.ran, 4);
+  EXPECT_TRUE(parallel.worker_failures.empty());
+  const auto expected = ByKey(one.log);
+  ASSERT_EQ(expected.size(), 4u);
+  for (const auto& [key, r] : expected) EXPECT_TRUE(r.success) << key << ": " << r.failure_reason;
+  EXPECT_EQ(ByKey(two.log), expected);
+
+  // Interrupt: keep the first record and half of the second line, as a killed writer leaves it.
+  const EvalOptions resumed = TwoTasksTwoEpisodes(root / "resumed", 2);
+  std::filesystem::create_directories(root / "resumed");
+  {
+    std::ifstream in(one.log);
+    std::string first, second;
+    std::getline(in, first);
+    std::getline(in, second);
+    std::ofstream(resumed.log) << first << "\n" << second.substr(0, second.size() / 2);
+  }
+  const EvalSummary rest = RunEvaluation(Registry(), resumed);
+  EXPECT_EQ(rest.skipped, 1);
+  EXPECT_EQ(rest.ran, 3);
+  EXPECT_EQ(ByKey(resumed.log), expected);
 }
 
 TEST(EvaluatorTest, UnknownTaskPolicyAndPlannerAreClearErrors) {

@@ -5,6 +5,7 @@
 
 #include <decobench/eval/episode_runner.h>
 #include <decobench/eval/results.h>
+#include <decobench/parallel/worker_pool.h>
 
 #include <cstdint>
 #include <filesystem>
@@ -20,7 +21,9 @@ struct EvalOptions {
   int episodes = 20;                                  // per task and eval seed
   int seeds = 3;                                      // eval seeds first_seed .. first_seed+seeds-1
   std::uint64_t first_seed = 1;  // demonstrations use seed 0: evaluation starts from unseen ones
-  std::string policy = "oracle";
+  std::string policy = "oracle";       // policy spec: oracle, learned:MODEL, remote:URL
+  std::string policy_label;            // its name in the log and tables ("": the spec's kind)
+  int workers = 1;                     // worker processes (0 = one per core)
   std::string planner = "symbolic";
   std::string variant;                 // free label of the configuration (e.g. "K=0")
   std::filesystem::path log;           // the JSONL log (appended; resumed from)
@@ -36,6 +39,8 @@ struct EvalSummary {
   int ran = 0;      // episodes run now
   int skipped = 0;  // episodes already in the log (resumed)
   Aggregation aggregation;  // of the whole log
+  // Workers that crashed; their unfinished episodes are not in the log (a re-run makes them).
+  std::vector<parallel::WorkerFailure> worker_failures;
   std::vector<std::filesystem::path> tables;  // written files
 };
 
@@ -43,6 +48,9 @@ struct EvalSummary {
 // naming an unknown entry and listing the kinds.
 std::vector<std::string> ResolveEvalTasks(const task::TaskRegistry& registry,
                                           const std::vector<std::string>& names);
+
+// The kind of a policy spec: "learned" for "learned:MODEL", the spec itself when it has no ':'.
+std::string PolicyLabel(const std::string& policy);
 
 // Makes a policy by name for one simulation ("oracle"); throws std::invalid_argument listing
 // the known names.
