@@ -25,9 +25,11 @@ std::string Reproduce(const EvalArgs& a) {
   for (const std::string& t : a.options.tasks) tasks += (tasks.empty() ? "" : ",") + t;
   return fmt::format(
       "decobench eval --policy {} --deco {} --tasks {} --episodes {} --seeds {} --first-seed {} "
-      "--planner {} --chaining-poses {}{}{}",
+      "--planner {} --chaining-poses {}{}{}{}{}",
       a.options.policy, a.deco, tasks, a.options.episodes, a.options.seeds, a.options.first_seed,
       a.options.planner, a.chaining_poses,
+      a.options.goal_library.empty() ? "" : " --goal-library " + a.options.goal_library.string(),
+      a.options.runner.max_replans == 0 ? "" : fmt::format(" --replan {}", a.options.runner.max_replans),
       a.options.policy_label.empty() ? "" : " --policy-name " + a.options.policy_label,
       a.options.variant.empty() ? "" : " --variant " + a.options.variant);
 }
@@ -65,6 +67,19 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
                   "Keyframes per skill before it counts as stuck")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--variant", args->options.variant, "Label of this configuration (e.g. K=0)");
+  cmd->add_option("--goal-library", args->options.goal_library,
+                  "instruction_library.json of a decomposition: goal poses for the skill monitor "
+                  "when the policy predicts none")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--replan", args->options.runner.max_replans,
+                  "Re-plan from the current state after a failed skill, at most N times (default 0)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--frames", args->options.frames_dir,
+                  "Save front-camera PNGs of every keyframe (and a contact sheet) of chosen episodes "
+                  "here");
+  cmd->add_option("--frames-episodes", args->options.frames_episodes,
+                  "With --frames: the first N episodes of the first seed of each task (default 1)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--out", args->out_dir, "Folder of the episode log (episodes.jsonl)");
   cmd->add_option("--tables", args->options.tables_stem,
                   "Table path stem: <stem>_long_horizon.{md,csv,tex}, <stem>_atomic...");

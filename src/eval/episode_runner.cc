@@ -1,10 +1,14 @@
 #include <decobench/config.h>
 #include <decobench/deco/scene_facts.h>
+#include <decobench/decompose/atomic_checks.h>
 #include <decobench/eval/episode_runner.h>
 #include <decobench/policy/observation.h>
+#include <decobench/render/png_io.h>
 #include <decobench/render/renderer.h>
 
 #include <fmt/format.h>
+
+#include <algorithm>
 
 #include <chrono>
 #include <stdexcept>
@@ -16,6 +20,43 @@ using Clock = std::chrono::steady_clock;
 
 double Since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// The library's goal statistics for an atomic task with `fields`: the variation labelled with
+// the same fields, else the task's statistics over every variation; null when it has none.
+const decompose::PoseStats* LibraryGoal(const decompose::InstructionLibraryFile& library,
+                                        const std::string& task, const task::Fields& fields) {
+  auto it = library.tasks.find(task);
+  if (it == library.tasks.end() || it->second.goal_in_frame.count == 0) return nullptr;
+  for (const decompose::LibraryVariation& v : it->second.variations) {
+    bool same = v.goal_in_frame.count > 0;
+    for (const auto& [key, value] : v.fields) {
+      auto f = fields.find(key);
+      same = same && f != fields.end() && f->second == value;
+    }
+    if (same) return &v.goal_in_frame;
+  }
+  return &it->second.goal_in_frame;
+}
+
+// Tiles equally sized RGB images into rows of at most `columns`.
+std::vector<std::uint8_t> ContactSheet(const std::vector<std::vector<std::uint8_t>>& images,
+                                       int width, int height, int columns, int& sheet_width,
+                                       int& sheet_height) {
+  const int n = static_cast<int>(images.size());
+  const int cols = std::min(columns, n);
+  const int rows = (n + cols - 1) / cols;
+  sheet_width = cols * width;
+  sheet_height = rows * height;
+  std::vector<std::uint8_t> sheet(static_cast<size_t>(sheet_width) * sheet_height * 3, 255);
+  for (int i = 0; i < n; ++i) {
+    const int x0 = (i % cols) * width, y0 = (i / cols) * height;
+    for (int y = 0; y < height; ++y) {
+      std::copy_n(&images[i][static_cast<size_t>(y) * width * 3], width * 3,
+                  &sheet[(static_cast<size_t>(y0 + y) * sheet_width + x0) * 3]);
+    }
+  }
+  return sheet;
 }
 
 }  // namespace
@@ -34,6 +75,10 @@ struct EpisodeRunner::Impl {
   policy::ObservationSource source;
   std::unique_ptr<policy::Policy> policy;
   deco::SkillChainer chainer;
+  std::unique_ptr<decompose::AtomicChecks> goal_frames;  // made when a library goal is needed
+  std::filesystem::path frames_dir;                     // "" = no pictures
+  std::vector<std::vector<std::uint8_t>> frames;        // front camera at each keyframe
+  int frame_width = 0, frame_height = 0;
 
   Impl(const task::TaskRegistry& registry_in, const task::TaskSpec& spec_in,
        const deco::InstructionLibrary& library_in, const PolicyFactory& make_policy,
@@ -62,6 +107,71 @@ struct EpisodeRunner::Impl {
     }
   }
 
+  // The current observation; its front camera is kept when pictures are asked for.
+  policy::Observation Capture() {
+    policy::Observation obs = source.Capture();
+    if (!frames_dir.empty() && !obs.cameras.empty() && !obs.cameras[0].rgb.empty()) {
+      frames.push_back(obs.cameras[0].rgb);
+      frame_width = obs.cameras[0].width;
+      frame_height = obs.cameras[0].height;
+    }
+    return obs;
+  }
+
+  // Writes the kept pictures of the episode: frame_000.png, ... and sheet.png.
+  void WriteFrames() {
+    if (frames_dir.empty() || frames.empty()) return;
+    std::filesystem::create_directories(frames_dir);
+    for (size_t i = 0; i < frames.size(); ++i) {
+      render::WriteRgbPng(frames_dir / fmt::format("frame_{:03d}.png", i), frames[i], frame_width,
+                          frame_height);
+    }
+    int w = 0, h = 0;
+    const std::vector<std::uint8_t> sheet = ContactSheet(frames, frame_width, frame_height, 8, w, h);
+    render::WriteRgbPng(frames_dir / "sheet.png", sheet, w, h);
+    frames.clear();
+  }
+
+  // The monitor's goal from the decomposition library for `step`, in the current state; nullopt
+  // when there is no library or it has no goal for the step's task (or this scene lacks the frame).
+  std::optional<Pose> LibraryGoalPose(const deco::PlannedStep& step, MonitorOptions& tolerances) {
+    if (!options.goal_library) return std::nullopt;
+    const decompose::PoseStats* stats = LibraryGoal(*options.goal_library, step.task, step.fields);
+    if (stats == nullptr) return std::nullopt;
+    if (!goal_frames) goal_frames = std::make_unique<decompose::AtomicChecks>(registry, model);
+    Pose frame;
+    try {
+      frame = goal_frames->GoalFrame(sim, step.task, step.fields);
+    } catch (const std::exception&) {
+      return std::nullopt;  // the frame's object is not in this scene: the cycle alone counts
+    }
+    tolerances.position_tolerance =
+        std::max(options.monitor.position_tolerance, 2.0 * stats->position_std.norm());
+    tolerances.rotation_tolerance = std::max(options.monitor.rotation_tolerance,
+                                             2.0 * stats->orientation_std_deg * M_PI / 180.0);
+    return frame * Pose{stats->position_mean, stats->orientation_mean};
+  }
+
+  // The policy's reply; an exception thrown by an in-process policy ends only this episode.
+  policy::PolicyReply Act(const policy::Observation& obs) {
+    try {
+      return policy->Act(obs);
+    } catch (const std::exception& e) {
+      return {policy::PolicyStatus::kError, {}, fmt::format("the policy threw: {}", e.what())};
+    }
+  }
+
+  // Calls a policy reset; "" or why it threw.
+  template <typename F>
+  std::string Reset(F&& reset) {
+    try {
+      reset();
+      return "";
+    } catch (const std::exception& e) {
+      return fmt::format("policy_error: error: the policy threw on reset: {}", e.what());
+    }
+  }
+
   // Executes one policy action; false (with `why`) when the executor refused or failed it.
   bool Execute(const policy::PolicyAction& action, std::string& why) {
     const motion::ExecutionResult r = executor.Execute(policy::ToKeyframeAction(action));
@@ -78,12 +188,13 @@ struct EpisodeRunner::Impl {
       SkillOutcome outcome;
       outcome.instruction = steps[i].instruction;
       outcome.task = steps[i].task;
-      policy->ResetSkill(steps[i].instruction);
-      SkillMonitor monitor(options.monitor, executor.GripperOpen());
-      std::string why;
+      std::string why = Reset([&] { policy->ResetSkill(steps[i].instruction); });
+      MonitorOptions tolerances = options.monitor;
+      std::optional<Pose> library_goal = LibraryGoalPose(steps[i], tolerances);
+      SkillMonitor monitor(tolerances, executor.GripperOpen());
       while (outcome.keyframes < options.skill_keyframe_budget && why.empty()) {
-        const policy::Observation obs = source.Capture();
-        const policy::PolicyReply reply = policy->Act(obs);
+        const policy::Observation obs = Capture();
+        const policy::PolicyReply reply = Act(obs);
         if (!reply.ok()) {
           why = fmt::format("policy_error: {}: {}", policy::PolicyStatusName(reply.status),
                             reply.detail);
@@ -99,9 +210,20 @@ struct EpisodeRunner::Impl {
             break;
           }
         }
-        if (reply.action.goal_pose) monitor.SetGoal(*reply.action.goal_pose);
+        if (reply.action.goal_pose) {
+          monitor.SetGoal(*reply.action.goal_pose);
+          outcome.goal_source = "policy";
+        }
         ++outcome.keyframes;
         if (!Execute(reply.action, why)) break;
+        if (library_goal && outcome.goal_source != "policy") {
+          // Relative to the object as it is now (a drawer handle moves with the drawer).
+          library_goal = LibraryGoalPose(steps[i], tolerances);
+          if (library_goal) {
+            monitor.SetGoal(*library_goal);
+            outcome.goal_source = "library";
+          }
+        }
         monitor.Observe(executor.GripperOpen(), executor.TcpPose());
         if (monitor.Complete()) break;
       }
@@ -130,10 +252,9 @@ struct EpisodeRunner::Impl {
     outcome.instruction = instruction;
     const int chain = std::max<size_t>(1, registry.Steps(spec, variation).size());
     const int budget = chain * options.keyframes_per_chain_step;
-    policy->ResetSkill(instruction);
-    std::string why;
-    while (outcome.keyframes < budget && !bound.Succeeded(sim, variation)) {
-      const policy::PolicyReply reply = policy->Act(source.Capture());
+    std::string why = Reset([&] { policy->ResetSkill(instruction); });
+    while (why.empty() && outcome.keyframes < budget && !bound.Succeeded(sim, variation)) {
+      const policy::PolicyReply reply = Act(Capture());
       if (!reply.ok()) {
         why = fmt::format("policy_error: {}: {}", policy::PolicyStatusName(reply.status),
                           reply.detail);
@@ -167,29 +288,43 @@ struct EpisodeRunner::Impl {
     executor.ResetToSimulation();
     executor.Idle(options.settle_steps);
     const double sim_start = sim.time();
-    policy->ResetEpisode();
+    const std::string reset_error = Reset([&] { policy->ResetEpisode(); });
 
-    if (options.deco) {
+    if (!reset_error.empty()) {
+      record.failure_reason = reset_error;
+    } else if (options.deco) {
       record.planner = planner->Name();
-      deco::PlannerObservation observation;
-      observation.facts = deco::SceneFactsFromSimulation(sim);
-      const policy::Observation obs = source.Capture();
-      for (const render::CameraFrame& frame : obs.cameras) {
-        observation.images.push_back({frame.name, frame.width, frame.height, frame.rgb});
-      }
-      const deco::PlanResult plan = planner->Plan(instruction, observation, library);
-      for (const deco::PlannedStep& step : plan.steps) record.plan.push_back(step.instruction);
-      if (!plan.ok()) {
-        record.failure_reason =
-            fmt::format("plan_failed: {}: {} (scene: {})", deco::PlanStatusName(plan.status),
-                        plan.detail, deco::DescribeFacts(observation.facts));
-      } else {
+      for (int attempt = 0; attempt <= options.max_replans; ++attempt) {
+        deco::PlannerObservation observation;
+        observation.facts = deco::SceneFactsFromSimulation(sim);
+        const policy::Observation obs = Capture();
+        for (const render::CameraFrame& frame : obs.cameras) {
+          observation.images.push_back({frame.name, frame.width, frame.height, frame.rgb});
+        }
+        const deco::PlanResult plan = planner->Plan(instruction, observation, library);
+        if (attempt == 0) {
+          for (const deco::PlannedStep& step : plan.steps) record.plan.push_back(step.instruction);
+        } else {
+          record.replans = attempt;
+          // A re-plan that finds the goal already reached ends the episode (judged below).
+          if (plan.status == deco::PlanStatus::kAlreadySatisfied) break;
+        }
+        if (!plan.ok()) {
+          record.failure_reason =
+              fmt::format("plan_failed: {}: {} (scene: {})", deco::PlanStatusName(plan.status),
+                          plan.detail, deco::DescribeFacts(observation.facts));
+          break;
+        }
+        record.failure_reason.clear();
         RunPlan(plan.steps, record);
+        if (record.failure_reason.empty()) break;  // every skill completed
       }
     } else {
       RunAlone(variation, instruction, record);
     }
 
+    if (!frames_dir.empty()) Capture();  // the final state
+    WriteFrames();
     record.success = bound.Succeeded(sim, variation);
     if (record.success) {
       record.failure_reason.clear();
@@ -217,5 +352,10 @@ EpisodeRecord EpisodeRunner::Run(int variation, std::uint64_t init_seed,
 }
 
 const sim::Simulation& EpisodeRunner::simulation() const { return impl_->sim; }
+
+void EpisodeRunner::SetFramesDirectory(const std::filesystem::path& directory) {
+  impl_->frames_dir = directory;
+  impl_->frames.clear();
+}
 
 }  // namespace decobench::eval

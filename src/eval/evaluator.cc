@@ -135,6 +135,11 @@ EvalSummary RunEvaluation(const task::TaskRegistry& registry, const EvalOptions&
   // Each process (the parent with one worker) builds its planner and one runner per (task,
   // DeCo on/off) on the first episode that needs it. An episode depends only on its job, so the
   // log holds the same records whatever the number of workers.
+  RunnerOptions base_runner = options.runner;
+  if (!options.goal_library.empty()) {
+    base_runner.goal_library = std::make_shared<const decompose::InstructionLibraryFile>(
+        decompose::ReadInstructionLibrary(options.goal_library));
+  }
   std::unique_ptr<deco::Planner> planner;
   std::map<std::pair<int, bool>, std::unique_ptr<EpisodeRunner>> runners;
   auto run_job = [&](int j) {
@@ -143,13 +148,19 @@ EvalSummary RunEvaluation(const task::TaskRegistry& registry, const EvalOptions&
     if (job.deco && !planner) planner = MakePlanner(options.planner);
     std::unique_ptr<EpisodeRunner>& runner = runners[{job.task, job.deco}];
     if (!runner) {
-      RunnerOptions runner_options = options.runner;
+      RunnerOptions runner_options = base_runner;
       runner_options.deco = job.deco;
       runner = std::make_unique<EpisodeRunner>(registry, spec, library, factory, planner.get(),
                                                runner_options);
     }
     const demo::EpisodePlan plan = demo::PlanEpisode(spec, job.episode, job.seed);
     const std::vector<std::string> instructions = spec.Instructions(plan.variation);
+    const bool pictures = !options.frames_dir.empty() && job.seed == options.first_seed &&
+                          job.episode < options.frames_episodes;
+    runner->SetFramesDirectory(
+        pictures ? options.frames_dir / spec.id / (job.deco ? "deco" : "alone") /
+                       fmt::format("seed{}_ep{}", job.seed, job.episode)
+                 : std::filesystem::path());
     EpisodeRecord record =
         runner->Run(plan.variation, plan.init_seed, instructions.at(plan.instruction_index));
     record.policy = label;

@@ -30,6 +30,12 @@ void Field(const json& j, const char* key, T& out) {
   }
 }
 
+// A field added after version 1 was released: absent in older logs, then `out` keeps its default.
+template <typename T>
+void OptionalField(const json& j, const char* key, T& out) {
+  if (j.contains(key)) Field(j, key, out);
+}
+
 std::string SystemError(const std::string& what, const std::filesystem::path& path) {
   return fmt::format("{} {}: {}", what, path.string(), std::strerror(errno));
 }
@@ -75,7 +81,7 @@ void WriteAll(int fd, const std::string& data, const std::filesystem::path& path
 void to_json(json& j, const SkillOutcome& s) {
   j = json{{"instruction", s.instruction},  {"task", s.task},     {"status", s.status},
            {"keyframes", s.keyframes},      {"reason", s.reason}, {"sim_seconds", s.sim_seconds},
-           {"wall_seconds", s.wall_seconds}};
+           {"wall_seconds", s.wall_seconds}, {"goal_source", s.goal_source}};
 }
 
 void from_json(const json& j, SkillOutcome& s) {
@@ -86,6 +92,7 @@ void from_json(const json& j, SkillOutcome& s) {
   Field(j, "reason", s.reason);
   Field(j, "sim_seconds", s.sim_seconds);
   Field(j, "wall_seconds", s.wall_seconds);
+  OptionalField(j, "goal_source", s.goal_source);
 }
 
 void to_json(json& j, const EpisodeRecord& r) {
@@ -107,6 +114,7 @@ void to_json(json& j, const EpisodeRecord& r) {
            {"success", r.success},
            {"failure_reason", r.failure_reason},
            {"keyframes", r.keyframes},
+           {"replans", r.replans},
            {"sim_seconds", r.sim_seconds},
            {"wall_seconds", r.wall_seconds}};
 }
@@ -131,6 +139,7 @@ void from_json(const json& j, EpisodeRecord& r) {
   Field(j, "deco", r.deco);
   Field(j, "planner", r.planner);
   Field(j, "plan", r.plan);
+  OptionalField(j, "replans", r.replans);
   auto skills = j.find("skills");
   if (skills == j.end() || !skills->is_array()) {
     throw std::invalid_argument("missing field 'skills' (an array)");

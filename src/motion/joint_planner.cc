@@ -451,15 +451,22 @@ PlanResult JointPlanner::Plan(const JointVector& start, const JointVector& goal,
   // Exact, RNG-free nearest neighbours (the trees stay small); this also runs setup().
   planner->setNearestNeighbors<ompl::NearestNeighborsLinear>();
 
-  ob::PlannerTerminationCondition ptc([deadline] { return Clock::now() >= deadline; });
+  const long max_checks = request.max_checks;
+  ob::PlannerTerminationCondition ptc([deadline, max_checks, &checker] {
+    return (max_checks > 0 && checker.checks() >= max_checks) || Clock::now() >= deadline;
+  });
   const Clock::time_point search_start = Clock::now();
   ob::PlannerStatus status = planner->solve(ptc);
   const double search_s = Seconds(Clock::now() - search_start);
   auto path_ptr = pdef->getSolutionPath();
   if (status != ob::PlannerStatus::EXACT_SOLUTION || !path_ptr) {
+    const bool by_checks = max_checks > 0 && checker.checks() >= max_checks;
     return finish(PlanStatus::kTimeout,
-                  fmt::format("no path found within {:.3f} s ({} state checks, OMPL status: {})",
-                              request.timeout_s, checker.checks(), status.asString()));
+                  by_checks ? fmt::format("no path found within {} state checks (OMPL status: {})",
+                                          max_checks, status.asString())
+                            : fmt::format("no path found within {:.3f} s ({} state checks, OMPL "
+                                          "status: {})",
+                                          request.timeout_s, checker.checks(), status.asString()));
   }
   std::vector<JointVector> raw;
   for (const ob::State* state : path_ptr->as<og::PathGeometric>()->getStates()) {

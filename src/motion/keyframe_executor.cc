@@ -229,6 +229,7 @@ ExecutionResult KeyframeExecutor::PlanPath(const KeyframeAction& a, Path& path) 
   }
   PlanRequest request;
   request.timeout_s = options_.planning_timeout_s;
+  request.max_checks = options_.planning_max_checks;
   request.seed = options_.seed;
   PlanResult plan = padded_planner_.Plan(q0, goal.q, request);
   if (plan.status == PlanStatus::kInvalidStart || plan.status == PlanStatus::kInvalidGoal) {

@@ -47,5 +47,20 @@ TEST(SkillMonitorTest, OrientationCountsToo) {
   EXPECT_TRUE(monitor.Complete());
 }
 
+TEST(SkillMonitorTest, TheGripperTurnedHalfATurnIsTheSameGrasp) {
+  SkillMonitor monitor({}, true);
+  Pose goal = At(0.2);
+  monitor.SetGoal(goal);
+  monitor.Observe(false, At(0.2));
+  Pose flipped = goal;
+  flipped.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI - 0.1, Eigen::Vector3d::UnitZ()));
+  monitor.Observe(true, flipped);
+  EXPECT_TRUE(monitor.Complete()) << "0.1 rad from the goal turned by pi about the approach axis";
+  Pose tilted = goal;
+  tilted.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX()));
+  monitor.Observe(true, tilted);
+  EXPECT_FALSE(monitor.Complete()) << "upside down is not the same grasp";
+}
+
 }  // namespace
 }  // namespace decobench::eval

@@ -271,6 +271,17 @@ TEST(JointPlannerTest, EnclosedGoalTimesOut) {
   EXPECT_THROW(planner.Plan(Home(), Left(), {.timeout_s = -1.0}), std::invalid_argument);
 }
 
+TEST(JointPlannerTest, CheckBudgetEndsTheSearchAtTheSameCountEveryRun) {
+  CollisionWorld world(CageAround(Left()));
+  JointPlanner planner(world);
+  const PlanResult first = planner.Plan(Home(), Left(), {.timeout_s = 60.0, .max_checks = 3000});
+  EXPECT_EQ(first.status, PlanStatus::kTimeout) << first.message;
+  EXPECT_NE(first.message.find("within 3000 state checks"), std::string::npos) << first.message;
+  const PlanResult second = planner.Plan(Home(), Left(), {.timeout_s = 60.0, .max_checks = 3000});
+  EXPECT_EQ(second.message, first.message);
+  EXPECT_LT(first.planning_time_s, 60.0);
+}
+
 TEST(JointPlannerTest, SameSeedSamePath) {
   CollisionWorld world(Cluttered());
   JointPlanner planner(world);

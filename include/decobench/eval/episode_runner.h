@@ -6,6 +6,7 @@
 
 #include <decobench/deco/chaining.h>
 #include <decobench/deco/planner.h>
+#include <decobench/decompose/instruction_library.h>
 #include <decobench/eval/results.h>
 #include <decobench/eval/skill_monitor.h>
 #include <decobench/motion/keyframe_executor.h>
@@ -13,6 +14,7 @@
 #include <decobench/task/task_spec.h>
 
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <string>
@@ -27,6 +29,13 @@ struct RunnerOptions {
   // chain; this only sizes its budget like DeCo's).
   int keyframes_per_chain_step = 20;
   MonitorOptions monitor;
+  // The decomposition's instruction library (decobench decompose): when the policy predicts no
+  // goal pose, the monitor's goal is the library's goal pose relative to the skill's object
+  // (tolerances widened to twice the library's spread). Null: only the policy's goal counts.
+  std::shared_ptr<const decompose::InstructionLibraryFile> goal_library;
+  // Re-planning from the current state after a failed skill, at most this many times (0: off, the
+  // paper's protocol).
+  int max_replans = 0;
   deco::ChainingOptions chaining;  // chaining.num_poses = K (0 disables chaining)
   int settle_steps = 150;          // physics steps after the initial state is applied
   int image_size = 128;            // camera resolution of the observations
@@ -50,6 +59,10 @@ class EpisodeRunner {
   // planner, plan, per-skill outcomes, success and timings filled in (the caller sets the eval
   // seed, episode index and variant).
   EpisodeRecord Run(int variation, std::uint64_t init_seed, const std::string& instruction);
+
+  // Saves the front camera at every keyframe of the following episodes as PNGs, plus a contact
+  // sheet (sheet.png), into `directory`; an empty path stops saving.
+  void SetFramesDirectory(const std::filesystem::path& directory);
 
   // The simulation episodes run in (e.g. to render a picture of the final state).
   const sim::Simulation& simulation() const;

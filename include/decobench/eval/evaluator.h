@@ -29,6 +29,14 @@ struct EvalOptions {
   std::filesystem::path log;           // the JSONL log (appended; resumed from)
   std::filesystem::path tables_stem;   // <stem>_long_horizon.{md,csv,tex}, <stem>_atomic...
   std::string created_by;              // the command line, stated in every table
+  // The decomposition's instruction_library.json: goal poses for the skill monitor when the
+  // policy predicts none (empty: none).
+  std::filesystem::path goal_library;
+  // Front-camera pictures (a PNG per keyframe and a contact sheet) of the first
+  // `frames_episodes` episodes of the first seed of every task and configuration, in
+  // <frames_dir>/<task>/<deco|alone>/seed<S>_ep<K>/ (empty: none).
+  std::filesystem::path frames_dir;
+  int frames_episodes = 1;
   RunnerOptions runner;
 };
 

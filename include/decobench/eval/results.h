@@ -26,6 +26,9 @@ struct SkillOutcome {
   std::string reason;         // why it ended, for anything but success
   double sim_seconds = 0.0;   // simulated time spent in the skill
   double wall_seconds = 0.0;  // wall-clock time spent in the skill
+  // Where the monitor's goal pose came from: "policy" (its prediction), "library" (the
+  // decomposition library's goal relative to the skill's object) or "" (none: cycle only).
+  std::string goal_source;
   bool operator==(const SkillOutcome& other) const = default;
 };
 
@@ -44,6 +47,7 @@ struct EpisodeRecord {
   bool deco = false;              // DeCo on (planner + scheduler + chaining) or off
   std::string planner;            // planner backend name ("" when DeCo is off)
   std::vector<std::string> plan;  // the planned atomic instructions (empty when DeCo is off)
+  int replans = 0;                // times DeCo re-planned after a failed skill (off by default)
   std::vector<SkillOutcome> skills;
   bool success = false;
   std::string failure_reason;  // "" on success

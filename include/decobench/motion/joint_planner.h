@@ -52,11 +52,15 @@ struct JointPlannerOptions {
 
 // Per-call planning parameters.
 struct PlanRequest {
-  // Wall-clock budget for the whole call (search + simplification). The final re-validation of
-  // the returned path runs after it and is bounded by the path length (typically < 1 ms).
+  // Wall-clock budget for the whole call (search + simplification): a guard against hangs. The
+  // final re-validation of the returned path runs after it and is bounded by the path length.
   double timeout_s = 1.0;
+  // Budget of state checks for the search (0: none). Unlike the wall-clock budget it does not
+  // depend on the machine's load, so a search that ends by it ends the same way on every run.
+  long max_checks = 0;
   // Seed of every random choice (sampling and shortcutting). Same seed, same world state and same
-  // start/goal give the same path, unless the deadline interrupts the search or simplification.
+  // start/goal give the same path, unless the wall-clock deadline interrupts the search or
+  // simplification (max_checks never makes a difference between runs).
   std::uint64_t seed = 1;
   // Run shortcutting after the search.
   bool simplify = true;

@@ -64,7 +64,10 @@ struct ExecutorOptions {
   double linear_speed = 0.5;           // m/s cap along Cartesian lines
   double auto_linear_distance = 0.12;  // kAuto uses a Cartesian line below this distance
   double cartesian_step = 0.005;       // metres between IK waypoints of a Cartesian line
-  double planning_timeout_s = 1.0;
+  // Planning budget: state checks decide (the same on a busy machine as on an idle one); the
+  // wall-clock limit only guards against hangs.
+  long planning_max_checks = 10000;
+  double planning_timeout_s = 30.0;
   double settle_budget_s = 1.0;   // extra time to settle after the trajectory
   double gripper_budget_s = 1.5;  // time allowed for the fingers to open/close
   std::uint64_t seed = 1;         // planner seed; reused every call, so results are reproducible
