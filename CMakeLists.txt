@@ -68,7 +68,9 @@ find_package(CURL REQUIRED)
 target_link_libraries(decobench_deco PUBLIC CURL::libcurl nlohmann_json::nlohmann_json)
 # Policies (oracle, remote, learned) behind one interface; the evaluator runs them with or
 # without DeCo.
-decobench_room(policy DEPS decobench_deco decobench_demo decobench_render decobench_task)
+# The remote policy's codec uses Debian's header-only msgpack-cxx (target msgpackc-cxx).
+find_package(msgpack CONFIG REQUIRED)
+decobench_room(policy DEPS decobench_deco decobench_demo decobench_render decobench_task decobench_dataset msgpackc-cxx)
 decobench_room(eval DEPS decobench_policy decobench_deco decobench_demo decobench_task nlohmann_json::nlohmann_json)
 decobench_room(cli DEPS decobench_eval decobench_policy decobench_decompose decobench_deco decobench_demo decobench_motion decobench_render decobench_dataset decobench_task CLI11::CLI11 nlohmann_json::nlohmann_json)
 

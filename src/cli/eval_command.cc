@@ -38,7 +38,7 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
   args->options.tables_stem = "results/eval";
   CLI::App* cmd = app.add_subcommand(
       "eval", "Evaluate a policy alone and with DeCo; resumable; writes success tables");
-  cmd->add_option("--policy", args->options.policy, "Policy: oracle");
+  cmd->add_option("--policy", args->options.policy, "Policy: oracle or remote:ws://HOST:PORT");
   cmd->add_option("--deco", args->deco, "DeCo on, off or both")
       ->check(CLI::IsMember({"on", "off", "both"}));
   cmd->add_option("--tasks", args->options.tasks,

@@ -3,6 +3,7 @@
 #include <decobench/demo/generator.h>
 #include <decobench/eval/evaluator.h>
 #include <decobench/policy/oracle_policy.h>
+#include <decobench/policy/remote_policy.h>
 
 #include <fmt/format.h>
 
@@ -44,8 +45,15 @@ PolicyFactory MakePolicyFactory(const std::string& name, const task::TaskRegistr
       return std::make_unique<policy::OraclePolicy>(library, registry, sim);
     };
   }
-  throw std::invalid_argument(
-      fmt::format("--policy '{}': unknown policy; known: oracle", name));
+  if (policy::IsRemoteSpec(name)) {  // a bad URL is reported now, before any episode runs
+    const policy::RemotePolicyConfig config = policy::ParseRemoteSpec(name);
+    return [config](const sim::Simulation&) {
+      return std::make_unique<policy::RemotePolicy>(config);
+    };
+  }
+  throw std::invalid_argument(fmt::format(
+      "--policy '{}': unknown policy; known: oracle, remote:ws://HOST:PORT[?timeout=S&retries=N]",
+      name));
 }
 
 std::unique_ptr<deco::Planner> MakePlanner(const std::string& name) {
