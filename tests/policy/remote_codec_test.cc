@@ -483,6 +483,30 @@ TEST(RemotePolicyTest, NoServerIsDisconnectedNotAnException) {
   EXPECT_EQ(policy.Name(), policy.config().spec);
 }
 
+TEST(RemotePolicyTest, SilentServerTimesOutWithinTheBound) {
+  // Listening but never answering: the kernel accepts the TCP connection, the handshake stalls.
+  int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)), 0);
+  ASSERT_EQ(::listen(fd, 4), 0);
+  socklen_t len = sizeof(addr);
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
+  RemotePolicy policy(ParseRemoteSpec(
+      fmt::format("remote:ws://127.0.0.1:{}?retries=1&retry_delay=0&connect_timeout=0.2",
+                  ntohs(addr.sin_port))));
+  policy.ResetEpisode();
+  const PolicyReply reply = policy.Act(SampleObservation());
+  ::close(fd);
+  EXPECT_EQ(reply.status, PolicyStatus::kTimeout);
+  EXPECT_THAT(reply.detail, HasSubstr("cannot connect (2 attempts, connect_timeout=0.2 s)"));
+  // The failure sticks for the episode; the next episode tries again.
+  EXPECT_EQ(policy.Act(SampleObservation()).status, PolicyStatus::kTimeout);
+  policy.ResetEpisode();
+  EXPECT_EQ(policy.stats().connection_attempts, 4);
+}
+
 TEST(NearestDemoTest, MaskBoxesAndDistance) {
   // 3 x 4 mask: geom 2 in the top-left 2 x 2, geom 7 at (2, 3), background elsewhere.
   const std::vector<int32_t> m = {2, 2, -1, -1, 2, 2, -1, -1, -1, -1, -1, 7};
