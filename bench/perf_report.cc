@@ -32,34 +32,18 @@
 #include <string>
 #include <vector>
 
+#include "machine.h"
+
 namespace {
 
 using namespace decobench;
+using bench::ChildrenCpuSeconds;
+using bench::LoadAverage;
+using bench::MachineDescription;
+using bench::ProcessCpuSeconds;
 using Clock = std::chrono::steady_clock;
 
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-// CPU time of this process (all threads), seconds.
-double ProcessCpuSeconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
-// User + system CPU time of the waited-for child processes, seconds.
-double ChildrenCpuSeconds() {
-  rusage u{};
-  getrusage(RUSAGE_CHILDREN, &u);
-  return u.ru_utime.tv_sec + 1e-6 * u.ru_utime.tv_usec + u.ru_stime.tv_sec + 1e-6 * u.ru_stime.tv_usec;
-}
-
-// "1.09 (1 min), 1.58 (5 min)" from /proc/loadavg.
-std::string LoadAverage() {
-  std::ifstream load("/proc/loadavg");
-  std::string one, five;
-  load >> one >> five;
-  return fmt::format("{} (1 min), {} (5 min)", one, five);
-}
 
 // Cores this process can get right now: `threads` threads spin for `seconds`; returns their total
 // CPU time over the wall time (other processes' load shows as less than `threads`).
@@ -97,34 +81,6 @@ double Median(std::vector<double> v) {
 double Percentile(std::vector<double> v, double p) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v[std::min(v.size() - 1, static_cast<size_t>(p * v.size()))];
-}
-
-std::string ReadFirstMatch(const std::string& path, const std::string& key) {
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.rfind(key, 0) == 0) {
-      auto pos = line.find(':');
-      return pos == std::string::npos ? line : line.substr(pos + 2);
-    }
-  }
-  return "unknown";
-}
-
-std::string MachineDescription(const std::string& start_load) {
-  utsname u{};
-  uname(&u);
-  std::ostringstream s;
-  s << "- CPU: " << ReadFirstMatch("/proc/cpuinfo", "model name") << " ("
-    << std::thread::hardware_concurrency() << " hardware threads)\n";
-  s << "- Memory: " << ReadFirstMatch("/proc/meminfo", "MemTotal") << "\n";
-  s << "- OS: " << u.sysname << " " << u.release << " " << u.machine << "\n";
-  s << "- Compiler: GCC " << __VERSION__ << ", C++" << __cplusplus / 100 % 100 << "\n";
-  s << "- MuJoCo " << mj_versionString() << "; rendering: OSMesa (llvmpipe, software)\n";
-  s << "- Load average when the run started: " << start_load
-    << "; figures taken on a busy machine are slower than on an idle one (other processes also "
-       "share the cores' caches and hyperthreads, so even CPU seconds grow with the load)\n";
-  return s.str();
 }
 
 struct Row {
@@ -496,6 +452,27 @@ int main(int argc, char** argv) {
                       throughput[0].wall / throughput[1].wall);
   }
   md << "\nLoad average when the run ended: " << LoadAverage() << ".\n";
+
+  // The other bench programs write their own files next to this one; their verdicts are quoted
+  // here so that every target of the project is visible in one place.
+  md << "\n## Companion benchmarks\n\n";
+  const std::filesystem::path dir = out.parent_path().empty() ? "." : out.parent_path();
+  for (const char* name : {"perf_eval.md", "perf_chaining.md", "perf_decompose.md", "perf_learned.md"}) {
+    std::ifstream in(dir / name);
+    if (!in) {
+      md << fmt::format("- `{}`: not produced yet (scripts/run.sh runs its bench program).\n", name);
+      continue;
+    }
+    std::string line;
+    int quoted = 0;
+    while (std::getline(in, line)) {
+      if (line.rfind("Target", 0) == 0 || line.rfind("Produced by", 0) == 0) {
+        md << fmt::format("- `{}`: {}\n", name, line);
+        ++quoted;
+      }
+    }
+    if (quoted == 0) md << fmt::format("- `{}`: (no target line)\n", name);
+  }
 
   std::filesystem::create_directories(out.parent_path().empty() ? "." : out.parent_path());
   std::filesystem::path tmp = out;

@@ -28,7 +28,9 @@ if [[ -f scripts/make_training_set.sh ]]; then
 fi
 ./build/decobench eval --policy oracle --deco both --tasks long_horizon,atomic \
   --episodes "$episodes" --seeds "$seeds" --out "out/eval_$preset" --tables "results/eval_$preset"
-./build/bench/perf_report --out results/perf.md
+# The companion benchmarks first: perf_report quotes their verdicts.
+./build/bench/eval_bench --out results/perf_eval.md
 ./build/bench/decompose_bench --out results/perf_decompose.md
 { echo "Produced by \`build/bench/chaining_bench\` (scripts/run.sh)."; echo; ./build/bench/chaining_bench; } > results/perf_chaining.md
+./build/bench/perf_report --out results/perf.md
 echo "run.sh: tables in results/eval_${preset}_{long_horizon,atomic}.{md,csv,tex}, figures in results/perf.md"

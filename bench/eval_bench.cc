@@ -1,0 +1,119 @@
+// Cost of the composition evaluator: runs the oracle with DeCo over the paper's 12 long-horizon
+// tasks in this process (one worker) and projects the full protocol (12 tasks × 20 episodes ×
+// 3 seeds) onto the machine's cores. Writes results/perf_eval.md.
+//
+//   build/bench/eval_bench [--episodes 1] [--out results/perf_eval.md]
+#include <decobench/config.h>
+#include <decobench/eval/evaluator.h>
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <thread>
+
+#include "machine.h"
+
+namespace {
+
+using namespace decobench;
+using Clock = std::chrono::steady_clock;
+
+// The paper's 12 long-horizon tasks (this port adds move_block_between_drawers).
+const std::vector<std::string> kPaperTasks = {
+    "put_in_without_close", "put_in_and_close",     "take_out_without_close",
+    "take_out_and_close",   "put_two_in_same",      "take_two_out_of_same",
+    "put_two_in_different", "take_two_out_of_different", "box_exchange",
+    "transfer_box",         "sweep_and_drop",       "retrieve_and_sweep"};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int episodes = 1;
+  std::filesystem::path out = "results/perf_eval.md";
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--episodes" && i + 1 < argc) {
+      episodes = std::atoi(argv[++i]);
+    } else if (a == "--out" && i + 1 < argc) {
+      out = argv[++i];
+    } else {
+      std::cerr << "usage: eval_bench [--episodes N] [--out FILE]\n";
+      return 2;
+    }
+  }
+  if (episodes <= 0) {
+    std::cerr << "eval_bench: --episodes must be positive\n";
+    return 2;
+  }
+  const std::string start_load = bench::LoadAverage();
+  const task::TaskRegistry registry = task::TaskRegistry::Load(kTaskDir);
+  const auto dir = std::filesystem::temp_directory_path() / "decobench_eval_bench";
+  std::filesystem::remove_all(dir);
+
+  eval::EvalOptions options;
+  options.tasks = kPaperTasks;
+  options.deco = {true};
+  options.episodes = episodes;
+  options.seeds = 1;
+  options.workers = 1;  // CPU time per episode, measured in this process
+  options.log = dir / "episodes.jsonl";
+  std::map<std::string, double> cpu_of_task;
+  std::map<std::string, int> ok_of_task;
+  double last_cpu = bench::ProcessCpuSeconds();
+  const double cpu0 = last_cpu;
+  const auto t0 = Clock::now();
+  eval::RunEvaluation(registry, options, [&](int done, int total, const eval::EpisodeRecord& r) {
+    const double now = bench::ProcessCpuSeconds();
+    cpu_of_task[r.task] += now - last_cpu;
+    ok_of_task[r.task] += r.success;
+    last_cpu = now;
+    std::cerr << fmt::format("\r[{}/{}] {}            ", done, total, r.task);
+  });
+  std::cerr << "\n";
+  const double cpu = bench::ProcessCpuSeconds() - cpu0;
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  const int n = static_cast<int>(kPaperTasks.size()) * episodes;
+  const double per_episode = cpu / n;
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const double full_minutes = per_episode * 12 * 20 * 3 / cores / 60.0;
+
+  std::string md = fmt::format(
+      "# Evaluation cost\n\nProduced by `build/bench/eval_bench --episodes {}` (scripts/run.sh). "
+      "Do not edit by hand.\n\n## Machine\n\n{}\n## Oracle + DeCo over the paper's 12 long-horizon "
+      "tasks\n\nOne worker in this process, {} episode(s) per task of evaluation seed 1; CPU "
+      "seconds of the process per episode (planning, chaining with cost map and RRT, the oracle's "
+      "twin simulation, four 128 × 128 RGB-D + mask cameras at every keyframe, physics).\n\n"
+      "| task | episodes | success | CPU s / episode |\n|---|---|---|---|\n",
+      episodes, bench::MachineDescription(start_load), episodes);
+  for (const std::string& t : kPaperTasks) {
+    md += fmt::format("| {} | {} | {} | {:.2f} |\n", t, episodes, ok_of_task[t],
+                      cpu_of_task[t] / episodes);
+  }
+  md += fmt::format(
+      "| **all** | {} | {} | **{:.2f}** |\n\nWall time of this run: {:.1f} s for {:.1f} CPU s.\n\n"
+      "Projected full protocol (12 tasks × 20 episodes × 3 seeds = 720 episodes) with one worker "
+      "per core on this machine's {} cores, if the cores are free: {:.2f} CPU s × 720 / {} = "
+      "**{:.1f} min**.\n\nTarget (issue 5): the full protocol with DeCo in <= 10 minutes on this "
+      "2-core machine: {} (projected {:.1f} min; needs <= {:.2f} CPU s per episode on 2 cores).\n",
+      n, [&] {
+        int ok = 0;
+        for (const auto& [t, k] : ok_of_task) ok += k;
+        return ok;
+      }(),
+      per_episode, wall, cpu, cores, per_episode, cores, full_minutes,
+      full_minutes <= 10.0 ? "met" : "NOT met", full_minutes, 600.0 * 2 / 720);
+  std::filesystem::create_directories(out.parent_path().empty() ? "." : out.parent_path());
+  std::filesystem::path tmp = out;
+  tmp += ".tmp";
+  std::ofstream(tmp) << md;
+  std::filesystem::rename(tmp, out);
+  std::cout << md;
+  std::filesystem::remove_all(dir);
+  return 0;
+}
