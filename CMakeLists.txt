@@ -69,8 +69,9 @@ target_link_libraries(decobench_deco PUBLIC CURL::libcurl nlohmann_json::nlohman
 # Policies (oracle, remote, learned) behind one interface; the evaluator runs them with or
 # without DeCo.
 decobench_room(policy DEPS decobench_deco decobench_demo decobench_render decobench_task)
-decobench_room(eval DEPS decobench_policy decobench_deco decobench_demo decobench_task nlohmann_json::nlohmann_json)
-decobench_room(cli DEPS decobench_eval decobench_policy decobench_decompose decobench_deco decobench_demo decobench_motion decobench_render decobench_dataset decobench_task CLI11::CLI11 nlohmann_json::nlohmann_json)
+decobench_room(learn DEPS decobench_policy decobench_dataset decobench_render decobench_sim nlohmann_json::nlohmann_json)
+decobench_room(eval DEPS decobench_learn decobench_policy decobench_deco decobench_demo decobench_task nlohmann_json::nlohmann_json)
+decobench_room(cli DEPS decobench_eval decobench_learn decobench_policy decobench_decompose decobench_deco decobench_demo decobench_motion decobench_render decobench_dataset decobench_task CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(decobench src/cli_main/main.cc)
 target_link_libraries(decobench PRIVATE decobench_cli)

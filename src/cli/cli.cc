@@ -4,6 +4,7 @@
 #include <decobench/cli/generate_command.h>
 #include <decobench/cli/render_command.h>
 #include <decobench/cli/replay_command.h>
+#include <decobench/cli/train_command.h>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -22,6 +23,7 @@ int Run(int argc, char** argv) {
   AddDecomposeCommand(app, exit_code);
   AddReplayCommand(app, exit_code);
   AddEvalCommand(app, exit_code);
+  AddTrainCommand(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -2,6 +2,7 @@
 #include <decobench/deco/vlm_planner.h>
 #include <decobench/demo/generator.h>
 #include <decobench/eval/evaluator.h>
+#include <decobench/learn/learned_policy.h>
 #include <decobench/policy/oracle_policy.h>
 
 #include <fmt/format.h>
@@ -44,8 +45,13 @@ PolicyFactory MakePolicyFactory(const std::string& name, const task::TaskRegistr
       return std::make_unique<policy::OraclePolicy>(library, registry, sim);
     };
   }
+  if (name.rfind("learned:", 0) == 0) {
+    // Loaded once here; every simulation's policy shares the model.
+    auto model = std::make_shared<const learn::LearnedModel>(learn::LoadModel(name.substr(8)));
+    return [model](const sim::Simulation&) { return std::make_unique<learn::LearnedPolicy>(model); };
+  }
   throw std::invalid_argument(
-      fmt::format("--policy '{}': unknown policy; known: oracle", name));
+      fmt::format("--policy '{}': unknown policy; known: oracle, learned:MODEL_FILE", name));
 }
 
 std::unique_ptr<deco::Planner> MakePlanner(const std::string& name) {

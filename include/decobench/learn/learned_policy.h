@@ -1,0 +1,54 @@
+// The learned reference policy (policy::Policy): maps the instruction to the nearest trained
+// skill, counts the keyframes since ResetSkill, and predicts each next keyframe from the current
+// observation's segments with that step's model. It sees only the Observation (cameras and
+// proprioception), never the simulator.
+#pragma once
+
+#include <decobench/learn/features.h>
+#include <decobench/learn/model.h>
+#include <decobench/policy/policy.h>
+
+#include <memory>
+#include <string>
+
+namespace decobench::learn {
+
+struct LearnedPolicyOptions {
+  SegmentOptions segments;
+  // A prediction whose reference segment resembles the training references less than this
+  // (mean squared z-score of its features) is refused as an error reply: the object is not there.
+  double max_match_distance = 400.0;
+};
+
+// Not thread-safe; one per simulation. The model may be shared between policies.
+class LearnedPolicy : public policy::Policy {
+ public:
+  explicit LearnedPolicy(std::shared_ptr<const LearnedModel> model,
+                         LearnedPolicyOptions options = {});
+  ~LearnedPolicy() override;
+
+  void ResetEpisode() override;
+  void ResetSkill(const std::string& instruction) override;
+  // The next keyframe of the current skill; after its last step, holds the current pose with the
+  // last step's gripper state. kError (never an exception) when no skill matches, the
+  // observation has no usable cameras, or a reference segment is not found.
+  policy::PolicyReply Act(const policy::Observation& observation) override;
+  std::string Name() const override { return "learned"; }
+
+  // The matched skill (index into the model's skills, -1 none) and the match.
+  const InstructionIndex::Match& match() const { return match_; }
+  // Keyframes returned since the last ResetSkill.
+  int step() const { return step_; }
+
+ private:
+  std::shared_ptr<const LearnedModel> model_;
+  LearnedPolicyOptions options_;
+  InstructionIndex index_;
+  RobotMask mask_;
+  InstructionIndex::Match match_;
+  std::string instruction_;
+  int step_ = 0;
+  std::optional<Pose> last_goal_;
+};
+
+}  // namespace decobench::learn

@@ -1,0 +1,550 @@
+#include <decobench/dataset/dataset_reader.h>
+#include <decobench/learn/trainer.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+namespace decobench::learn {
+namespace {
+
+// A training sample of one pose target: the observation it is predicted from and the truth.
+struct Sample {
+  const DemoObservation* obs = nullptr;
+  Pose target;
+};
+
+constexpr double kErrorCap = 0.15;     // metres: one wrong pick must not dominate a mean
+constexpr double kAngleCap = 1.0;      // radians
+constexpr int kYawCenters = 24;        // grid over [0, pi) for the yaw window's centre
+// Preference for the simpler explanation when two fit about equally well.
+constexpr double kPositionComplexity[] = {0.0, 0.0005, 0.001, 0.0015};  // world tcp seg seg_yaw
+constexpr double kRotationComplexity[] = {0.0, 0.005, 0.01};            // world tcp seg_yaw
+
+FeatureVector FeatureFloor() {
+  FeatureVector f;
+  f << 0.01, 0.01, 0.01, 0.005, 0.005, 0.005, 0.03, 0.03, 0.03, 0.25;
+  return f;
+}
+
+Pose PoseFrom(const std::array<double, 7>& t) {
+  Pose p;
+  p.position = Eigen::Vector3d(t[0], t[1], t[2]);
+  p.orientation = Eigen::Quaterniond(t[6], t[3], t[4], t[5]).normalized();
+  return p;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const size_t k = (v.size() - 1) / 2;
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
+Eigen::Vector3d MedianVector(const std::vector<Eigen::Vector3d>& v) {
+  Eigen::Vector3d m;
+  for (int a = 0; a < 3; ++a) {
+    std::vector<double> c;
+    for (const auto& x : v) c.push_back(x[a]);
+    m[a] = Median(c);
+  }
+  return m;
+}
+
+// The gripper orientation mean (sign- and symmetry-aligned to a running reference).
+Eigen::Quaterniond MeanRotation(const std::vector<Eigen::Quaterniond>& qs) {
+  Eigen::Quaterniond ref = qs.front();
+  for (int pass = 0; pass < 3; ++pass) {
+    Eigen::Vector4d sum = Eigen::Vector4d::Zero();
+    for (Eigen::Quaterniond q : qs) {
+      if (Flipped(q).angularDistance(ref) < q.angularDistance(ref)) q = Flipped(q);
+      Eigen::Vector4d c = q.coeffs();
+      if (c.dot(ref.coeffs()) < 0) c = -c;
+      sum += c;
+    }
+    if (sum.norm() < 1e-9) break;
+    ref = Eigen::Quaterniond(sum.normalized());
+  }
+  return ref.normalized();
+}
+
+struct PositionFit {
+  PositionMode mode = PositionMode::kWorld;
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+  double yaw_center = 0.0;
+  double error = std::numeric_limits<double>::infinity();
+  double score = std::numeric_limits<double>::infinity();
+};
+
+struct RotationFit {
+  RotationMode mode = RotationMode::kWorld;
+  Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
+  double yaw_center = 0.0;
+  double error = std::numeric_limits<double>::infinity();
+  double score = std::numeric_limits<double>::infinity();
+};
+
+// Offsets of every sample in `mode` (nullopt when the sample has no pick), fitted, evaluated.
+PositionFit FitPosition(const std::vector<Sample>& samples,
+                        const std::vector<const Segment*>& picks, PositionMode mode,
+                        double yaw_center) {
+  auto offset_of = [&](size_t i) -> std::optional<Eigen::Vector3d> {
+    const Eigen::Vector3d& t = samples[i].target.position;
+    switch (mode) {
+      case PositionMode::kWorld: return t;
+      case PositionMode::kTcp: return t - samples[i].obs->tcp.position;
+      case PositionMode::kSegment:
+        if (!picks[i]) return std::nullopt;
+        return t - picks[i]->centroid;
+      case PositionMode::kSegmentYaw: {
+        if (!picks[i]) return std::nullopt;
+        const double yaw = NearestEquivalent(picks[i]->yaw, picks[i]->yaw_period, yaw_center);
+        return YawRotation(-yaw) * (t - picks[i]->centroid);
+      }
+    }
+    return std::nullopt;
+  };
+  std::vector<Eigen::Vector3d> offsets;
+  std::vector<std::optional<Eigen::Vector3d>> per(samples.size());
+  for (size_t i = 0; i < samples.size(); ++i) {
+    per[i] = offset_of(i);
+    if (per[i]) offsets.push_back(*per[i]);
+  }
+  PositionFit fit;
+  fit.mode = mode;
+  fit.yaw_center = yaw_center;
+  if (offsets.empty()) return fit;
+  fit.offset = MedianVector(offsets);
+  double sum = 0.0;
+  for (const auto& o : per) sum += o ? std::min((*o - fit.offset).norm(), kErrorCap) : kErrorCap;
+  fit.error = sum / samples.size();
+  fit.score = fit.error + kPositionComplexity[static_cast<int>(mode)];
+  return fit;
+}
+
+RotationFit FitRotation(const std::vector<Sample>& samples,
+                        const std::vector<const Segment*>& picks, RotationMode mode,
+                        double yaw_center) {
+  std::vector<std::optional<Eigen::Quaterniond>> per(samples.size());
+  std::vector<Eigen::Quaterniond> rels;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const Eigen::Quaterniond& t = samples[i].target.orientation;
+    switch (mode) {
+      case RotationMode::kWorld: per[i] = t; break;
+      case RotationMode::kTcp: per[i] = samples[i].obs->tcp.orientation.conjugate() * t; break;
+      case RotationMode::kSegmentYaw:
+        if (picks[i]) {
+          const double yaw = NearestEquivalent(picks[i]->yaw, picks[i]->yaw_period, yaw_center);
+          per[i] = YawRotation(-yaw) * t;
+        }
+        break;
+    }
+    if (per[i]) rels.push_back(per[i]->normalized());
+  }
+  RotationFit fit;
+  fit.mode = mode;
+  fit.yaw_center = yaw_center;
+  if (rels.empty()) return fit;
+  fit.rotation = MeanRotation(rels);
+  double sum = 0.0;
+  for (const auto& q : per) {
+    sum += q ? std::min(GripperAngle(*q, fit.rotation), kAngleCap) : kAngleCap;
+  }
+  fit.error = sum / samples.size();
+  fit.score = fit.error + kRotationComplexity[static_cast<int>(mode)];
+  return fit;
+}
+
+// A reference role: which segment of each sample it is, and the matcher that finds it.
+struct Role {
+  SegmentMatcher matcher;
+  std::vector<const Segment*> picks;  // the matcher's choice per sample (as at test time)
+};
+
+SegmentMatcher FitMatcher(const std::vector<const Segment*>& assigned) {
+  SegmentMatcher m;
+  std::vector<FeatureVector> f;
+  std::map<int, int> ids;
+  for (const Segment* s : assigned) {
+    if (!s) continue;
+    f.push_back(s->Features());
+    ++ids[s->geom_id];
+  }
+  if (f.empty()) return m;
+  FeatureVector mean = FeatureVector::Zero();
+  for (const auto& x : f) mean += x;
+  mean /= f.size();
+  FeatureVector var = FeatureVector::Zero();
+  for (const auto& x : f) var += (x - mean).cwiseAbs2();
+  var /= f.size();
+  m.mean = mean;
+  m.stddev = var.cwiseSqrt().cwiseMax(FeatureFloor());
+  int best = -1, best_n = 0;
+  for (const auto& [id, n] : ids) {
+    if (n > best_n) best = id, best_n = n;
+  }
+  m.training_geom = best;
+  return m;
+}
+
+// Builds the role seeded by geom id `seed`: assigns, per sample, the segment that looks like the
+// role and sits where the role's offset to the target says; refits; finally lets the matcher
+// choose as it would at test time.
+Role BuildRole(const std::vector<Sample>& samples, int seed, int iterations) {
+  std::vector<const Segment*> assigned(samples.size(), nullptr);
+  for (size_t i = 0; i < samples.size(); ++i) {
+    for (const Segment& s : samples[i].obs->segments) {
+      if (s.geom_id == seed) assigned[i] = &s;
+    }
+  }
+  for (int it = 0; it < iterations; ++it) {
+    const SegmentMatcher m = FitMatcher(assigned);
+    std::vector<Eigen::Vector3d> offsets;
+    for (size_t i = 0; i < samples.size(); ++i) {
+      if (assigned[i]) offsets.push_back(samples[i].target.position - assigned[i]->centroid);
+    }
+    if (offsets.empty()) break;
+    const Eigen::Vector3d offset = MedianVector(offsets);
+    std::vector<double> dev;
+    for (const auto& o : offsets) dev.push_back((o - offset).norm());
+    const double sigma = std::max(0.01, 1.5 * Median(dev));
+    for (size_t i = 0; i < samples.size(); ++i) {
+      double best = std::numeric_limits<double>::infinity();
+      const Segment* pick = nullptr;
+      for (const Segment& s : samples[i].obs->segments) {
+        const Eigen::Vector3d r = samples[i].target.position - s.centroid - offset;
+        const double cost = m.Distance(s) + r.squaredNorm() / (sigma * sigma) / 3.0;
+        if (cost < best) best = cost, pick = &s;
+      }
+      assigned[i] = pick;
+    }
+  }
+  Role role;
+  role.matcher = FitMatcher(assigned);
+  role.picks.assign(samples.size(), nullptr);
+  int hits = 0;
+  double worst = 0.0;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    double d = 0.0;
+    const int k = role.matcher.Best(samples[i].obs->segments, &d);
+    if (k < 0) continue;
+    role.picks[i] = &samples[i].obs->segments[k];
+    if (role.picks[i] == assigned[i]) ++hits;
+    worst = std::max(worst, d);
+  }
+  role.matcher.hit_rate = samples.empty() ? 0.0 : static_cast<double>(hits) / samples.size();
+  role.matcher.max_distance = worst;
+  return role;
+}
+
+PoseTarget FitTarget(const std::vector<Sample>& samples, const TrainOptions& options) {
+  // Seeds: geom ids seen in enough samples (ids are consistent within one training dataset).
+  std::map<int, int> presence;
+  for (const Sample& s : samples) {
+    std::set<int> ids;
+    for (const Segment& seg : s.obs->segments) ids.insert(seg.geom_id);
+    for (int id : ids) ++presence[id];
+  }
+  std::vector<Role> roles;
+  for (const auto& [id, n] : presence) {
+    if (n >= options.min_presence * samples.size()) {
+      roles.push_back(BuildRole(samples, id, options.refine_iterations));
+    }
+  }
+  const std::vector<const Segment*> none(samples.size(), nullptr);
+  PositionFit best_p = FitPosition(samples, none, PositionMode::kWorld, 0.0);
+  int best_p_role = -1;
+  auto consider_p = [&](const PositionFit& f, int role) {
+    if (f.score < best_p.score) best_p = f, best_p_role = role;
+  };
+  consider_p(FitPosition(samples, none, PositionMode::kTcp, 0.0), -1);
+  RotationFit best_r = FitRotation(samples, none, RotationMode::kWorld, 0.0);
+  int best_r_role = -1;
+  auto consider_r = [&](const RotationFit& f, int role) {
+    if (f.score < best_r.score) best_r = f, best_r_role = role;
+  };
+  consider_r(FitRotation(samples, none, RotationMode::kTcp, 0.0), -1);
+  for (size_t r = 0; r < roles.size(); ++r) {
+    const int ri = static_cast<int>(r);
+    consider_p(FitPosition(samples, roles[r].picks, PositionMode::kSegment, 0.0), ri);
+    for (int c = 0; c < kYawCenters; ++c) {
+      const double center = M_PI * c / kYawCenters;
+      consider_p(FitPosition(samples, roles[r].picks, PositionMode::kSegmentYaw, center), ri);
+      consider_r(FitRotation(samples, roles[r].picks, RotationMode::kSegmentYaw, center), ri);
+    }
+  }
+  PoseTarget t;
+  t.position_mode = best_p.mode;
+  t.offset = best_p.offset;
+  t.position_yaw_center = best_p.yaw_center;
+  t.position_error = best_p.error;
+  if (best_p_role >= 0) t.position_reference = roles[best_p_role].matcher;
+  t.rotation_mode = best_r.mode;
+  t.rotation = best_r.rotation;
+  t.rotation_yaw_center = best_r.yaw_center;
+  t.rotation_error = best_r.error;
+  if (best_r_role >= 0) t.rotation_reference = roles[best_r_role].matcher;
+  std::vector<Eigen::Quaterniond> world;
+  for (const Sample& s : samples) world.push_back(s.target.orientation);
+  t.world_mean = MeanRotation(world);
+  return t;
+}
+
+// Keyframe indices of one demonstration per aligned step.
+using Alignment = std::vector<int>;
+
+// Splits at gripper changes; every phase is resampled to the median length over the demos.
+std::vector<Alignment> Align(const std::vector<const Demo*>& demos, std::vector<int>& kept) {
+  std::vector<std::vector<int>> changes(demos.size());
+  std::map<int, int> count_votes;
+  for (size_t d = 0; d < demos.size(); ++d) {
+    bool prev = demos[d]->start.gripper_open;
+    for (size_t k = 0; k < demos[d]->keyframes.size(); ++k) {
+      if (demos[d]->keyframes[k].gripper_open != prev) changes[d].push_back(static_cast<int>(k));
+      prev = demos[d]->keyframes[k].gripper_open;
+    }
+    ++count_votes[static_cast<int>(changes[d].size())];
+  }
+  int mode = 0, mode_n = -1;
+  for (const auto& [c, n] : count_votes) {
+    if (n > mode_n) mode = c, mode_n = n;
+  }
+  kept.clear();
+  std::vector<std::vector<std::pair<int, int>>> phases;  // [begin, end) per phase per demo
+  for (size_t d = 0; d < demos.size(); ++d) {
+    if (static_cast<int>(changes[d].size()) != mode || demos[d]->keyframes.empty()) continue;
+    kept.push_back(static_cast<int>(d));
+    std::vector<std::pair<int, int>> p;
+    int begin = 0;
+    for (int c : changes[d]) {
+      p.emplace_back(begin, c + 1);
+      begin = c + 1;
+    }
+    p.emplace_back(begin, static_cast<int>(demos[d]->keyframes.size()));
+    phases.push_back(p);
+  }
+  std::vector<int> lengths(mode + 1);
+  for (int p = 0; p <= mode; ++p) {
+    std::vector<double> n;
+    for (const auto& ph : phases) n.push_back(ph[p].second - ph[p].first);
+    lengths[p] = static_cast<int>(std::lround(Median(n)));
+  }
+  std::vector<Alignment> out;
+  for (const auto& ph : phases) {
+    Alignment a;
+    for (int p = 0; p <= mode; ++p) {
+      const int n = ph[p].second - ph[p].first;
+      for (int j = 0; j < lengths[p]; ++j) {
+        if (n == 0) {
+          a.push_back(a.empty() ? 0 : a.back());  // hold the previous keyframe
+        } else if (lengths[p] == 1) {
+          a.push_back(ph[p].second - 1);  // the phase's last keyframe (the gripper change)
+        } else {
+          a.push_back(ph[p].first + static_cast<int>(std::lround(
+                                         static_cast<double>(j) * (n - 1) / (lengths[p] - 1))));
+        }
+      }
+    }
+    out.push_back(a);
+  }
+  return out;
+}
+
+SkillModel FitSkill(const std::vector<const Demo*>& demos, const TrainOptions& options) {
+  SkillModel skill;
+  skill.dataset = demos.front()->dataset;
+  skill.variation = demos.front()->variation;
+  skill.variation_name = demos.front()->variation_name;
+  std::set<std::string> seen;
+  for (const Demo* d : demos) {
+    if (seen.insert(d->instruction).second) skill.instructions.push_back(d->instruction);
+  }
+  std::vector<int> kept;
+  const std::vector<Alignment> alignment = Align(demos, kept);
+  skill.episodes = static_cast<int>(kept.size());
+  skill.dropped = static_cast<int>(demos.size() - kept.size());
+  if (kept.empty()) return skill;
+  const size_t steps = alignment.front().size();
+  for (size_t j = 0; j < steps; ++j) {
+    std::vector<Sample> action, goal;
+    int open = 0, ignore = 0;
+    for (size_t a = 0; a < kept.size(); ++a) {
+      const Demo& d = *demos[kept[a]];
+      const DemoObservation* obs =
+          j == 0 ? &d.start : &d.keyframes[alignment[a][j - 1]].after;
+      const DemoKeyframe& kf = d.keyframes[alignment[a][j]];
+      action.push_back({obs, kf.pose});
+      goal.push_back({obs, d.keyframes.back().pose});
+      open += kf.gripper_open;
+      ignore += kf.ignore_collisions;
+    }
+    StepModel step;
+    step.action = FitTarget(action, options);
+    step.goal = FitTarget(goal, options);
+    step.gripper_open_vote = static_cast<double>(open) / kept.size();
+    step.ignore_collisions_vote = static_cast<double>(ignore) / kept.size();
+    step.gripper_open = 2 * open >= static_cast<int>(kept.size());
+    step.ignore_collisions = 2 * ignore > static_cast<int>(kept.size());
+    skill.steps.push_back(std::move(step));
+  }
+  return skill;
+}
+
+std::string DescribeMatcher(const std::optional<SegmentMatcher>& m) {
+  if (!m) return "";
+  return fmt::format(" ref[geom {} rgb {:.2f},{:.2f},{:.2f} size {:.0f}x{:.0f}x{:.0f} mm "
+                     "hit {:.0f}%]",
+                     m->training_geom, m->mean[6], m->mean[7], m->mean[8], 1000 * m->mean[3],
+                     1000 * m->mean[4], 1000 * m->mean[5], 100 * m->hit_rate);
+}
+
+}  // namespace
+
+Demo DemoFromEpisode(const dataset::DatasetInfo& info, const dataset::Episode& episode,
+                     RobotMask& mask, const SegmentOptions& options) {
+  auto observe = [&](int frame_index, const std::string& what) {
+    const dataset::Frame& frame = episode.frames.at(frame_index);
+    if (frame.cameras.empty()) {
+      throw std::invalid_argument(fmt::format(
+          "{} episode {}: {} (frame {}) has no images; the learned policy trains on atomic "
+          "datasets with images at the first frame and every keyframe (decobench decompose "
+          "renders them)",
+          info.task_id, episode.index, what, frame_index));
+    }
+    const policy::Observation obs = ObservationFromFrame(info, frame);
+    DemoObservation out;
+    out.segments = ExtractSegments(obs, mask, options);
+    out.tcp = obs.tcp_pose;
+    out.gripper_open = obs.gripper_open;
+    return out;
+  };
+  Demo demo;
+  demo.dataset = info.task_id;
+  demo.variation = episode.variation;
+  demo.variation_name = episode.variation_name;
+  demo.instruction = episode.instruction;
+  demo.episode = episode.index;
+  if (episode.frames.empty()) {
+    throw std::invalid_argument(
+        fmt::format("{} episode {}: has no frames", info.task_id, episode.index));
+  }
+  demo.start = observe(0, "the first frame");
+  for (size_t k = 0; k < episode.keyframes.size(); ++k) {
+    const dataset::KeyframeAction& a = episode.keyframes[k];
+    DemoKeyframe kf;
+    kf.pose = PoseFrom(a.tcp_pose);
+    kf.gripper_open = a.gripper_open != 0;
+    kf.ignore_collisions = a.ignore_collisions != 0;
+    kf.after = observe(a.frame_index, fmt::format("keyframe {}", k));
+    demo.keyframes.push_back(std::move(kf));
+  }
+  return demo;
+}
+
+LearnedModel TrainFromDemos(const std::vector<Demo>& demos, const TrainOptions& options,
+                            const TrainProgress& progress) {
+  std::map<std::pair<std::string, int>, std::vector<const Demo*>> groups;
+  for (const Demo& d : demos) groups[{d.dataset, d.variation}].push_back(&d);
+  LearnedModel model;
+  model.created_by = options.created_by;
+  for (const auto& [key, group] : groups) {
+    SkillModel skill = FitSkill(group, options);
+    if (progress) {
+      progress(fmt::format("fitted {}/{} ({}): {} episodes, {} steps{}", key.first,
+                           skill.variation_name, key.second, skill.episodes, skill.steps.size(),
+                           skill.dropped ? fmt::format(", {} left out (gripper changes unlike "
+                                                       "the others)",
+                                                       skill.dropped)
+                                         : ""));
+    }
+    if (skill.steps.empty()) continue;
+    model.skills.push_back(std::move(skill));
+  }
+  if (model.skills.empty()) {
+    throw std::invalid_argument("training: no demonstration with keyframes to learn from");
+  }
+  return model;
+}
+
+std::vector<Demo> ReadDemos(const std::filesystem::path& data_dir, const TrainOptions& options,
+                            const TrainProgress& progress) {
+  if (!std::filesystem::is_directory(data_dir)) {
+    throw std::invalid_argument(
+        fmt::format("--data {}: no such folder (make one with decobench decompose)",
+                    data_dir.string()));
+  }
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(data_dir)) {
+    if (e.is_regular_file() && e.path().extension() == ".hdf5") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<std::filesystem::path> chosen;
+  if (options.tasks.empty()) {
+    chosen = files;
+  } else {
+    for (const std::string& t : options.tasks) {
+      const auto f = data_dir / (t + ".hdf5");
+      if (std::find(files.begin(), files.end(), f) == files.end()) {
+        throw std::invalid_argument(fmt::format("--tasks: {} has no dataset {}", t, f.string()));
+      }
+      chosen.push_back(f);
+    }
+  }
+  if (chosen.empty()) {
+    throw std::invalid_argument(
+        fmt::format("--data {}: no *.hdf5 datasets in it", data_dir.string()));
+  }
+  RobotMask mask;
+  std::vector<Demo> demos;
+  for (const auto& f : chosen) {
+    dataset::DatasetReader reader(f);
+    int n = 0;
+    for (int i : reader.EpisodeIndices()) {
+      if (options.max_episodes > 0 && n >= options.max_episodes) break;
+      const dataset::Episode ep = reader.ReadEpisode(i, true);
+      if (!ep.success) continue;
+      demos.push_back(DemoFromEpisode(reader.info(), ep, mask, options.segments));
+      ++n;
+    }
+    if (progress) progress(fmt::format("read {}: {} episodes", f.filename().string(), n));
+  }
+  return demos;
+}
+
+LearnedModel Train(const std::filesystem::path& data_dir, const TrainOptions& options,
+                   const TrainProgress& progress) {
+  return TrainFromDemos(ReadDemos(data_dir, options, progress), options, progress);
+}
+
+std::string DescribeModel(const LearnedModel& model) {
+  std::string out;
+  for (const SkillModel& s : model.skills) {
+    out += fmt::format("{}/{} ({} instructions, {} episodes, {} steps): \"{}\"\n", s.dataset,
+                       s.variation_name, s.instructions.size(), s.episodes, s.steps.size(),
+                       s.instructions.front());
+    for (size_t j = 0; j < s.steps.size(); ++j) {
+      const StepModel& st = s.steps[j];
+      out += fmt::format(
+          "  step {}: position {}{} ({:.1f} mm), rotation {}{} ({:.1f} deg), gripper {}, "
+          "{}collision-checked\n",
+          j, PositionModeName(st.action.position_mode),
+          DescribeMatcher(st.action.position_reference), 1000 * st.action.position_error,
+          RotationModeName(st.action.rotation_mode),
+          st.action.rotation_mode == RotationMode::kSegmentYaw &&
+                  st.action.rotation_reference && st.action.position_reference &&
+                  st.action.rotation_reference->training_geom ==
+                      st.action.position_reference->training_geom
+              ? std::string(" (same ref)")
+              : DescribeMatcher(st.action.rotation_reference),
+          st.action.rotation_error * 180 / M_PI, st.gripper_open ? "open" : "closed",
+          st.ignore_collisions ? "not " : "");
+    }
+  }
+  return out;
+}
+
+}  // namespace decobench::learn

@@ -1,0 +1,203 @@
+// The learned policy's training and model on synthetic demonstrations (no rendering): training is
+// deterministic, learns what the data shows (retraining on other data changes the predictions),
+// picks the reference object by its looks, maps unseen wording to the nearest instruction, and
+// reads only well-formed model files.
+#include <decobench/learn/learned_policy.h>
+#include <decobench/learn/model.h>
+#include <decobench/learn/trainer.h>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+namespace decobench::learn {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+Segment MakeSegment(int id, const Eigen::Vector3d& c, const Eigen::Vector3d& rgb,
+                    const Eigen::Vector3d& extent, double yaw) {
+  Segment s;
+  s.geom_id = id;
+  s.centroid = c;
+  s.rgb = rgb;
+  s.extent = extent;
+  s.yaw_period = extent.x() > 1.25 * extent.y() ? M_PI : M_PI / 2;
+  s.yaw = WrapPositive(yaw, s.yaw_period);
+  s.count = 200;
+  return s;
+}
+
+const Eigen::Vector3d kRed(0.85, 0.15, 0.15), kBlue(0.15, 0.35, 0.85), kGrey(0.5, 0.5, 0.5);
+
+// A scene: a table, a 'target' block (red or blue) and a distractor crate, randomly placed.
+std::vector<Segment> Scene(std::mt19937& rng, bool blue_target, Eigen::Vector3d* block) {
+  std::uniform_real_distribution<double> u(-0.1, 0.1);
+  *block = Eigen::Vector3d(0.4 + u(rng), u(rng), 0.77);
+  const Eigen::Vector3d crate(0.5 + u(rng), 0.25 + u(rng), 0.8);
+  return {MakeSegment(1, {0.4, 0, 0.75}, kGrey, {1.0, 0.8, 0.01}, 0.0),
+          // Geom ids as in the drawer scene: each block keeps its id, whichever is the item.
+          MakeSegment(blue_target ? 8 : 7, *block, blue_target ? kBlue : kRed,
+                      {0.032, 0.032, 0.032}, u(rng)),
+          MakeSegment(9, crate, {0.2, 0.7, 0.2}, {0.2, 0.1, 0.1}, u(rng))};
+}
+
+Pose TopDown(const Eigen::Vector3d& p) {
+  Pose pose;
+  pose.position = p;
+  pose.orientation = Eigen::Quaterniond(0, 1, 0, 0);
+  return pose;
+}
+
+// Pick the block and lift it by `lift` metres: approach, grasp (close), lift, release (open).
+std::vector<Demo> MakeDemos(int n, unsigned seed, double lift, const std::string& instruction) {
+  std::mt19937 rng(seed);
+  std::vector<Demo> demos;
+  for (int i = 0; i < n; ++i) {
+    Demo d;
+    d.dataset = "pick_block";
+    d.variation = 0;
+    d.variation_name = "only";
+    d.instruction = instruction;
+    d.episode = i;
+    Eigen::Vector3d block;
+    const std::vector<Segment> scene = Scene(rng, i % 2 == 1, &block);
+    d.start.segments = scene;
+    d.start.tcp = TopDown({0.3, 0, 1.2});
+    const Eigen::Vector3d poses[] = {block + Eigen::Vector3d(0, 0, 0.08), block,
+                                     block + Eigen::Vector3d(0, 0, lift),
+                                     block + Eigen::Vector3d(0, 0, lift)};
+    const bool open[] = {true, false, false, true};
+    for (int k = 0; k < 4; ++k) {
+      DemoKeyframe kf;
+      kf.pose = TopDown(poses[k]);
+      kf.gripper_open = open[k];
+      kf.after.segments = scene;
+      kf.after.tcp = kf.pose;
+      kf.after.gripper_open = open[k];
+      d.keyframes.push_back(kf);
+    }
+    demos.push_back(d);
+  }
+  return demos;
+}
+
+TEST(LearnedModelTest, TrainingIsDeterministic) {
+  const auto demos = MakeDemos(12, 1, 0.15, "pick up the block");
+  EXPECT_EQ(ModelToJson(TrainFromDemos(demos, {})), ModelToJson(TrainFromDemos(demos, {})));
+}
+
+TEST(LearnedModelTest, LearnsTheBlockRelativeApproachWhateverTheBlocksColour) {
+  const LearnedModel model = TrainFromDemos(MakeDemos(12, 1, 0.15, "pick up the block"), {});
+  ASSERT_EQ(model.skills.size(), 1u);
+  const SkillModel& skill = model.skills[0];
+  ASSERT_EQ(skill.steps.size(), 4u);
+  EXPECT_TRUE(skill.steps[0].gripper_open);
+  EXPECT_FALSE(skill.steps[1].gripper_open);
+  EXPECT_TRUE(skill.steps[3].gripper_open);
+  // The approach above the block is predicted from the start observation, relative to the block.
+  const PoseTarget& grasp = skill.steps[0].action;
+  ASSERT_TRUE(grasp.position_reference.has_value());
+  EXPECT_LT(grasp.position_error, 0.002);
+  // Red and blue blocks were both "the block": colour is a weak cue (wide), size a strong one.
+  EXPECT_GT(grasp.position_reference->stddev[6], 0.2);
+  EXPECT_LT(grasp.position_reference->stddev[3], 0.01);
+
+  // A new scene with a blue block the model never saw at this place.
+  std::mt19937 rng(99);
+  Eigen::Vector3d block;
+  const std::vector<Segment> scene = Scene(rng, true, &block);
+  std::string why;
+  const auto pose = PredictPose(grasp, scene, TopDown({0, 0, 1}), &why);
+  ASSERT_TRUE(pose) << why;
+  EXPECT_LT((pose->position - block - Eigen::Vector3d(0, 0, 0.08)).norm(), 0.005);
+  EXPECT_LT(GripperAngle(pose->orientation, Eigen::Quaterniond(0, 1, 0, 0)), 0.05);
+}
+
+TEST(LearnedModelTest, RetrainingOnDifferentDataChangesThePredictions) {
+  const LearnedModel low = TrainFromDemos(MakeDemos(10, 2, 0.10, "pick up the block"), {});
+  const LearnedModel high = TrainFromDemos(MakeDemos(10, 2, 0.25, "pick up the block"), {});
+  std::mt19937 rng(7);
+  Eigen::Vector3d block;
+  const std::vector<Segment> scene = Scene(rng, false, &block);
+  const Pose tcp = TopDown(block);
+  std::string why;
+  const auto a = PredictPose(low.skills[0].steps[2].action, scene, tcp, &why);
+  const auto b = PredictPose(high.skills[0].steps[2].action, scene, tcp, &why);
+  ASSERT_TRUE(a && b) << why;
+  EXPECT_NEAR(a->position.z(), block.z() + 0.10, 0.005);
+  EXPECT_NEAR(b->position.z(), block.z() + 0.25, 0.005);
+}
+
+TEST(LearnedModelTest, UnknownWordingMapsToTheNearestTrainedInstruction) {
+  auto demos = MakeDemos(4, 3, 0.1, "pick up the red block");
+  auto other = MakeDemos(4, 4, 0.1, "open the bottom drawer");
+  for (Demo& d : other) d.dataset = "open_drawer";
+  demos.insert(demos.end(), other.begin(), other.end());
+  const LearnedModel model = TrainFromDemos(demos, {});
+  ASSERT_EQ(model.skills.size(), 2u);
+  const InstructionIndex index(model);
+  const auto exact = index.Find("Open the  bottom drawer");
+  EXPECT_TRUE(exact.exact);
+  EXPECT_EQ(model.skills[exact.skill].dataset, "open_drawer");
+  const auto near = index.Find("please slide out the bottom drawer");
+  EXPECT_FALSE(near.exact);
+  EXPECT_EQ(model.skills[near.skill].dataset, "open_drawer");
+  EXPECT_EQ(near.nearest, "open the bottom drawer");
+  EXPECT_EQ(model.skills[index.Find("grab the block").skill].dataset, "pick_block");
+  EXPECT_EQ(index.Find("xyzzy").skill, -1);
+}
+
+TEST(LearnedModelTest, SavesAndLoadsTheSameModel) {
+  const LearnedModel model = TrainFromDemos(MakeDemos(6, 5, 0.15, "pick up the block"), {});
+  const fs::path file = fs::path(testing::TempDir()) / "learned_model_roundtrip.json";
+  SaveModel(model, file);
+  EXPECT_EQ(ModelToJson(LoadModel(file)), ModelToJson(model));
+}
+
+TEST(LearnedModelTest, BadModelFilesErrorNamingFileAndField) {
+  const fs::path file = fs::path(testing::TempDir()) / "learned_model_bad.json";
+  auto load_error = [&](const std::string& text) {
+    std::ofstream(file) << text;
+    try {
+      LoadModel(file);
+    } catch (const ModelError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(load_error("{not json"), HasSubstr("not JSON"));
+  EXPECT_THAT(load_error("{\"format\": \"x\"}"), HasSubstr("format: is 'x'"));
+  const std::string good = ModelToJson(TrainFromDemos(MakeDemos(4, 6, 0.1, "pick it"), {}));
+  std::string wrong_version = good;
+  wrong_version.replace(wrong_version.find("\"version\": 1"), 12, "\"version\": 7");
+  const std::string e = load_error(wrong_version);
+  EXPECT_THAT(e, HasSubstr(file.string()));
+  EXPECT_THAT(e, HasSubstr("version: is 7, this build reads version 1"));
+  std::string bad_mode = good;
+  bad_mode.replace(bad_mode.find("\"mode\": \""), 9, "\"mode\": \"sideways");
+  EXPECT_THAT(load_error(bad_mode), HasSubstr("skills[0].steps[0].action.position.mode: unknown"));
+  EXPECT_THAT(load_error(""), HasSubstr("not JSON"));
+  EXPECT_THROW(LoadModel(fs::path(testing::TempDir()) / "no_such_model.json"), ModelError);
+}
+
+TEST(LearnedPolicyTest, RepliesWithTypedErrorsInsteadOfThrowing) {
+  auto model = std::make_shared<const LearnedModel>(
+      TrainFromDemos(MakeDemos(4, 8, 0.1, "pick up the block"), {}));
+  LearnedPolicy policy(model);
+  policy.ResetEpisode();
+  policy.ResetSkill("xyzzy");
+  policy::Observation obs;
+  EXPECT_EQ(policy.Act(obs).status, policy::PolicyStatus::kError);
+  policy.ResetSkill("pick up the block");
+  const policy::PolicyReply r = policy.Act(obs);  // no cameras
+  EXPECT_EQ(r.status, policy::PolicyStatus::kError);
+  EXPECT_THAT(r.detail, HasSubstr("no cameras"));
+}
+
+}  // namespace
+}  // namespace decobench::learn
