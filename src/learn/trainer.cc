@@ -369,27 +369,68 @@ SkillModel FitSkill(const std::vector<const Demo*>& demos, const TrainOptions& o
   skill.dropped = static_cast<int>(demos.size() - kept.size());
   if (kept.empty()) return skill;
   const size_t steps = alignment.front().size();
-  for (size_t j = 0; j < steps; ++j) {
-    std::vector<Sample> action, goal;
-    int open = 0, ignore = 0;
-    for (size_t a = 0; a < kept.size(); ++a) {
-      const Demo& d = *demos[kept[a]];
-      const DemoObservation* obs =
-          j == 0 ? &d.start : &d.keyframes[alignment[a][j - 1]].after;
-      const DemoKeyframe& kf = d.keyframes[alignment[a][j]];
-      action.push_back({obs, kf.pose});
-      goal.push_back({obs, d.keyframes.back().pose});
-      open += kf.gripper_open;
-      ignore += kf.ignore_collisions;
+  // Fits the kept steps; each is predicted from the observation after the previous kept one.
+  auto fit = [&](const std::vector<bool>& keep) {
+    std::vector<StepModel> out;
+    std::vector<int> prev(kept.size(), -1);
+    for (size_t j = 0; j < steps; ++j) {
+      if (!keep[j]) continue;
+      std::vector<Sample> action, goal;
+      int open = 0, ignore = 0;
+      for (size_t a = 0; a < kept.size(); ++a) {
+        const Demo& d = *demos[kept[a]];
+        const DemoObservation* obs = prev[a] < 0 ? &d.start : &d.keyframes[prev[a]].after;
+        const DemoKeyframe& kf = d.keyframes[alignment[a][j]];
+        action.push_back({obs, kf.pose});
+        goal.push_back({obs, d.keyframes.back().pose});
+        open += kf.gripper_open;
+        ignore += kf.ignore_collisions;
+        prev[a] = alignment[a][j];
+      }
+      StepModel step;
+      step.action = FitTarget(action, options);
+      step.goal = FitTarget(goal, options);
+      step.gripper_open_vote = static_cast<double>(open) / kept.size();
+      step.ignore_collisions_vote = static_cast<double>(ignore) / kept.size();
+      step.gripper_open = 2 * open >= static_cast<int>(kept.size());
+      step.ignore_collisions = 2 * ignore > static_cast<int>(kept.size());
+      out.push_back(std::move(step));
     }
-    StepModel step;
-    step.action = FitTarget(action, options);
-    step.goal = FitTarget(goal, options);
-    step.gripper_open_vote = static_cast<double>(open) / kept.size();
-    step.ignore_collisions_vote = static_cast<double>(ignore) / kept.size();
-    step.gripper_open = 2 * open >= static_cast<int>(kept.size());
-    step.ignore_collisions = 2 * ignore > static_cast<int>(kept.size());
-    skill.steps.push_back(std::move(step));
+    return out;
+  };
+  // Stops in the middle of a move (waypoints of a planned path, pauses) are keyframes by the
+  // PerAct rule but vary from demo to demo: steps that no reference predicts well are dropped
+  // (the executor then goes straight to the next one), except gripper changes and the last step.
+  std::vector<bool> keep(steps, true);
+  int start_open = 0;
+  for (int a : kept) start_open += demos[a]->start.gripper_open;
+  const bool start_state = 2 * start_open >= static_cast<int>(kept.size());
+  for (;;) {
+    std::vector<StepModel> fitted = fit(keep);
+    int worst = -1;
+    double worst_score = 1.0;
+    bool prev_open = start_state;
+    for (size_t j = 0, f = 0; j < steps; ++j) {
+      if (!keep[j]) continue;
+      const StepModel& st = fitted[f++];
+      const bool change = st.gripper_open != prev_open;
+      prev_open = st.gripper_open;
+      if (change || j + 1 == steps) continue;
+      double score = std::max(st.action.position_error / options.max_step_position_error,
+                              st.action.rotation_error / options.max_step_rotation_error);
+      // A pause (stay where the last step ended) does nothing but spend the keyframe budget.
+      const bool pause = st.action.position_mode == PositionMode::kTcp &&
+                         st.action.offset.norm() < 0.004 &&
+                         st.action.rotation_mode == RotationMode::kTcp &&
+                         st.action.rotation.angularDistance(Eigen::Quaterniond::Identity()) < 0.05;
+      if (pause) score = std::max(score, 1.0 + 1e-6);
+      if (score > worst_score) worst_score = score, worst = static_cast<int>(j);
+    }
+    if (worst < 0) {
+      skill.steps = std::move(fitted);
+      break;
+    }
+    keep[worst] = false;
   }
   return skill;
 }

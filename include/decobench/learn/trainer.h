@@ -46,6 +46,9 @@ struct TrainOptions {
   SegmentOptions segments;
   double min_presence = 0.3;  // a geom id seeds a reference role when this many samples show it
   int refine_iterations = 3;
+  // Steps (other than gripper changes and the last) predicted worse than this are dropped.
+  double max_step_position_error = 0.012;  // metres
+  double max_step_rotation_error = 0.15;   // radians
   std::string created_by;
 };
 
