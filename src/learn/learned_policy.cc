@@ -88,9 +88,11 @@ policy::PolicyReply LearnedPolicy::Act(const policy::Observation& observation) {
   reply.action.tcp_pose = *action;
   reply.action.gripper_open = step.gripper_open;
   reply.action.ignore_collisions = step.ignore_collisions;
-  // Contact moves (which ignore collisions) are straight lines, as the demonstrations made them.
-  reply.action.mode =
-      step.ignore_collisions ? motion::MotionMode::kLinear : motion::MotionMode::kAuto;
+  // Contact moves (which ignore collisions) are straight lines, as the demonstrations made them
+  // (a drawer pull is 24 cm); a longer move is left to the executor (a planned path).
+  const double distance = (action->position - observation.tcp_pose.position).norm();
+  reply.action.mode = step.ignore_collisions && distance <= 0.3 ? motion::MotionMode::kLinear
+                                                                : motion::MotionMode::kAuto;
   reply.action.goal_pose = *goal;
   last_goal_ = *goal;
   reply.detail = fmt::format("{}/{} step {}/{}", skill.dataset, skill.variation_name, step_ + 1,

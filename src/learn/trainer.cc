@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <map>
 #include <set>
@@ -43,6 +44,16 @@ double Median(std::vector<double> v) {
   const size_t k = (v.size() - 1) / 2;
   std::nth_element(v.begin(), v.begin() + k, v.end());
   return v[k];
+}
+
+// Mean of the best 80 % (a few misaligned demonstrations must not hide a good fit).
+double TrimmedMean(std::vector<double> v) {
+  if (v.empty()) return std::numeric_limits<double>::infinity();
+  std::sort(v.begin(), v.end());
+  const size_t n = std::max<size_t>(1, (v.size() * 4 + 4) / 5);
+  double sum = 0.0;
+  for (size_t i = 0; i < n; ++i) sum += v[i];
+  return sum / n;
 }
 
 Eigen::Vector3d MedianVector(const std::vector<Eigen::Vector3d>& v) {
@@ -119,10 +130,15 @@ PositionFit FitPosition(const std::vector<Sample>& samples,
   fit.yaw_center = yaw_center;
   if (offsets.empty()) return fit;
   fit.offset = MedianVector(offsets);
-  double sum = 0.0;
-  for (const auto& o : per) sum += o ? std::min((*o - fit.offset).norm(), kErrorCap) : kErrorCap;
-  fit.error = sum / samples.size();
+  std::vector<double> errors;
+  for (const auto& o : per) errors.push_back(o ? std::min((*o - fit.offset).norm(), kErrorCap) : kErrorCap);
+  fit.error = TrimmedMean(errors);
   fit.score = fit.error + kPositionComplexity[static_cast<int>(mode)];
+  // Among references that fit about equally, the nearest one (the handle rather than a chest
+  // leg) transfers best to scenes laid out differently.
+  if (mode == PositionMode::kSegment || mode == PositionMode::kSegmentYaw) {
+    fit.score += 0.01 * fit.offset.norm();
+  }
   return fit;
 }
 
@@ -150,11 +166,11 @@ RotationFit FitRotation(const std::vector<Sample>& samples,
   fit.yaw_center = yaw_center;
   if (rels.empty()) return fit;
   fit.rotation = MeanRotation(rels);
-  double sum = 0.0;
+  std::vector<double> errors;
   for (const auto& q : per) {
-    sum += q ? std::min(GripperAngle(*q, fit.rotation), kAngleCap) : kAngleCap;
+    errors.push_back(q ? std::min(GripperAngle(*q, fit.rotation), kAngleCap) : kAngleCap);
   }
-  fit.error = sum / samples.size();
+  fit.error = TrimmedMean(errors);
   fit.score = fit.error + kRotationComplexity[static_cast<int>(mode)];
   return fit;
 }
@@ -297,15 +313,35 @@ PoseTarget FitTarget(const std::vector<Sample>& samples, const TrainOptions& opt
 // Keyframe indices of one demonstration per aligned step.
 using Alignment = std::vector<int>;
 
-// Splits at gripper changes; every phase is resampled to the median length over the demos.
+// Splits at gripper changes; every phase is cut (or padded at its start) to the median length
+// over the demos.
 std::vector<Alignment> Align(const std::vector<const Demo*>& demos, std::vector<int>& kept) {
-  std::vector<std::vector<int>> changes(demos.size());
+  // A keyframe the next one repeats (a pause, or arriving at a grasp pose and closing there as
+  // two keyframes) is merged into the next, unless the gripper changes at it: some demos record
+  // "arrive" and "close" as one keyframe, others as two, and the phases must line up.
+  std::vector<std::vector<int>> used(demos.size());
+  for (size_t d = 0; d < demos.size(); ++d) {
+    const auto& kf = demos[d]->keyframes;
+    bool prev = demos[d]->start.gripper_open;
+    for (size_t k = 0; k < kf.size(); ++k) {
+      const bool change = kf[k].gripper_open != prev;
+      prev = kf[k].gripper_open;
+      if (!change && k + 1 < kf.size() &&
+          (kf[k].pose.position - kf[k + 1].pose.position).norm() < 0.008 &&
+          kf[k].pose.orientation.angularDistance(kf[k + 1].pose.orientation) < 0.1) {
+        continue;
+      }
+      used[d].push_back(static_cast<int>(k));
+    }
+  }
+  std::vector<std::vector<int>> changes(demos.size());  // positions in used[d]
   std::map<int, int> count_votes;
   for (size_t d = 0; d < demos.size(); ++d) {
     bool prev = demos[d]->start.gripper_open;
-    for (size_t k = 0; k < demos[d]->keyframes.size(); ++k) {
-      if (demos[d]->keyframes[k].gripper_open != prev) changes[d].push_back(static_cast<int>(k));
-      prev = demos[d]->keyframes[k].gripper_open;
+    for (size_t u = 0; u < used[d].size(); ++u) {
+      const bool open = demos[d]->keyframes[used[d][u]].gripper_open;
+      if (open != prev) changes[d].push_back(static_cast<int>(u));
+      prev = open;
     }
     ++count_votes[static_cast<int>(changes[d].size())];
   }
@@ -316,7 +352,7 @@ std::vector<Alignment> Align(const std::vector<const Demo*>& demos, std::vector<
   kept.clear();
   std::vector<std::vector<std::pair<int, int>>> phases;  // [begin, end) per phase per demo
   for (size_t d = 0; d < demos.size(); ++d) {
-    if (static_cast<int>(changes[d].size()) != mode || demos[d]->keyframes.empty()) continue;
+    if (static_cast<int>(changes[d].size()) != mode || used[d].empty()) continue;
     kept.push_back(static_cast<int>(d));
     std::vector<std::pair<int, int>> p;
     int begin = 0;
@@ -324,7 +360,7 @@ std::vector<Alignment> Align(const std::vector<const Demo*>& demos, std::vector<
       p.emplace_back(begin, c + 1);
       begin = c + 1;
     }
-    p.emplace_back(begin, static_cast<int>(demos[d]->keyframes.size()));
+    p.emplace_back(begin, static_cast<int>(used[d].size()));
     phases.push_back(p);
   }
   std::vector<int> lengths(mode + 1);
@@ -334,18 +370,19 @@ std::vector<Alignment> Align(const std::vector<const Demo*>& demos, std::vector<
     lengths[p] = static_cast<int>(std::lround(Median(n)));
   }
   std::vector<Alignment> out;
-  for (const auto& ph : phases) {
+  for (size_t i = 0; i < phases.size(); ++i) {
+    const auto& ph = phases[i];
+    const std::vector<int>& u = used[kept[i]];
     Alignment a;
     for (int p = 0; p <= mode; ++p) {
       const int n = ph[p].second - ph[p].first;
       for (int j = 0; j < lengths[p]; ++j) {
         if (n == 0) {
           a.push_back(a.empty() ? 0 : a.back());  // hold the previous keyframe
-        } else if (lengths[p] == 1) {
-          a.push_back(ph[p].second - 1);  // the phase's last keyframe (the gripper change)
         } else {
-          a.push_back(ph[p].first + static_cast<int>(std::lround(
-                                         static_cast<double>(j) * (n - 1) / (lengths[p] - 1))));
+          // Aligned at the phase's end: its last keyframes (pre-grasp, grasp) are the ones
+          // that mean the same in every demo; extra early stops are waypoints of the approach.
+          a.push_back(u[std::max(ph[p].first, ph[p].second - (lengths[p] - j))]);
         }
       }
     }
@@ -410,21 +447,42 @@ SkillModel FitSkill(const std::vector<const Demo*>& demos, const TrainOptions& o
     int worst = -1;
     double worst_score = 1.0;
     bool prev_open = start_state;
+    bool referenced = false;  // a kept step before this one is placed relative to an object
     for (size_t j = 0, f = 0; j < steps; ++j) {
       if (!keep[j]) continue;
       const StepModel& st = fitted[f++];
       const bool change = st.gripper_open != prev_open;
       prev_open = st.gripper_open;
+      const bool leading = !referenced && st.action.position_mode == PositionMode::kTcp;
+      referenced = referenced || st.action.position_reference.has_value() || change;
       if (change || j + 1 == steps) continue;
+      // The step before a gripper change is the pre-grasp (or pre-release) pose: worth keeping
+      // even when it is predicted less precisely.
+      const bool before_change = f < fitted.size() && fitted[f].gripper_open != st.gripper_open;
+      const double slack = before_change ? 2.5 : 1.0;
       double score = std::max(st.action.position_error / options.max_step_position_error,
-                              st.action.rotation_error / options.max_step_rotation_error);
+                              st.action.rotation_error / options.max_step_rotation_error) /
+                     slack;
       // A pause (stay where the last step ended) does nothing but spend the keyframe budget.
       const bool pause = st.action.position_mode == PositionMode::kTcp &&
                          st.action.offset.norm() < 0.004 &&
                          st.action.rotation_mode == RotationMode::kTcp &&
                          st.action.rotation.angularDistance(Eigen::Quaterniond::Identity()) < 0.05;
       if (pause) score = std::max(score, 1.0 + 1e-6);
+      // Moves relative to wherever the robot was before any object is referenced are the tail
+      // of the previous skill in the source demonstration (its retreat), not part of this skill.
+      if (leading) score = std::max(score, 1.0 + 2e-6);
       if (score > worst_score) worst_score = score, worst = static_cast<int>(j);
+    }
+    if (std::getenv("DECOBENCH_LEARN_DEBUG")) {
+      std::string line = fmt::format("{}/{}:", skill.dataset, skill.variation_name);
+      for (size_t j = 0, f = 0; j < steps; ++j) {
+        if (!keep[j]) continue;
+        line += fmt::format(" {}:{}{:.1f}mm/{:.2f}", j, PositionModeName(fitted[f].action.position_mode),
+                            1000 * fitted[f].action.position_error, fitted[f].action.rotation_error);
+        ++f;
+      }
+      fmt::print(stderr, "{} -> drop {}\n", line, worst);
     }
     if (worst < 0) {
       skill.steps = std::move(fitted);
