@@ -95,10 +95,11 @@ TEST(LearnedModelTest, LearnsTheBlockRelativeApproachWhateverTheBlocksColour) {
   const LearnedModel model = TrainFromDemos(MakeDemos(12, 1, 0.15, "pick up the block"), {});
   ASSERT_EQ(model.skills.size(), 1u);
   const SkillModel& skill = model.skills[0];
-  ASSERT_EQ(skill.steps.size(), 4u);
+  // The lift and the release at the same pose merge into one step (the release).
+  ASSERT_EQ(skill.steps.size(), 3u);
   EXPECT_TRUE(skill.steps[0].gripper_open);
   EXPECT_FALSE(skill.steps[1].gripper_open);
-  EXPECT_TRUE(skill.steps[3].gripper_open);
+  EXPECT_TRUE(skill.steps[2].gripper_open);
   // The approach above the block is predicted from the start observation, relative to the block.
   const PoseTarget& grasp = skill.steps[0].action;
   ASSERT_TRUE(grasp.position_reference.has_value());

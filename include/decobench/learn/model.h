@@ -141,7 +141,6 @@ class InstructionIndex {
   Match Find(const std::string& instruction) const;
 
  private:
-  struct Entry;
   std::vector<std::string> texts_;
   std::vector<int> skills_;
   std::vector<std::vector<std::pair<int, double>>> vectors_;  // sparse, unit length
