@@ -1,4 +1,5 @@
 #include <decobench/learn/learned_policy.h>
+#include <decobench/robot/kinematics.h>
 
 #include <fmt/format.h>
 
@@ -32,6 +33,33 @@ LearnedPolicy::LearnedPolicy(std::shared_ptr<const LearnedModel> model,
     : model_(std::move(model)), options_(options), index_(*model_) {}
 
 LearnedPolicy::~LearnedPolicy() = default;
+
+std::optional<Pose> ReachablePrediction(const PoseTarget& target,
+                                        const std::vector<Segment>& segments, const Pose& tcp,
+                                        const std::array<double, 7>& seed,
+                                        robot::Kinematics& kinematics, int candidates,
+                                        std::string* why, int* rank) {
+  if (rank) *rank = 0;
+  const std::vector<int> nearest = NearestExemplars(target, segments, candidates);
+  if (nearest.size() < 2) return PredictPose(target, segments, tcp, why);
+  robot::ArmConfig q0;
+  for (int i = 0; i < robot::kArmDof; ++i) q0[i] = seed[i];
+  robot::IkOptions ik;
+  ik.max_attempts = 8;  // a reach check, not the executor's solve
+  ik.position_tolerance = 2e-3;
+  ik.rotation_tolerance = 2e-2;
+  std::optional<Pose> first;
+  for (size_t r = 0; r < nearest.size(); ++r) {
+    std::optional<Pose> p = PredictPose(target, segments, tcp, why, nearest[r]);
+    if (!p) return p;
+    if (!first) first = p;
+    if (kinematics.Solve(*p, q0, ik).ok()) {
+      if (rank) *rank = static_cast<int>(r);
+      return p;
+    }
+  }
+  return first;
+}
 
 void LearnedPolicy::ResetEpisode() {
   match_ = {};
@@ -81,7 +109,10 @@ policy::PolicyReply LearnedPolicy::Act(const policy::Observation& observation) {
     }
   }
   std::string why;
-  const std::optional<Pose> action = PredictPose(step.action, segments, observation.tcp_pose, &why);
+  if (!kinematics_) kinematics_ = std::make_unique<robot::Kinematics>();
+  const std::optional<Pose> action = ReachablePrediction(
+      step.action, segments, observation.tcp_pose, observation.joint_positions, *kinematics_,
+      options_.reachability_candidates, &why, &last_exemplar_rank_);
   if (!action) return Error(fmt::format("{} step {}: {}", skill.dataset, step_, why));
   const std::optional<Pose> goal = PredictPose(step.goal, segments, observation.tcp_pose, &why);
   if (!goal) return Error(fmt::format("{} step {} (goal): {}", skill.dataset, step_, why));
@@ -95,8 +126,12 @@ policy::PolicyReply LearnedPolicy::Act(const policy::Observation& observation) {
                                                                 : motion::MotionMode::kAuto;
   reply.action.goal_pose = *goal;
   last_goal_ = *goal;
-  reply.detail = fmt::format("{}/{} step {}/{}", skill.dataset, skill.variation_name, step_ + 1,
-                             skill.steps.size());
+  reply.detail = fmt::format("{}/{} step {}/{}{}", skill.dataset, skill.variation_name,
+                             step_ + 1, skill.steps.size(),
+                             last_exemplar_rank_ > 0
+                                 ? fmt::format(" (nearest reachable demonstration: #{})",
+                                               last_exemplar_rank_ + 1)
+                                 : "");
   ++step_;
   return reply;
 }

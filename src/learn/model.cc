@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -34,6 +35,16 @@ json MatcherJson(const std::optional<SegmentMatcher>& m) {
           {"max_distance", m->max_distance}};
 }
 
+// Exemplars as compact rows: key (3), offset (3), rotation x y z w (4).
+json ExemplarsJson(const std::vector<Exemplar>& exemplars) {
+  json rows = json::array();
+  for (const Exemplar& e : exemplars) {
+    rows.push_back({e.key.x(), e.key.y(), e.key.z(), e.offset.x(), e.offset.y(), e.offset.z(),
+                    e.rotation.x(), e.rotation.y(), e.rotation.z(), e.rotation.w()});
+  }
+  return rows;
+}
+
 json TargetJson(const PoseTarget& t) {
   return {{"position",
            {{"mode", PositionModeName(t.position_mode)},
@@ -47,7 +58,9 @@ json TargetJson(const PoseTarget& t) {
             {"reference", MatcherJson(t.rotation_reference)},
             {"yaw_center", t.rotation_yaw_center},
             {"world_mean_xyzw", Quat(t.world_mean)},
-            {"error_rad", t.rotation_error}}}};
+            {"error_rad", t.rotation_error}}},
+          {"nearest_neighbour", t.nearest_neighbour},
+          {"exemplars", ExemplarsJson(t.exemplars)}};
 }
 
 // Reads fields of a JSON object, naming the file and the path of every missing or wrong field.
@@ -186,6 +199,34 @@ PoseTarget ReadTarget(const Reader& r) {
   t.rotation_yaw_center = q.Number("yaw_center");
   t.world_mean = q.Quaternion("world_mean_xyzw");
   t.rotation_error = q.Number("error_rad");
+  t.nearest_neighbour = r.Bool("nearest_neighbour");
+  const json& rows = r.Get("exemplars");
+  if (!rows.is_array()) r.Fail("exemplars", "expected an array of rows");
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const json& row = rows[i];
+    bool ok = row.is_array() && row.size() == 10;
+    for (size_t k = 0; ok && k < 10; ++k) {
+      ok = row[k].is_number() && std::isfinite(row[k].get<double>());
+    }
+    if (!ok) {
+      r.Fail("exemplars", fmt::format("row {}: expected 10 finite numbers (key x y z, offset x y "
+                                      "z, rotation x y z w)",
+                                      i));
+    }
+    Exemplar e;
+    e.key = Eigen::Vector3d(row[0].get<double>(), row[1].get<double>(), row[2].get<double>());
+    e.offset = Eigen::Vector3d(row[3].get<double>(), row[4].get<double>(), row[5].get<double>());
+    e.rotation = Eigen::Quaterniond(row[9].get<double>(), row[6].get<double>(),
+                                    row[7].get<double>(), row[8].get<double>());
+    if (std::abs(e.rotation.norm() - 1.0) > 1e-3) {
+      r.Fail("exemplars", fmt::format("row {}: rotation is not a unit quaternion", i));
+    }
+    e.rotation.normalize();
+    t.exemplars.push_back(e);
+  }
+  if (t.nearest_neighbour && (t.exemplars.empty() || !t.KeyReference())) {
+    r.Fail("nearest_neighbour", "needs exemplars and a segment reference");
+  }
   return t;
 }
 
@@ -260,8 +301,46 @@ double GripperAngle(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
   return std::min(a.angularDistance(b), Flipped(a).angularDistance(b));
 }
 
-std::optional<Pose> PredictPose(const PoseTarget& t, const std::vector<Segment>& segments,
-                                const Pose& tcp, std::string* why) {
+const SegmentMatcher* PoseTarget::KeyReference() const {
+  if (position_reference) return &*position_reference;
+  if (rotation_reference) return &*rotation_reference;
+  return nullptr;
+}
+
+std::vector<int> NearestExemplars(const PoseTarget& t, const std::vector<Segment>& segments,
+                                  int k) {
+  std::vector<int> out;
+  const SegmentMatcher* key = t.KeyReference();
+  if (!t.nearest_neighbour || !key) return out;
+  const int i = key->Best(segments);
+  if (i < 0) return out;
+  const Eigen::Vector3d& c = segments[i].centroid;
+  std::vector<std::pair<double, int>> order;
+  for (size_t e = 0; e < t.exemplars.size(); ++e) {
+    order.emplace_back((t.exemplars[e].key - c).squaredNorm(), static_cast<int>(e));
+  }
+  const size_t n = std::min<size_t>(std::max(k, 0), order.size());
+  std::partial_sort(order.begin(), order.begin() + n, order.end());
+  for (size_t e = 0; e < n; ++e) out.push_back(order[e].second);
+  return out;
+}
+
+std::optional<Pose> PredictPose(const PoseTarget& target, const std::vector<Segment>& segments,
+                                const Pose& tcp, std::string* why, int exemplar) {
+  if (exemplar < 0 && target.nearest_neighbour) {
+    const std::vector<int> nearest = NearestExemplars(target, segments, 1);
+    if (!nearest.empty()) exemplar = nearest.front();
+  }
+  PoseTarget t_copy;
+  const PoseTarget* tp = &target;
+  if (exemplar >= 0 && exemplar < static_cast<int>(target.exemplars.size())) {
+    // Only the offset and rotation differ; the modes and references stay the target's.
+    t_copy = target;
+    t_copy.offset = target.exemplars[exemplar].offset;
+    t_copy.rotation = target.exemplars[exemplar].rotation;
+    tp = &t_copy;
+  }
+  const PoseTarget& t = *tp;
   auto find = [&](const SegmentMatcher& m, const char* what) -> const Segment* {
     const int i = m.Best(segments);
     if (i < 0) {
@@ -287,7 +366,7 @@ std::optional<Pose> PredictPose(const PoseTarget& t, const std::vector<Segment>&
       break;
     }
   }
-  Eigen::Quaterniond q;
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
   switch (t.rotation_mode) {
     case RotationMode::kWorld: q = t.rotation; break;
     case RotationMode::kTcp: q = tcp.orientation * t.rotation; break;

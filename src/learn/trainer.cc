@@ -89,6 +89,7 @@ struct PositionFit {
   double yaw_center = 0.0;
   double error = std::numeric_limits<double>::infinity();
   double score = std::numeric_limits<double>::infinity();
+  std::vector<std::optional<Eigen::Vector3d>> per;  // each sample's offset in this mode
 };
 
 struct RotationFit {
@@ -97,6 +98,7 @@ struct RotationFit {
   double yaw_center = 0.0;
   double error = std::numeric_limits<double>::infinity();
   double score = std::numeric_limits<double>::infinity();
+  std::vector<std::optional<Eigen::Quaterniond>> per;  // each sample's rotation in this mode
 };
 
 // Offsets of every sample in `mode` (nullopt when the sample has no pick), fitted, evaluated.
@@ -130,6 +132,7 @@ PositionFit FitPosition(const std::vector<Sample>& samples,
   fit.yaw_center = yaw_center;
   if (offsets.empty()) return fit;
   fit.offset = MedianVector(offsets);
+  fit.per = per;
   std::vector<double> errors;
   for (const auto& o : per) errors.push_back(o ? std::min((*o - fit.offset).norm(), kErrorCap) : kErrorCap);
   fit.error = TrimmedMean(errors);
@@ -166,6 +169,7 @@ RotationFit FitRotation(const std::vector<Sample>& samples,
   fit.yaw_center = yaw_center;
   if (rels.empty()) return fit;
   fit.rotation = MeanRotation(rels);
+  fit.per = per;
   std::vector<double> errors;
   for (const auto& q : per) {
     errors.push_back(q ? std::min(GripperAngle(*q, fit.rotation), kAngleCap) : kAngleCap);
@@ -257,6 +261,44 @@ Role BuildRole(const std::vector<Sample>& samples, int seed, int iterations) {
   return role;
 }
 
+// Nearest-neighbour alternative to the single offset: every sample with a key pick becomes an
+// exemplar; chosen when its leave-one-out error (each sample predicted by its nearest other
+// sample) is clearly below the single offset's error on the same samples.
+void FitNearestNeighbour(const std::vector<const Segment*>& keys,
+                         const std::vector<std::optional<Eigen::Vector3d>>& offsets,
+                         const std::vector<std::optional<Eigen::Quaterniond>>& rotations,
+                         const TrainOptions& options, PoseTarget& t) {
+  std::vector<Exemplar> ex;
+  for (size_t i = 0; i < keys.size(); ++i) {
+    if (!keys[i] || !offsets[i] || !rotations[i]) continue;
+    ex.push_back({keys[i]->centroid, *offsets[i], rotations[i]->normalized()});
+  }
+  if (static_cast<int>(ex.size()) < options.min_exemplars) return;
+  std::vector<double> knn_p, knn_r, single_p, single_r;
+  for (size_t i = 0; i < ex.size(); ++i) {
+    int nearest = -1;
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t j = 0; j < ex.size(); ++j) {
+      const double d = (ex[i].key - ex[j].key).squaredNorm();
+      if (j != i && d < best) best = d, nearest = static_cast<int>(j);
+    }
+    knn_p.push_back(std::min((ex[i].offset - ex[nearest].offset).norm(), kErrorCap));
+    knn_r.push_back(std::min(GripperAngle(ex[i].rotation, ex[nearest].rotation), kAngleCap));
+    single_p.push_back(std::min((ex[i].offset - t.offset).norm(), kErrorCap));
+    single_r.push_back(std::min(GripperAngle(ex[i].rotation, t.rotation), kAngleCap));
+  }
+  auto score = [&](double p, double r) {
+    return p / options.max_step_position_error + r / options.max_step_rotation_error;
+  };
+  const double knn_score = score(TrimmedMean(knn_p), TrimmedMean(knn_r));
+  const double single_score = score(TrimmedMean(single_p), TrimmedMean(single_r));
+  if (knn_score >= options.nearest_neighbour_gain * single_score) return;
+  t.nearest_neighbour = true;
+  t.exemplars = std::move(ex);
+  t.position_error = TrimmedMean(knn_p);
+  t.rotation_error = TrimmedMean(knn_r);
+}
+
 PoseTarget FitTarget(const std::vector<Sample>& samples, const TrainOptions& options) {
   // Seeds: geom ids seen in enough samples (ids are consistent within one training dataset).
   std::map<int, int> presence;
@@ -307,6 +349,10 @@ PoseTarget FitTarget(const std::vector<Sample>& samples, const TrainOptions& opt
   std::vector<Eigen::Quaterniond> world;
   for (const Sample& s : samples) world.push_back(s.target.orientation);
   t.world_mean = MeanRotation(world);
+  const int key_role = best_p_role >= 0 ? best_p_role : best_r_role;
+  if (key_role >= 0) {
+    FitNearestNeighbour(roles[key_role].picks, best_p.per, best_r.per, options, t);
+  }
   return t;
 }
 

@@ -5,6 +5,7 @@
 #include <decobench/learn/learned_policy.h>
 #include <decobench/learn/model.h>
 #include <decobench/learn/trainer.h>
+#include <decobench/robot/kinematics.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -54,7 +55,10 @@ Pose TopDown(const Eigen::Vector3d& p) {
 }
 
 // Pick the block and lift it by `lift` metres: approach, grasp (close), lift, release (open).
-std::vector<Demo> MakeDemos(int n, unsigned seed, double lift, const std::string& instruction) {
+// `approach_slope` > 0: the approach height grows with the block's distance along x, as a
+// demonstrator that picks the approach per episode.
+std::vector<Demo> MakeDemos(int n, unsigned seed, double lift, const std::string& instruction,
+                            double approach_slope = 0.0) {
   std::mt19937 rng(seed);
   std::vector<Demo> demos;
   for (int i = 0; i < n; ++i) {
@@ -68,7 +72,8 @@ std::vector<Demo> MakeDemos(int n, unsigned seed, double lift, const std::string
     const std::vector<Segment> scene = Scene(rng, i % 2 == 1, &block);
     d.start.segments = scene;
     d.start.tcp = TopDown({0.3, 0, 1.2});
-    const Eigen::Vector3d poses[] = {block + Eigen::Vector3d(0, 0, 0.08), block,
+    const double approach = 0.08 + approach_slope * (block.x() - 0.3);
+    const Eigen::Vector3d poses[] = {block + Eigen::Vector3d(0, 0, approach), block,
                                      block + Eigen::Vector3d(0, 0, lift),
                                      block + Eigen::Vector3d(0, 0, lift)};
     const bool open[] = {true, false, false, true};
@@ -117,6 +122,66 @@ TEST(LearnedModelTest, LearnsTheBlockRelativeApproachWhateverTheBlocksColour) {
   ASSERT_TRUE(pose) << why;
   EXPECT_LT((pose->position - block - Eigen::Vector3d(0, 0, 0.08)).norm(), 0.005);
   EXPECT_LT(GripperAngle(pose->orientation, Eigen::Quaterniond(0, 1, 0, 0)), 0.05);
+}
+
+TEST(LearnedModelTest, ConstantOffsetsStaySingleOffsets) {
+  const LearnedModel model = TrainFromDemos(MakeDemos(12, 1, 0.15, "pick up the block"), {});
+  EXPECT_FALSE(model.skills[0].steps[0].action.nearest_neighbour);
+  EXPECT_TRUE(model.skills[0].steps[0].action.exemplars.empty());
+}
+
+TEST(LearnedModelTest, ApproachChosenPerEpisodeIsPredictedFromTheNearestDemonstration) {
+  // Approach 8 cm above a block at x = 0.3, 16 cm above one at x = 0.5.
+  const LearnedModel model =
+      TrainFromDemos(MakeDemos(40, 3, 0.15, "pick up the block", 0.4), {});
+  const PoseTarget& approach = model.skills[0].steps[0].action;
+  ASSERT_TRUE(approach.nearest_neighbour);
+  EXPECT_GE(approach.exemplars.size(), 30u);
+  for (double x : {0.32, 0.48}) {
+    std::mt19937 rng(5);
+    Eigen::Vector3d block;
+    std::vector<Segment> scene = Scene(rng, false, &block);
+    block.x() = x;
+    scene[1].centroid = block;
+    std::string why;
+    const auto pose = PredictPose(approach, scene, TopDown({0, 0, 1}), &why);
+    ASSERT_TRUE(pose) << why;
+    // A single average offset would be 12 cm for both; the nearest demonstration is within the
+    // demonstrations' spacing of the true height.
+    EXPECT_NEAR(pose->position.z() - block.z(), 0.08 + 0.4 * (x - 0.3), 0.012) << "x " << x;
+  }
+  // Saved and loaded, the exemplars predict the same.
+  const LearnedModel loaded = ParseModel(ModelToJson(model), "mem");
+  EXPECT_EQ(ModelToJson(loaded), ModelToJson(model));
+}
+
+TEST(LearnedPolicyTest, UnreachableNearestDemonstrationFallsBackToTheNextReachableOne) {
+  PoseTarget t;
+  t.position_mode = PositionMode::kSegment;
+  t.rotation_mode = RotationMode::kWorld;
+  t.rotation = Eigen::Quaterniond(0, 1, 0, 0);
+  t.world_mean = t.rotation;
+  SegmentMatcher m;
+  m.mean = MakeSegment(7, {0.4, 0, 0.77}, kRed, {0.032, 0.032, 0.032}, 0).Features();
+  m.stddev = FeatureVector::Ones();
+  t.position_reference = m;
+  t.nearest_neighbour = true;
+  // Nearest: 2 m above the block (out of reach); next: 10 cm above it.
+  t.exemplars = {{{0.4, 0, 0.77}, {0, 0, 2.0}, t.rotation},
+                 {{0.45, 0, 0.77}, {0, 0, 0.10}, t.rotation}};
+  const std::vector<Segment> scene = {
+      MakeSegment(7, {0.4, 0, 0.77}, kRed, {0.032, 0.032, 0.032}, 0)};
+  robot::Kinematics kinematics;
+  const std::array<double, 7> home = {0, -0.785, 0, -2.356, 0, 1.571, 0.785};
+  std::string why;
+  int rank = -1;
+  const auto pose = ReachablePrediction(t, scene, TopDown({0.3, 0, 1.2}), home, kinematics, 6,
+                                        &why, &rank);
+  ASSERT_TRUE(pose) << why;
+  EXPECT_EQ(rank, 1);
+  EXPECT_NEAR(pose->position.z(), 0.87, 1e-9);
+  // Plain prediction uses the nearest.
+  EXPECT_NEAR(PredictPose(t, scene, TopDown({0.3, 0, 1.2}), &why)->position.z(), 2.77, 1e-9);
 }
 
 TEST(LearnedModelTest, RetrainingOnDifferentDataChangesThePredictions) {
@@ -175,10 +240,10 @@ TEST(LearnedModelTest, BadModelFilesErrorNamingFileAndField) {
   EXPECT_THAT(load_error("{\"format\": \"x\"}"), HasSubstr("format: is 'x'"));
   const std::string good = ModelToJson(TrainFromDemos(MakeDemos(4, 6, 0.1, "pick it"), {}));
   std::string wrong_version = good;
-  wrong_version.replace(wrong_version.find("\"version\": 1"), 12, "\"version\": 7");
+  wrong_version.replace(wrong_version.find("\"version\": 2"), 12, "\"version\": 7");
   const std::string e = load_error(wrong_version);
   EXPECT_THAT(e, HasSubstr(file.string()));
-  EXPECT_THAT(e, HasSubstr("version: is 7, this build reads version 1"));
+  EXPECT_THAT(e, HasSubstr("version: is 7, this build reads version 2"));
   std::string bad_mode = good;
   bad_mode.replace(bad_mode.find("\"mode\": \""), 9, "\"mode\": \"sideways");
   EXPECT_THAT(load_error(bad_mode), HasSubstr("skills[0].steps[0].action.position.mode: unknown"));

@@ -8,8 +8,13 @@
 #include <decobench/learn/model.h>
 #include <decobench/policy/policy.h>
 
+#include <array>
 #include <memory>
 #include <string>
+
+namespace decobench::robot {
+class Kinematics;
+}
 
 namespace decobench::learn {
 
@@ -18,6 +23,9 @@ struct LearnedPolicyOptions {
   // A prediction whose reference segment resembles the training references less than this
   // (mean squared z-score of its features) is refused as an error reply: the object is not there.
   double max_match_distance = 400.0;
+  // A nearest-neighbour action the arm cannot reach (the robot's own IK, from the observed
+  // joints) is replaced by the next nearest training sample's, trying this many in all.
+  int reachability_candidates = 6;
 };
 
 // Not thread-safe; one per simulation. The model may be shared between policies.
@@ -49,6 +57,18 @@ class LearnedPolicy : public policy::Policy {
   std::string instruction_;
   int step_ = 0;
   std::optional<Pose> last_goal_;
+  std::unique_ptr<robot::Kinematics> kinematics_;  // proprioception-side reach checks
+  int last_exemplar_rank_ = 0;  // which nearest sample the last action used (0 = the nearest)
+
 };
+
+// The prediction of a nearest-neighbour `target` from the nearest of its first `candidates`
+// exemplars whose pose `kinematics` reaches from the joints `seed`, else from the nearest one
+// (`rank`, if given, gets the exemplar's rank, 0 = nearest). Other targets: PredictPose.
+std::optional<Pose> ReachablePrediction(const PoseTarget& target,
+                                        const std::vector<Segment>& segments, const Pose& tcp,
+                                        const std::array<double, 7>& seed,
+                                        robot::Kinematics& kinematics, int candidates,
+                                        std::string* why, int* rank = nullptr);
 
 }  // namespace decobench::learn

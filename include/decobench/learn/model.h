@@ -20,7 +20,7 @@ namespace decobench::learn {
 // "format" of a model file.
 inline constexpr const char* kModelFormat = "decobench-learned-policy";
 // "version" of the model files this build writes and reads.
-inline constexpr int kModelVersion = 1;
+inline constexpr int kModelVersion = 2;
 
 // A model file that cannot be used: the message names the file and the field.
 class ModelError : public std::runtime_error {
@@ -59,6 +59,14 @@ struct SegmentMatcher {
   int Best(const std::vector<Segment>& segments, double* distance = nullptr) const;
 };
 
+// One training sample of a pose target, kept for nearest-neighbour prediction: where its key
+// reference segment was, and the target in the target's position and rotation frames.
+struct Exemplar {
+  Eigen::Vector3d key = Eigen::Vector3d::Zero();     // the key reference's centroid, world
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();  // as `PoseTarget::offset`
+  Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  // as `PoseTarget::rotation`
+};
+
 // How one pose (a keyframe target, or the skill's goal) is predicted from an observation.
 struct PoseTarget {
   PositionMode position_mode = PositionMode::kWorld;
@@ -75,6 +83,16 @@ struct PoseTarget {
   // about its approach axis) the prediction uses the one nearer this.
   Eigen::Quaterniond world_mean = Eigen::Quaterniond::Identity();
   double rotation_error = 0.0;  // mean training error, radians
+
+  // Nearest-neighbour prediction (chosen in training when its leave-one-out error beats the
+  // single offset): the offset and rotation of the training sample whose key reference (the
+  // position reference, else the rotation reference) lay nearest the observed one. The
+  // demonstrator chose e.g. the approach height per episode; a farther block gets the approach
+  // of a demonstration with a far block.
+  bool nearest_neighbour = false;
+  std::vector<Exemplar> exemplars;  // empty unless nearest_neighbour
+  // The key reference: the position reference, else the rotation reference (nullptr: none).
+  const SegmentMatcher* KeyReference() const;
 };
 
 // One keyframe step of a skill.
@@ -114,9 +132,14 @@ LearnedModel ParseModel(const std::string& text, const std::string& label);
 std::string ModelToJson(const LearnedModel& model);
 
 // The prediction of a pose target on an observation's segments, or nullopt with `why` set when
-// a segment mode finds no candidate.
+// a segment mode finds no candidate. `exemplar` >= 0 uses that exemplar's offset and rotation
+// instead of the target's own (-1: the nearest exemplar when the target is nearest-neighbour).
 std::optional<Pose> PredictPose(const PoseTarget& target, const std::vector<Segment>& segments,
-                                const Pose& tcp, std::string* why);
+                                const Pose& tcp, std::string* why, int exemplar = -1);
+// Indices of the target's exemplars by increasing distance of their key to the observed key
+// reference (at most `k`; empty when the target is not nearest-neighbour or no segment is seen).
+std::vector<int> NearestExemplars(const PoseTarget& target, const std::vector<Segment>& segments,
+                                  int k);
 
 // Rotation about world z by `yaw`.
 Eigen::Quaterniond YawRotation(double yaw);
