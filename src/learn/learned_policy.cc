@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <cstdlib>
 #include <stdexcept>
 
 namespace decobench::learn {
@@ -40,20 +41,30 @@ std::optional<Pose> ReachablePrediction(const PoseTarget& target,
                                         robot::Kinematics& kinematics, int candidates,
                                         std::string* why, int* rank) {
   if (rank) *rank = 0;
-  const std::vector<int> nearest = NearestExemplars(target, segments, candidates);
-  if (nearest.size() < 2) return PredictPose(target, segments, tcp, why);
+  if (target.exemplars.empty()) return PredictPose(target, segments, tcp, why);
+  // The target's own prediction, its regression, then the training samples nearest first.
+  std::vector<int> order = {-1};
+  if (target.has_linear && target.predictor != Predictor::kLinear) {
+    order.push_back(kLinearCandidate);
+  }
+  for (int e : NearestExemplars(target, segments, candidates)) order.push_back(e);
   robot::ArmConfig q0;
   for (int i = 0; i < robot::kArmDof; ++i) q0[i] = seed[i];
-  robot::IkOptions ik;
-  ik.max_attempts = 8;  // a reach check, not the executor's solve
-  ik.position_tolerance = 2e-3;
-  ik.rotation_tolerance = 2e-2;
+  robot::IkOptions ik;  // as strict as the executor's goal solve
+  ik.position_tolerance = 1e-3;
+  ik.rotation_tolerance = 1e-2;
+  const bool debug = std::getenv("DECOBENCH_LEARN_DEBUG") != nullptr;
   std::optional<Pose> first;
-  for (size_t r = 0; r < nearest.size(); ++r) {
-    std::optional<Pose> p = PredictPose(target, segments, tcp, why, nearest[r]);
+  for (size_t r = 0; r < order.size(); ++r) {
+    std::optional<Pose> p = PredictPose(target, segments, tcp, why, order[r]);
     if (!p) return p;
     if (!first) first = p;
-    if (kinematics.Solve(*p, q0, ik).ok()) {
+    const bool ok = kinematics.Solve(*p, q0, ik).ok();
+    if (debug) {
+      fmt::print(stderr, "reach check #{} (candidate {}): {} -> {}\n", r, order[r],
+                 p->ToString(), ok ? "reachable" : "unreachable");
+    }
+    if (ok) {
       if (rank) *rank = static_cast<int>(r);
       return p;
     }

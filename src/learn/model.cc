@@ -59,8 +59,12 @@ json TargetJson(const PoseTarget& t) {
             {"yaw_center", t.rotation_yaw_center},
             {"world_mean_xyzw", Quat(t.world_mean)},
             {"error_rad", t.rotation_error}}},
-          {"nearest_neighbour", t.nearest_neighbour},
-          {"exemplars", ExemplarsJson(t.exemplars)}};
+          {"predictor", PredictorName(t.predictor)},
+          {"exemplars", ExemplarsJson(t.exemplars)},
+          {"key_mean", Vec(t.key_mean)},
+          {"linear", t.has_linear ? Vec(Eigen::Map<const Eigen::Matrix<double, 24, 1>>(
+                                       Eigen::Matrix<double, 4, 6>(t.linear.transpose()).data()))
+                                 : json(nullptr)}};
 }
 
 // Reads fields of a JSON object, naming the file and the path of every missing or wrong field.
@@ -199,7 +203,15 @@ PoseTarget ReadTarget(const Reader& r) {
   t.rotation_yaw_center = q.Number("yaw_center");
   t.world_mean = q.Quaternion("world_mean_xyzw");
   t.rotation_error = q.Number("error_rad");
-  t.nearest_neighbour = r.Bool("nearest_neighbour");
+  const std::string predictor = r.String("predictor");
+  bool known = false;
+  for (Predictor p : {Predictor::kSingle, Predictor::kNearest, Predictor::kLinear}) {
+    if (predictor == PredictorName(p)) t.predictor = p, known = true;
+  }
+  if (!known) {
+    r.Fail("predictor",
+           fmt::format("unknown predictor '{}' (expected single, nearest, linear)", predictor));
+  }
   const json& rows = r.Get("exemplars");
   if (!rows.is_array()) r.Fail("exemplars", "expected an array of rows");
   for (size_t i = 0; i < rows.size(); ++i) {
@@ -224,8 +236,19 @@ PoseTarget ReadTarget(const Reader& r) {
     e.rotation.normalize();
     t.exemplars.push_back(e);
   }
-  if (t.nearest_neighbour && (t.exemplars.empty() || !t.KeyReference())) {
-    r.Fail("nearest_neighbour", "needs exemplars and a segment reference");
+  t.key_mean = r.Vector("key_mean", 3);
+  if (!r.IsNull("linear")) {
+    const Eigen::VectorXd c = r.Vector("linear", 24);  // row-major 6 x 4
+    for (int i = 0; i < 6; ++i) {
+      for (int j = 0; j < 4; ++j) t.linear(i, j) = c[4 * i + j];
+    }
+    t.has_linear = true;
+  }
+  if (t.predictor == Predictor::kNearest && (t.exemplars.empty() || !t.KeyReference())) {
+    r.Fail("predictor", "'nearest' needs exemplars and a segment reference");
+  }
+  if (t.predictor == Predictor::kLinear && (!t.has_linear || !t.KeyReference())) {
+    r.Fail("predictor", "'linear' needs the linear coefficients and a segment reference");
   }
   return t;
 }
@@ -301,6 +324,15 @@ double GripperAngle(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
   return std::min(a.angularDistance(b), Flipped(a).angularDistance(b));
 }
 
+const char* PredictorName(Predictor predictor) {
+  switch (predictor) {
+    case Predictor::kSingle: return "single";
+    case Predictor::kNearest: return "nearest";
+    case Predictor::kLinear: return "linear";
+  }
+  return "?";
+}
+
 const SegmentMatcher* PoseTarget::KeyReference() const {
   if (position_reference) return &*position_reference;
   if (rotation_reference) return &*rotation_reference;
@@ -311,7 +343,7 @@ std::vector<int> NearestExemplars(const PoseTarget& t, const std::vector<Segment
                                   int k) {
   std::vector<int> out;
   const SegmentMatcher* key = t.KeyReference();
-  if (!t.nearest_neighbour || !key) return out;
+  if (t.exemplars.empty() || !key) return out;
   const int i = key->Best(segments);
   if (i < 0) return out;
   const Eigen::Vector3d& c = segments[i].centroid;
@@ -327,12 +359,30 @@ std::vector<int> NearestExemplars(const PoseTarget& t, const std::vector<Segment
 
 std::optional<Pose> PredictPose(const PoseTarget& target, const std::vector<Segment>& segments,
                                 const Pose& tcp, std::string* why, int exemplar) {
-  if (exemplar < 0 && target.nearest_neighbour) {
+  if (exemplar == -1 && target.predictor == Predictor::kNearest) {
     const std::vector<int> nearest = NearestExemplars(target, segments, 1);
     if (!nearest.empty()) exemplar = nearest.front();
   }
+  if (exemplar == -1 && target.predictor == Predictor::kLinear) exemplar = kLinearCandidate;
   PoseTarget t_copy;
   const PoseTarget* tp = &target;
+  if (exemplar == kLinearCandidate && target.has_linear && target.KeyReference()) {
+    const int i = target.KeyReference()->Best(segments);
+    if (i >= 0) {
+      Eigen::Vector4d x;
+      x << segments[i].centroid - target.key_mean, 1.0;
+      const Eigen::Matrix<double, 6, 1> v = target.linear * x;
+      t_copy = target;
+      t_copy.offset = v.head<3>();
+      const Eigen::Vector3d w = v.tail<3>();
+      t_copy.rotation =
+          w.norm() < 1e-12
+              ? target.rotation
+              : (target.rotation * Eigen::Quaterniond(Eigen::AngleAxisd(w.norm(), w.normalized())))
+                    .normalized();
+      tp = &t_copy;
+    }
+  }
   if (exemplar >= 0 && exemplar < static_cast<int>(target.exemplars.size())) {
     // Only the offset and rotation differ; the modes and references stay the target's.
     t_copy = target;

@@ -261,42 +261,102 @@ Role BuildRole(const std::vector<Sample>& samples, int seed, int iterations) {
   return role;
 }
 
-// Nearest-neighbour alternative to the single offset: every sample with a key pick becomes an
-// exemplar; chosen when its leave-one-out error (each sample predicted by its nearest other
-// sample) is clearly below the single offset's error on the same samples.
-void FitNearestNeighbour(const std::vector<const Segment*>& keys,
-                         const std::vector<std::optional<Eigen::Vector3d>>& offsets,
-                         const std::vector<std::optional<Eigen::Quaterniond>>& rotations,
-                         const TrainOptions& options, PoseTarget& t) {
+// The rotation vector of `q` relative to `base` (of q's two equivalent grasps, the nearer).
+Eigen::Vector3d RelativeRotationVector(const Eigen::Quaterniond& base, Eigen::Quaterniond q) {
+  if (Flipped(q).angularDistance(base) < q.angularDistance(base)) q = Flipped(q);
+  Eigen::Quaterniond rel = base.conjugate() * q;
+  if (rel.w() < 0) rel.coeffs() = -rel.coeffs();
+  const Eigen::AngleAxisd aa(rel.normalized());
+  return aa.angle() * aa.axis();
+}
+
+// Ridge regression of [offset, rotation vector] on [key - mean, 1] (the intercept unpenalised).
+Eigen::Matrix<double, 6, 4> FitLinear(const std::vector<Eigen::Vector4d>& x,
+                                      const std::vector<Eigen::Matrix<double, 6, 1>>& y,
+                                      double ridge) {
+  Eigen::Matrix4d xtx = Eigen::Matrix4d::Zero();
+  Eigen::Matrix<double, 4, 6> xty = Eigen::Matrix<double, 4, 6>::Zero();
+  for (size_t i = 0; i < x.size(); ++i) {
+    xtx += x[i] * x[i].transpose();
+    xty += x[i] * y[i].transpose();
+  }
+  for (int k = 0; k < 3; ++k) xtx(k, k) += ridge * x.size();
+  return xtx.ldlt().solve(xty).transpose();
+}
+
+// Alternatives to the single offset: every sample with a key pick becomes an exemplar (kept
+// also as fallbacks for the reach check); the nearest neighbour or the ridge regression on the
+// key's position is chosen when its leave-one-out error (each sample predicted from the others)
+// is clearly below the single offset's on the same samples.
+void FitPredictor(const std::vector<const Segment*>& keys,
+                  const std::vector<std::optional<Eigen::Vector3d>>& offsets,
+                  const std::vector<std::optional<Eigen::Quaterniond>>& rotations,
+                  const TrainOptions& options, PoseTarget& t) {
   std::vector<Exemplar> ex;
   for (size_t i = 0; i < keys.size(); ++i) {
     if (!keys[i] || !offsets[i] || !rotations[i]) continue;
     ex.push_back({keys[i]->centroid, *offsets[i], rotations[i]->normalized()});
   }
   if (static_cast<int>(ex.size()) < options.min_exemplars) return;
-  std::vector<double> knn_p, knn_r, single_p, single_r;
-  for (size_t i = 0; i < ex.size(); ++i) {
+  t.exemplars = ex;
+  const size_t n = ex.size();
+  t.key_mean = Eigen::Vector3d::Zero();
+  for (const Exemplar& e : ex) t.key_mean += e.key;
+  t.key_mean /= n;
+  std::vector<Eigen::Vector4d> x(n);
+  std::vector<Eigen::Matrix<double, 6, 1>> y(n);
+  for (size_t i = 0; i < n; ++i) {
+    x[i] << ex[i].key - t.key_mean, 1.0;
+    y[i] << ex[i].offset, RelativeRotationVector(t.rotation, ex[i].rotation);
+  }
+  auto rotation_of = [&](const Eigen::Vector3d& w) {
+    return w.norm() < 1e-12
+               ? t.rotation
+               : (t.rotation * Eigen::Quaterniond(Eigen::AngleAxisd(w.norm(), w.normalized())))
+                     .normalized();
+  };
+  std::vector<double> knn_p, knn_r, lin_p, lin_r, single_p, single_r;
+  for (size_t i = 0; i < n; ++i) {
     int nearest = -1;
     double best = std::numeric_limits<double>::infinity();
-    for (size_t j = 0; j < ex.size(); ++j) {
+    for (size_t j = 0; j < n; ++j) {
       const double d = (ex[i].key - ex[j].key).squaredNorm();
       if (j != i && d < best) best = d, nearest = static_cast<int>(j);
     }
     knn_p.push_back(std::min((ex[i].offset - ex[nearest].offset).norm(), kErrorCap));
     knn_r.push_back(std::min(GripperAngle(ex[i].rotation, ex[nearest].rotation), kAngleCap));
+    std::vector<Eigen::Vector4d> xo;
+    std::vector<Eigen::Matrix<double, 6, 1>> yo;
+    for (size_t j = 0; j < n; ++j) {
+      if (j != i) xo.push_back(x[j]), yo.push_back(y[j]);
+    }
+    const Eigen::Matrix<double, 6, 1> v = FitLinear(xo, yo, options.ridge) * x[i];
+    lin_p.push_back(std::min((ex[i].offset - v.head<3>()).norm(), kErrorCap));
+    lin_r.push_back(
+        std::min(GripperAngle(ex[i].rotation, rotation_of(v.tail<3>())), kAngleCap));
     single_p.push_back(std::min((ex[i].offset - t.offset).norm(), kErrorCap));
     single_r.push_back(std::min(GripperAngle(ex[i].rotation, t.rotation), kAngleCap));
   }
-  auto score = [&](double p, double r) {
-    return p / options.max_step_position_error + r / options.max_step_rotation_error;
+  t.linear = FitLinear(x, y, options.ridge);
+  t.has_linear = true;
+  auto score = [&](const std::vector<double>& p, const std::vector<double>& r) {
+    return TrimmedMean(p) / options.max_step_position_error +
+           TrimmedMean(r) / options.max_step_rotation_error;
   };
-  const double knn_score = score(TrimmedMean(knn_p), TrimmedMean(knn_r));
-  const double single_score = score(TrimmedMean(single_p), TrimmedMean(single_r));
-  if (knn_score >= options.nearest_neighbour_gain * single_score) return;
-  t.nearest_neighbour = true;
-  t.exemplars = std::move(ex);
-  t.position_error = TrimmedMean(knn_p);
-  t.rotation_error = TrimmedMean(knn_r);
+  const double single_score = score(single_p, single_r);
+  const double knn_score = score(knn_p, knn_r);
+  const double lin_score = score(lin_p, lin_r);
+  const double bar = options.predictor_gain * single_score;
+  if (std::min(knn_score, lin_score) >= bar) return;
+  if (lin_score <= knn_score) {
+    t.predictor = Predictor::kLinear;
+    t.position_error = TrimmedMean(lin_p);
+    t.rotation_error = TrimmedMean(lin_r);
+  } else {
+    t.predictor = Predictor::kNearest;
+    t.position_error = TrimmedMean(knn_p);
+    t.rotation_error = TrimmedMean(knn_r);
+  }
 }
 
 PoseTarget FitTarget(const std::vector<Sample>& samples, const TrainOptions& options) {
@@ -351,7 +411,7 @@ PoseTarget FitTarget(const std::vector<Sample>& samples, const TrainOptions& opt
   t.world_mean = MeanRotation(world);
   const int key_role = best_p_role >= 0 ? best_p_role : best_r_role;
   if (key_role >= 0) {
-    FitNearestNeighbour(roles[key_role].picks, best_p.per, best_r.per, options, t);
+    FitPredictor(roles[key_role].picks, best_p.per, best_r.per, options, t);
   }
   return t;
 }
@@ -674,9 +734,9 @@ std::string DescribeModel(const LearnedModel& model) {
     for (size_t j = 0; j < s.steps.size(); ++j) {
       const StepModel& st = s.steps[j];
       out += fmt::format(
-          "  step {}: position {}{} ({:.1f} mm), rotation {}{} ({:.1f} deg), gripper {}, "
+          "  step {}: {} position {}{} ({:.1f} mm), rotation {}{} ({:.1f} deg), gripper {}, "
           "{}collision-checked\n",
-          j, PositionModeName(st.action.position_mode),
+          j, PredictorName(st.action.predictor), PositionModeName(st.action.position_mode),
           DescribeMatcher(st.action.position_reference), 1000 * st.action.position_error,
           RotationModeName(st.action.rotation_mode),
           st.action.rotation_mode == RotationMode::kSegmentYaw &&

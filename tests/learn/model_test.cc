@@ -126,18 +126,18 @@ TEST(LearnedModelTest, LearnsTheBlockRelativeApproachWhateverTheBlocksColour) {
 
 TEST(LearnedModelTest, ConstantOffsetsStaySingleOffsets) {
   const LearnedModel model = TrainFromDemos(MakeDemos(12, 1, 0.15, "pick up the block"), {});
-  EXPECT_FALSE(model.skills[0].steps[0].action.nearest_neighbour);
-  EXPECT_TRUE(model.skills[0].steps[0].action.exemplars.empty());
+  EXPECT_EQ(model.skills[0].steps[0].action.predictor, Predictor::kSingle);
 }
 
-TEST(LearnedModelTest, ApproachChosenPerEpisodeIsPredictedFromTheNearestDemonstration) {
+TEST(LearnedModelTest, ApproachChosenPerEpisodeFollowsTheDemonstrationsTrend) {
   // Approach 8 cm above a block at x = 0.3, 16 cm above one at x = 0.5.
   const LearnedModel model =
       TrainFromDemos(MakeDemos(40, 3, 0.15, "pick up the block", 0.4), {});
   const PoseTarget& approach = model.skills[0].steps[0].action;
-  ASSERT_TRUE(approach.nearest_neighbour);
+  // A linear trend: the regression explains it better than the nearest neighbour.
+  ASSERT_EQ(approach.predictor, Predictor::kLinear);
   EXPECT_GE(approach.exemplars.size(), 30u);
-  for (double x : {0.32, 0.48}) {
+  for (double x : {0.32, 0.48, 0.62}) {  // 0.62: beyond every demonstration
     std::mt19937 rng(5);
     Eigen::Vector3d block;
     std::vector<Segment> scene = Scene(rng, false, &block);
@@ -146,9 +146,14 @@ TEST(LearnedModelTest, ApproachChosenPerEpisodeIsPredictedFromTheNearestDemonstr
     std::string why;
     const auto pose = PredictPose(approach, scene, TopDown({0, 0, 1}), &why);
     ASSERT_TRUE(pose) << why;
-    // A single average offset would be 12 cm for both; the nearest demonstration is within the
-    // demonstrations' spacing of the true height.
-    EXPECT_NEAR(pose->position.z() - block.z(), 0.08 + 0.4 * (x - 0.3), 0.012) << "x " << x;
+    // A single average offset would be 12 cm for both.
+    EXPECT_NEAR(pose->position.z() - block.z(), 0.08 + 0.4 * (x - 0.3), 0.003) << "x " << x;
+    // The nearest demonstration is within the demonstrations' spacing of the true height.
+    if (x > 0.5) continue;  // the nearest neighbour does not extrapolate
+    const auto nearest = PredictPose(approach, scene, TopDown({0, 0, 1}), &why,
+                                     NearestExemplars(approach, scene, 1).front());
+    ASSERT_TRUE(nearest) << why;
+    EXPECT_NEAR(nearest->position.z() - block.z(), 0.08 + 0.4 * (x - 0.3), 0.012) << "x " << x;
   }
   // Saved and loaded, the exemplars predict the same.
   const LearnedModel loaded = ParseModel(ModelToJson(model), "mem");
@@ -165,7 +170,7 @@ TEST(LearnedPolicyTest, UnreachableNearestDemonstrationFallsBackToTheNextReachab
   m.mean = MakeSegment(7, {0.4, 0, 0.77}, kRed, {0.032, 0.032, 0.032}, 0).Features();
   m.stddev = FeatureVector::Ones();
   t.position_reference = m;
-  t.nearest_neighbour = true;
+  t.predictor = Predictor::kNearest;
   // Nearest: 2 m above the block (out of reach); next: 10 cm above it.
   t.exemplars = {{{0.4, 0, 0.77}, {0, 0, 2.0}, t.rotation},
                  {{0.45, 0, 0.77}, {0, 0, 0.10}, t.rotation}};
@@ -178,7 +183,9 @@ TEST(LearnedPolicyTest, UnreachableNearestDemonstrationFallsBackToTheNextReachab
   const auto pose = ReachablePrediction(t, scene, TopDown({0.3, 0, 1.2}), home, kinematics, 6,
                                         &why, &rank);
   ASSERT_TRUE(pose) << why;
-  EXPECT_EQ(rank, 1);
+  // Candidates: the target's prediction (the nearest, unreachable), then the nearest samples
+  // (the same one, then the reachable one).
+  EXPECT_EQ(rank, 2);
   EXPECT_NEAR(pose->position.z(), 0.87, 1e-9);
   // Plain prediction uses the nearest.
   EXPECT_NEAR(PredictPose(t, scene, TopDown({0.3, 0, 1.2}), &why)->position.z(), 2.77, 1e-9);

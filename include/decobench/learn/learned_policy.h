@@ -25,7 +25,7 @@ struct LearnedPolicyOptions {
   double max_match_distance = 400.0;
   // A nearest-neighbour action the arm cannot reach (the robot's own IK, from the observed
   // joints) is replaced by the next nearest training sample's, trying this many in all.
-  int reachability_candidates = 6;
+  int reachability_candidates = 64;
 };
 
 // Not thread-safe; one per simulation. The model may be shared between policies.

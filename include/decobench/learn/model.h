@@ -67,6 +67,14 @@ struct Exemplar {
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  // as `PoseTarget::rotation`
 };
 
+// How a pose target's offset and rotation are chosen.
+enum class Predictor { kSingle, kNearest, kLinear };
+// "single", "nearest", "linear".
+const char* PredictorName(Predictor predictor);
+
+// `PredictPose`'s `candidate` for the target's ridge regression.
+inline constexpr int kLinearCandidate = -2;
+
 // How one pose (a keyframe target, or the skill's goal) is predicted from an observation.
 struct PoseTarget {
   PositionMode position_mode = PositionMode::kWorld;
@@ -84,14 +92,21 @@ struct PoseTarget {
   Eigen::Quaterniond world_mean = Eigen::Quaterniond::Identity();
   double rotation_error = 0.0;  // mean training error, radians
 
-  // Nearest-neighbour prediction (chosen in training when its leave-one-out error beats the
-  // single offset): the offset and rotation of the training sample whose key reference (the
-  // position reference, else the rotation reference) lay nearest the observed one. The
-  // demonstrator chose e.g. the approach height per episode; a farther block gets the approach
-  // of a demonstration with a far block.
-  bool nearest_neighbour = false;
-  std::vector<Exemplar> exemplars;  // empty unless nearest_neighbour
-  // The key reference: the position reference, else the rotation reference (nullptr: none).
+  // How the offset and rotation are chosen (training picks the one with the lowest
+  // leave-one-out error): one value for all observations, the training sample whose key
+  // reference (the position reference, else the rotation reference) lay nearest the observed
+  // one, or a ridge regression on the key's position. The demonstrator chose e.g. the approach
+  // height and tilt per episode: a farther block gets the approach of a demonstration with a far
+  // block, or a regression that extrapolates the trend.
+  Predictor predictor = Predictor::kSingle;
+  // Every training sample with a key (also the fallbacks of the reach check); empty without a
+  // key reference.
+  std::vector<Exemplar> exemplars;
+  Eigen::Vector3d key_mean = Eigen::Vector3d::Zero();
+  // Rows: offset x y z, rotation vector x y z (relative to `rotation`); columns: key - key_mean
+  // (3), 1. Zero unless fitted.
+  Eigen::Matrix<double, 6, 4> linear = Eigen::Matrix<double, 6, 4>::Zero();
+  bool has_linear = false;
   const SegmentMatcher* KeyReference() const;
 };
 
@@ -133,11 +148,12 @@ std::string ModelToJson(const LearnedModel& model);
 
 // The prediction of a pose target on an observation's segments, or nullopt with `why` set when
 // a segment mode finds no candidate. `exemplar` >= 0 uses that exemplar's offset and rotation
-// instead of the target's own (-1: the nearest exemplar when the target is nearest-neighbour).
+// instead of the target's own prediction (-1: the target's predictor; kLinearCandidate: its
+// regression).
 std::optional<Pose> PredictPose(const PoseTarget& target, const std::vector<Segment>& segments,
                                 const Pose& tcp, std::string* why, int exemplar = -1);
 // Indices of the target's exemplars by increasing distance of their key to the observed key
-// reference (at most `k`; empty when the target is not nearest-neighbour or no segment is seen).
+// reference (at most `k`; empty without exemplars or when no segment is seen).
 std::vector<int> NearestExemplars(const PoseTarget& target, const std::vector<Segment>& segments,
                                   int k);
 

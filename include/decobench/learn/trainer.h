@@ -49,10 +49,12 @@ struct TrainOptions {
   // Steps (other than gripper changes and the last) predicted worse than this are dropped.
   double max_step_position_error = 0.012;  // metres
   double max_step_rotation_error = 0.15;   // radians
-  // A target is predicted from its nearest training sample instead of one offset when that has
-  // at most this fraction of the offset's leave-one-out error, over at least `min_exemplars`.
-  double nearest_neighbour_gain = 0.8;
+  // A target is predicted from its nearest training sample, or a ridge regression on its key
+  // reference's position, instead of one offset when that has at most this fraction of the
+  // offset's leave-one-out error, over at least `min_exemplars` samples.
+  double predictor_gain = 0.8;
   int min_exemplars = 5;
+  double ridge = 1e-4;  // m^2 per sample: the regression's shrinkage toward the mean offset
   std::string created_by;
 };
 
