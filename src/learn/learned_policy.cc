@@ -137,6 +137,12 @@ policy::PolicyReply LearnedPolicy::Act(const policy::Observation& observation) {
                                                                 : motion::MotionMode::kAuto;
   reply.action.goal_pose = *goal;
   last_goal_ = *goal;
+  if (std::getenv("DECOBENCH_LEARN_DEBUG")) {
+    fmt::print(stderr, "act {}/{} step {}: tcp {} -> {} gripper {} {}\n", skill.dataset,
+               skill.variation_name, step_, observation.tcp_pose.ToString(), action->ToString(),
+               step.gripper_open ? "open" : "closed",
+               step.ignore_collisions ? "contact" : "checked");
+  }
   reply.detail = fmt::format("{}/{} step {}/{}{}", skill.dataset, skill.variation_name,
                              step_ + 1, skill.steps.size(),
                              last_exemplar_rank_ > 0

@@ -554,13 +554,18 @@ SkillModel FitSkill(const std::vector<const Demo*>& demos, const TrainOptions& o
     double worst_score = 1.0;
     bool prev_open = start_state;
     bool referenced = false;  // a kept step before this one is placed relative to an object
+    // A kept step before this one checks collisions (a planned approach) or changes the
+    // gripper: contact moves before it are the previous skill's retreat.
+    bool approached = false;
     for (size_t j = 0, f = 0; j < steps; ++j) {
       if (!keep[j]) continue;
       const StepModel& st = fitted[f++];
       const bool change = st.gripper_open != prev_open;
       prev_open = st.gripper_open;
-      const bool leading = !referenced && st.action.position_mode == PositionMode::kTcp;
+      const bool leading = (!referenced && st.action.position_mode == PositionMode::kTcp) ||
+                           (!approached && st.ignore_collisions && !change);
       referenced = referenced || st.action.position_reference.has_value() || change;
+      approached = approached || !st.ignore_collisions || change;
       if (change || j + 1 == steps) continue;
       // The step before a gripper change is the pre-grasp (or pre-release) pose: worth keeping
       // even when it is predicted less precisely.
@@ -574,9 +579,14 @@ SkillModel FitSkill(const std::vector<const Demo*>& demos, const TrainOptions& o
                          st.action.offset.norm() < 0.004 &&
                          st.action.rotation_mode == RotationMode::kTcp &&
                          st.action.rotation.angularDistance(Eigen::Quaterniond::Identity()) < 0.05;
+      // Contact moves (the demonstrator ignored collisions: lowering, sweeping, pushing) are
+      // what the skill does, not waypoints of a path: kept even when they vary between
+      // demonstrations (a sweep's lane follows the dirt), predicted as well as the data allow.
+      if (st.ignore_collisions && options.keep_contact_moves) score = std::min(score, 0.999);
       if (pause) score = std::max(score, 1.0 + 1e-6);
-      // Moves relative to wherever the robot was before any object is referenced are the tail
-      // of the previous skill in the source demonstration (its retreat), not part of this skill.
+      // Moves relative to wherever the robot was before any object is referenced, and contact
+      // moves before the first approach, are the tail of the previous skill in the source
+      // demonstration (its retreat), not part of this skill.
       if (leading) score = std::max(score, 1.0 + 2e-6);
       if (score > worst_score) worst_score = score, worst = static_cast<int>(j);
     }

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <random>
 
@@ -189,6 +190,60 @@ TEST(LearnedPolicyTest, UnreachableNearestDemonstrationFallsBackToTheNextReachab
   EXPECT_NEAR(pose->position.z(), 0.87, 1e-9);
   // Plain prediction uses the nearest.
   EXPECT_NEAR(PredictPose(t, scene, TopDown({0.3, 0, 1.2}), &why)->position.z(), 2.77, 1e-9);
+}
+
+// Inserts keyframe `kf` at `index` of every demo (its observation: the demo's scene).
+std::vector<Demo> WithKeyframe(std::vector<Demo> demos, size_t index,
+                               const std::function<DemoKeyframe(const Demo&, std::mt19937&)>& kf) {
+  std::mt19937 rng(11);
+  for (Demo& d : demos) {
+    DemoKeyframe k = kf(d, rng);
+    k.after.segments = d.start.segments;
+    k.after.tcp = k.pose;
+    k.after.gripper_open = k.gripper_open;
+    d.keyframes.insert(d.keyframes.begin() + index, k);
+  }
+  return demos;
+}
+
+TEST(LearnedModelTest, LeadingContactMovesAreThePreviousSkillsRetreatAndDropped) {
+  // Before the approach, a retreat 20 cm above the crate that ignores collisions (the tail of
+  // the skill before this one in the source demonstration).
+  const auto demos = WithKeyframe(MakeDemos(12, 1, 0.15, "pick up the block"), 0,
+                                  [](const Demo& d, std::mt19937&) {
+                                    DemoKeyframe k;
+                                    k.pose = TopDown(d.start.segments[2].centroid +
+                                                     Eigen::Vector3d(0, 0, 0.2));
+                                    k.gripper_open = true;
+                                    k.ignore_collisions = true;
+                                    return k;
+                                  });
+  const LearnedModel model = TrainFromDemos(demos, {});
+  ASSERT_EQ(model.skills[0].steps.size(), 3u);
+  EXPECT_FALSE(model.skills[0].steps[0].ignore_collisions);
+  EXPECT_LT((model.skills[0].steps[0].action.offset - Eigen::Vector3d(0, 0, 0.08)).norm(), 0.01);
+}
+
+TEST(LearnedModelTest, ContactMovesAreKeptEvenWhenTheyVaryBetweenDemonstrations) {
+  // After the grasp, a push along x that the demonstrator made 0..12 cm long.
+  const auto demos = WithKeyframe(MakeDemos(12, 1, 0.15, "pick up the block"), 2,
+                                  [](const Demo& d, std::mt19937& rng) {
+                                    std::uniform_real_distribution<double> u(0.0, 0.12);
+                                    DemoKeyframe k;
+                                    k.pose = d.keyframes[1].pose;
+                                    k.pose.position.x() += u(rng);
+                                    k.gripper_open = false;
+                                    k.ignore_collisions = true;
+                                    return k;
+                                  });
+  int contact = 0;
+  for (const StepModel& st : TrainFromDemos(demos, {}).skills[0].steps) contact += st.ignore_collisions;
+  EXPECT_EQ(contact, 1);
+  TrainOptions drop;
+  drop.keep_contact_moves = false;
+  contact = 0;
+  for (const StepModel& st : TrainFromDemos(demos, drop).skills[0].steps) contact += st.ignore_collisions;
+  EXPECT_EQ(contact, 0);
 }
 
 TEST(LearnedModelTest, RetrainingOnDifferentDataChangesThePredictions) {

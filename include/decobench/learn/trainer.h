@@ -54,6 +54,8 @@ struct TrainOptions {
   // offset's leave-one-out error, over at least `min_exemplars` samples.
   double predictor_gain = 0.8;
   int min_exemplars = 5;
+  // Steps that ignore collisions (contact moves) are never dropped for their error.
+  bool keep_contact_moves = true;
   double ridge = 1e-4;  // m^2 per sample: the regression's shrinkage toward the mean offset
   std::string created_by;
 };
