@@ -29,6 +29,32 @@ double MatchDistance(const PoseTarget& t, const std::vector<Segment>& segments) 
 
 }  // namespace
 
+bool CartesianLineFeasible(robot::Kinematics& kinematics, const Pose& from, const Pose& to,
+                           const std::array<double, 7>& joints) {
+  // The executor's line (5 mm steps, one DLS attempt from the previous waypoint, a retry with the
+  // null-space pull, no joint jump above 0.3 rad), without the collision check.
+  const double distance = (to.position - from.position).norm();
+  const double angle = from.orientation.angularDistance(to.orientation);
+  const int n = std::max(1, static_cast<int>(std::ceil(std::max(distance / 0.005, angle / 0.05))));
+  robot::IkOptions ik;
+  ik.null_space_gain = 0.0;
+  ik.max_attempts = 1;
+  robot::IkOptions retry;
+  retry.max_attempts = 1;
+  retry.max_iterations = 400;
+  robot::ArmConfig q;
+  for (int i = 0; i < robot::kArmDof; ++i) q[i] = joints[i];
+  q = q.cwiseMax(robot::PandaLimits::Lower()).cwiseMin(robot::PandaLimits::Upper());
+  for (int i = 1; i <= n; ++i) {
+    const Pose p = Interpolate(from, to, static_cast<double>(i) / n);
+    robot::IkResult r = kinematics.Solve(p, q, ik);
+    if (!r.ok()) r = kinematics.Solve(p, q, retry);
+    if (!r.ok() || (r.q - q).cwiseAbs().maxCoeff() > 0.3) return false;
+    q = r.q;
+  }
+  return true;
+}
+
 LearnedPolicy::LearnedPolicy(std::shared_ptr<const LearnedModel> model,
                              LearnedPolicyOptions options)
     : model_(std::move(model)), options_(options), index_(*model_) {}
@@ -135,6 +161,15 @@ policy::PolicyReply LearnedPolicy::Act(const policy::Observation& observation) {
   const double distance = (action->position - observation.tcp_pose.position).norm();
   reply.action.mode = step.ignore_collisions && distance <= 0.3 ? motion::MotionMode::kLinear
                                                                 : motion::MotionMode::kAuto;
+  // A line the arm cannot follow from here (a joint limit, a jump) is left to the executor's
+  // joint-space move instead of failing (the robot's own kinematics: proprioception-side).
+  bool line_replaced = false;
+  if (reply.action.mode == motion::MotionMode::kLinear && options_.check_lines &&
+      !CartesianLineFeasible(*kinematics_, observation.tcp_pose, *action,
+                             observation.joint_positions)) {
+    reply.action.mode = motion::MotionMode::kAuto;
+    line_replaced = true;
+  }
   reply.action.goal_pose = *goal;
   last_goal_ = *goal;
   if (std::getenv("DECOBENCH_LEARN_DEBUG")) {
@@ -143,12 +178,13 @@ policy::PolicyReply LearnedPolicy::Act(const policy::Observation& observation) {
                step.gripper_open ? "open" : "closed",
                step.ignore_collisions ? "contact" : "checked");
   }
-  reply.detail = fmt::format("{}/{} step {}/{}{}", skill.dataset, skill.variation_name,
+  reply.detail = fmt::format("{}/{} step {}/{}{}{}", skill.dataset, skill.variation_name,
                              step_ + 1, skill.steps.size(),
                              last_exemplar_rank_ > 0
-                                 ? fmt::format(" (nearest reachable demonstration: #{})",
+                                 ? fmt::format(" (reachable candidate #{})",
                                                last_exemplar_rank_ + 1)
-                                 : "");
+                                 : "",
+                             line_replaced ? " (no Cartesian line from here: joint move)" : "");
   ++step_;
   return reply;
 }

@@ -246,6 +246,20 @@ TEST(LearnedModelTest, ContactMovesAreKeptEvenWhenTheyVaryBetweenDemonstrations)
   EXPECT_EQ(contact, 0);
 }
 
+TEST(LearnedPolicyTest, CartesianLineCheckFollowsTheArmsReach) {
+  robot::Kinematics kinematics;
+  const std::array<double, 7> home = {0, -0.785, 0, -2.356, 0, 1.571, 0.785};
+  robot::ArmConfig q;
+  for (int i = 0; i < 7; ++i) q[i] = home[i];
+  const Pose start = kinematics.ForwardTcp(q);
+  Pose down = start;
+  down.position.z() -= 0.1;
+  EXPECT_TRUE(CartesianLineFeasible(kinematics, start, down, home));
+  Pose far = start;
+  far.position.x() += 1.5;  // beyond the arm's reach
+  EXPECT_FALSE(CartesianLineFeasible(kinematics, start, far, home));
+}
+
 TEST(LearnedModelTest, RetrainingOnDifferentDataChangesThePredictions) {
   const LearnedModel low = TrainFromDemos(MakeDemos(10, 2, 0.10, "pick up the block"), {});
   const LearnedModel high = TrainFromDemos(MakeDemos(10, 2, 0.25, "pick up the block"), {});

@@ -26,6 +26,9 @@ struct LearnedPolicyOptions {
   // A nearest-neighbour action the arm cannot reach (the robot's own IK, from the observed
   // joints) is replaced by the next nearest training sample's, trying this many in all.
   int reachability_candidates = 64;
+  // A contact move the arm cannot follow as a Cartesian line from the observed joints is sent
+  // as a joint-space move (kAuto) instead.
+  bool check_lines = false;  // measured: turns line breaks into joint moves that collide
 };
 
 // Not thread-safe; one per simulation. The model may be shared between policies.
@@ -61,6 +64,11 @@ class LearnedPolicy : public policy::Policy {
   int last_exemplar_rank_ = 0;  // which nearest sample the last action used (0 = the nearest)
 
 };
+
+// True when the executor's Cartesian line from `from` to `to` has IK solutions all along from
+// the joints `joints` (same steps and jump limit as motion::KeyframeExecutor; no collisions).
+bool CartesianLineFeasible(robot::Kinematics& kinematics, const Pose& from, const Pose& to,
+                           const std::array<double, 7>& joints);
 
 // The prediction of a nearest-neighbour `target` from the nearest of its first `candidates`
 // exemplars whose pose `kinematics` reaches from the joints `seed`, else from the nearest one
