@@ -1,9 +1,11 @@
 #include <decobench/learn/learned_policy.h>
+#include <decobench/render/png_io.h>
 #include <decobench/robot/kinematics.h>
 
 #include <fmt/format.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <stdexcept>
 
 namespace decobench::learn {
@@ -135,6 +137,15 @@ policy::PolicyReply LearnedPolicy::Act(const policy::Observation& observation) {
     reply.detail = fmt::format("{}: holding after its {} steps", skill.dataset, skill.steps.size());
     ++step_;
     return reply;
+  }
+  if (const char* dir = std::getenv("DECOBENCH_LEARN_FRAMES")) {
+    // Debugging aid: the first camera's image before every action.
+    static int frame_counter = 0;
+    const render::CameraFrame& c = observation.cameras.front();
+    render::WriteRgbPng(std::filesystem::path(dir) / fmt::format("{:04d}_{}_step{}.png",
+                                                                frame_counter++, skill.dataset,
+                                                                step_),
+                        c.rgb, c.width, c.height);
   }
   const StepModel& step = skill.steps[step_];
   for (const PoseTarget* t : {&step.action, &step.goal}) {
