@@ -73,8 +73,10 @@ target_link_libraries(decobench_deco PUBLIC CURL::libcurl nlohmann_json::nlohman
 # The remote policy's codec uses Debian's header-only msgpack-cxx (target msgpackc-cxx).
 find_package(msgpack CONFIG REQUIRED)
 decobench_room(policy DEPS decobench_deco decobench_demo decobench_render decobench_task decobench_dataset msgpackc-cxx)
-decobench_room(eval DEPS decobench_parallel decobench_decompose decobench_policy decobench_deco decobench_demo decobench_task nlohmann_json::nlohmann_json)
-decobench_room(cli DEPS decobench_parallel decobench_eval decobench_policy decobench_decompose decobench_deco decobench_demo decobench_motion decobench_render decobench_dataset decobench_task CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The learned reference policy: segmented point clouds → object-centric keyframes.
+decobench_room(learn DEPS decobench_policy decobench_dataset decobench_render decobench_sim nlohmann_json::nlohmann_json)
+decobench_room(eval DEPS decobench_parallel decobench_learn decobench_decompose decobench_policy decobench_deco decobench_demo decobench_task nlohmann_json::nlohmann_json)
+decobench_room(cli DEPS decobench_parallel decobench_eval decobench_learn decobench_policy decobench_decompose decobench_deco decobench_demo decobench_motion decobench_render decobench_dataset decobench_task CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(decobench src/cli_main/main.cc)
 target_link_libraries(decobench PRIVATE decobench_cli)

@@ -3,17 +3,20 @@
 #   1. renders every scene's four cameras                      -> out/render/<scene>/
 #   2. generates the training demonstrations and decomposes    -> out/trainset/{demos,atomic}/
 #      them into the 10 atomic datasets + instruction library     (scripts/make_training_set.sh)
-#   3. evaluates the oracle atomic-skill policy alone and with -> out/eval/episodes.jsonl,
-#      DeCo on the 12 (+1) long-horizon tasks and the atomic      results/eval_*.{md,csv,tex}
-#      tasks, and writes the paper-shaped tables
-#   4. refreshes the performance figures                        -> results/perf*.md
+#   3. trains the learned reference policy on the atomic      -> out/model_<preset>.json
+#      datasets                                                   (decobench train)
+#   4. evaluates the oracle atomic-skill policy and the        -> out/eval_<preset>*/episodes.jsonl,
+#      learned policy, each alone and with DeCo, on the 12 (+1)   results/eval_<preset>_*.{md,csv,tex}
+#      long-horizon tasks and the atomic tasks, and writes the
+#      paper-shaped tables
+#   5. refreshes the performance figures                        -> results/perf*.md
 # DECOBENCH_PRESET=quick (default) keeps it to minutes; DECOBENCH_PRESET=paper runs the paper's
 # protocol (50 demonstrations per atomic task; 20 episodes x 3 seeds per task).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 preset=${DECOBENCH_PRESET:-quick}
 case $preset in
-  quick) demos=3 episodes=2 seeds=3 ;;
+  quick) demos=3 episodes=1 seeds=2 ;;
   paper) demos=50 episodes=20 seeds=3 ;;
   *) echo "run.sh: DECOBENCH_PRESET must be quick or paper, got '$preset'" >&2; exit 2 ;;
 esac
@@ -28,9 +31,13 @@ if [[ -f scripts/make_training_set.sh ]]; then
 fi
 ./build/decobench eval --policy oracle --deco both --tasks long_horizon,atomic \
   --episodes "$episodes" --seeds "$seeds" --out "out/eval_$preset" --tables "results/eval_$preset"
+./build/decobench train --data out/trainset/atomic --out "out/model_$preset.json"
+./build/decobench eval --policy "learned:out/model_$preset.json" --policy-name learned \
+  --deco both --tasks long_horizon,atomic --episodes "$episodes" --seeds "$seeds" \
+  --out "out/eval_${preset}_learned" --tables "results/eval_${preset}_learned"
 # The companion benchmarks first: perf_report quotes their verdicts.
 ./build/bench/eval_bench --out results/perf_eval.md
 ./build/bench/decompose_bench --out results/perf_decompose.md
 { echo "Produced by \`build/bench/chaining_bench\` (scripts/run.sh)."; echo; ./build/bench/chaining_bench; } > results/perf_chaining.md
 ./build/bench/perf_report --out results/perf.md
-echo "run.sh: tables in results/eval_${preset}_{long_horizon,atomic}.{md,csv,tex}, figures in results/perf.md"
+echo "run.sh: tables in results/eval_${preset}{,_learned}_{long_horizon,atomic}.{md,csv,tex}, figures in results/perf.md"

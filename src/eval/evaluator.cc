@@ -2,6 +2,7 @@
 #include <decobench/deco/vlm_planner.h>
 #include <decobench/demo/generator.h>
 #include <decobench/eval/evaluator.h>
+#include <decobench/learn/learned_policy.h>
 #include <decobench/parallel/worker_pool.h>
 #include <decobench/policy/oracle_policy.h>
 #include <decobench/policy/remote_policy.h>
@@ -53,8 +54,14 @@ PolicyFactory MakePolicyFactory(const std::string& name, const task::TaskRegistr
       return std::make_unique<policy::RemotePolicy>(config);
     };
   }
+  if (name.rfind("learned:", 0) == 0) {
+    // Loaded once here; every simulation's policy (and every forked worker) shares the model.
+    auto model = std::make_shared<const learn::LearnedModel>(learn::LoadModel(name.substr(8)));
+    return [model](const sim::Simulation&) { return std::make_unique<learn::LearnedPolicy>(model); };
+  }
   throw std::invalid_argument(fmt::format(
-      "--policy '{}': unknown policy; known: oracle, remote:ws://HOST:PORT[?timeout=S&retries=N]",
+      "--policy '{}': unknown policy; known: oracle, learned:MODEL_FILE, "
+      "remote:ws://HOST:PORT[?timeout=S&retries=N]",
       name));
 }
 
