@@ -11,6 +11,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace decobench::learn {
@@ -552,7 +553,93 @@ LearnedModel LoadModel(const std::filesystem::path& path) {
   return ParseModel(buffer.str(), path.string());
 }
 
+namespace {
+
+double Cosine(const std::vector<std::pair<int, double>>& v,
+              const std::vector<std::pair<int, double>>& u) {
+  double dot = 0.0;
+  size_t a = 0, b = 0;
+  while (a < v.size() && b < u.size()) {
+    if (v[a].first == u[b].first) {
+      dot += v[a++].second * u[b++].second;
+    } else if (v[a].first < u[b].first) {
+      ++a;
+    } else {
+      ++b;
+    }
+  }
+  return dot;
+}
+
+bool Contains(const std::vector<std::string>& sorted, const std::string& w) {
+  return std::binary_search(sorted.begin(), sorted.end(), w);
+}
+
+}  // namespace
+
+void InstructionIndex::TfIdf::Fit(const std::vector<std::vector<std::string>>& docs) {
+  std::map<std::string, int> df;
+  for (const auto& d : docs) {
+    std::vector<std::string> uniq = d;
+    std::sort(uniq.begin(), uniq.end());
+    uniq.erase(std::unique(uniq.begin(), uniq.end()), uniq.end());
+    for (const std::string& w : uniq) ++df[w];
+  }
+  vocabulary.clear();
+  idf.clear();
+  for (const auto& [w, n] : df) {
+    vocabulary.push_back(w);
+    idf.push_back(std::log((1.0 + docs.size()) / (1.0 + n)) + 1.0);
+  }
+}
+
+std::vector<std::pair<int, double>> InstructionIndex::TfIdf::Vector(
+    const std::vector<std::string>& tokens) const {
+  std::map<int, double> tf;
+  for (const std::string& w : tokens) {
+    auto it = std::lower_bound(vocabulary.begin(), vocabulary.end(), w);
+    if (it == vocabulary.end() || *it != w) continue;
+    const int i = static_cast<int>(it - vocabulary.begin());
+    tf[i] += idf[i];
+  }
+  double norm = 0.0;
+  for (const auto& [i, v] : tf) norm += v * v;
+  norm = std::sqrt(norm);
+  std::vector<std::pair<int, double>> out;
+  for (const auto& [i, v] : tf) out.emplace_back(i, v / norm);
+  return out;
+}
+
+std::vector<std::string> InstructionIndex::Strip(const std::vector<std::string>& tokens) const {
+  std::vector<std::string> out;
+  for (const std::string& w : tokens) {
+    if (!Contains(variation_words_, w)) out.push_back(w);
+  }
+  return out;
+}
+
 InstructionIndex::InstructionIndex(const LearnedModel& model) {
+  // Variation words: the words of the variation labels of the datasets with several
+  // variations ("top", "strawberry", "jello"; labels of the training set).
+  std::map<std::string, int> variations_of;
+  for (const SkillModel& skill : model.skills) ++variations_of[skill.dataset];
+  skill_specific_.assign(model.skills.size(), {});
+  skill_dataset_.clear();
+  std::set<std::string> all_specific;
+  for (size_t k = 0; k < model.skills.size(); ++k) {
+    const SkillModel& skill = model.skills[k];
+    skill_dataset_.push_back(skill.dataset);
+    if (variations_of[skill.dataset] < 2) continue;
+    std::string name = skill.variation_name;
+    std::replace(name.begin(), name.end(), '_', ' ');
+    for (const std::string& w : policy::InstructionTokens(name)) {
+      skill_specific_[k].push_back(w);
+      all_specific.insert(w);
+    }
+    std::sort(skill_specific_[k].begin(), skill_specific_[k].end());
+  }
+  variation_words_.assign(all_specific.begin(), all_specific.end());
+
   std::map<std::string, int> vocab;
   std::vector<std::vector<std::string>> docs;
   for (size_t s = 0; s < model.skills.size(); ++s) {
@@ -575,6 +662,10 @@ InstructionIndex::InstructionIndex(const LearnedModel& model) {
     idf_.push_back(std::log((1.0 + docs.size()) / (1.0 + n)) + 1.0);
   }
   for (const std::string& text : texts_) vectors_.push_back(Vectorize(text));
+  std::vector<std::vector<std::string>> stripped;
+  for (const auto& d : docs) stripped.push_back(Strip(d));
+  stripped_.Fit(stripped);
+  for (const auto& d : stripped) stripped_vectors_.push_back(stripped_.Vector(d));
 }
 
 std::vector<std::pair<int, double>> InstructionIndex::Vectorize(const std::string& text) const {
@@ -605,22 +696,42 @@ InstructionIndex::Match InstructionIndex::Find(const std::string& instruction) c
       return m;
     }
   }
+  const std::vector<std::string> tokens = policy::InstructionTokens(instruction);
+  // 1. What to do: the dataset of the most similar training instruction, variation words left
+  //    out (falls back to the full words when the stripped instruction shares none).
+  const auto sv = stripped_.Vector(Strip(tokens));
   const auto v = Vectorize(instruction);
-  for (size_t i = 0; i < vectors_.size(); ++i) {
-    double dot = 0.0;
-    size_t a = 0, b = 0;
-    const auto& u = vectors_[i];
-    while (a < v.size() && b < u.size()) {
-      if (v[a].first == u[b].first) {
-        dot += v[a++].second * u[b++].second;
-      } else if (v[a].first < u[b].first) {
-        ++a;
-      } else {
-        ++b;
-      }
+  std::string dataset;
+  double best = 0.0;
+  for (size_t i = 0; i < texts_.size(); ++i) {
+    const double c = Cosine(sv, stripped_vectors_[i]);
+    if (c > best + 1e-12) best = c, dataset = skill_dataset_[skills_[i]];
+  }
+  if (dataset.empty()) {
+    for (size_t i = 0; i < texts_.size(); ++i) {
+      const double c = Cosine(v, vectors_[i]);
+      if (c > best + 1e-12) best = c, dataset = skill_dataset_[skills_[i]];
     }
-    if (dot > m.score + 1e-12) {
-      m.score = dot;
+  }
+  if (dataset.empty()) return m;  // no word in common with any training instruction
+  // 2. Which variation: those whose label words the instruction names (all of them); among
+  //    several (or none), the nearest training instruction (full words) decides.
+  std::set<int> named;
+  for (size_t s = 0; s < skill_dataset_.size(); ++s) {
+    if (skill_dataset_[s] != dataset || skill_specific_[s].empty()) continue;
+    bool all = true;
+    for (const std::string& w : skill_specific_[s]) {
+      all = all && std::find(tokens.begin(), tokens.end(), w) != tokens.end();
+    }
+    if (all) named.insert(static_cast<int>(s));
+  }
+  m.score = 0.0;
+  for (size_t i = 0; i < texts_.size(); ++i) {
+    if (skill_dataset_[skills_[i]] != dataset) continue;
+    if (!named.empty() && !named.count(skills_[i])) continue;
+    const double c = Cosine(v, vectors_[i]);
+    if (m.skill < 0 || c > m.score + 1e-12) {
+      m.score = c;
       m.skill = skills_[i];
       m.nearest = texts_[i];
     }

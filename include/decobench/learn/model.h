@@ -166,8 +166,14 @@ Eigen::Quaterniond Flipped(const Eigen::Quaterniond& q);
 // Angle between two gripper orientations, taking the symmetry into account.
 double GripperAngle(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b);
 
-// Maps instructions to skills: an exact (case- and space-insensitive) match, else the highest
-// TF-IDF cosine similarity over the training instructions' tokens (policy::InstructionTokens).
+// Maps instructions to skills: an exact (case- and space-insensitive) match, else in two levels
+// learned from the training set: the dataset (what to do) by the highest TF-IDF cosine
+// similarity with the variation words left out, then the variation (which drawer, which
+// grocery) among those whose label words the instruction names, by the full TF-IDF similarity.
+// Variation words: the words of the training set's variation labels of datasets with several
+// variations ("top", "strawberry jello"). An unseen paraphrase of one variation ("open the top
+// drawer" when only "open the bottom drawer" was trained with that wording) thus maps to the
+// right dataset and variation.
 class InstructionIndex {
  public:
   explicit InstructionIndex(const LearnedModel& model);
@@ -186,6 +192,20 @@ class InstructionIndex {
   std::vector<std::string> vocabulary_;
   std::vector<double> idf_;
   std::vector<std::pair<int, double>> Vectorize(const std::string& text) const;
+
+  // TF-IDF over token lists (the stripped instructions of the dataset level).
+  struct TfIdf {
+    std::vector<std::string> vocabulary;  // sorted
+    std::vector<double> idf;
+    void Fit(const std::vector<std::vector<std::string>>& docs);
+    std::vector<std::pair<int, double>> Vector(const std::vector<std::string>& tokens) const;
+  };
+  std::vector<std::string> Strip(const std::vector<std::string>& tokens) const;
+  std::vector<std::string> variation_words_;               // sorted, of every dataset
+  std::vector<std::vector<std::string>> skill_specific_;   // per skill, sorted
+  std::vector<std::string> skill_dataset_;                 // per skill
+  TfIdf stripped_;
+  std::vector<std::vector<std::pair<int, double>>> stripped_vectors_;  // per training text
 };
 
 }  // namespace decobench::learn
