@@ -294,6 +294,51 @@ TEST(LearnedModelTest, UnknownWordingMapsToTheNearestTrainedInstruction) {
   EXPECT_EQ(index.Find("xyzzy").skill, -1);
 }
 
+TEST(LearnedModelTest, UnseenParaphraseOfOneVariationMapsToItsDatasetAndVariation) {
+  // As in the decomposed drawer datasets: each variation carries only some of the paraphrases.
+  struct Group {
+    const char* dataset;
+    int variation;
+    const char* name;
+    std::vector<const char*> instructions;
+  };
+  const std::vector<Group> groups = {
+      {"open_drawer", 0, "bottom", {"open the bottom drawer", "pull out the bottom drawer of the chest"}},
+      {"open_drawer", 2, "top", {"pull out the top drawer of the chest", "slide the top drawer out"}},
+      {"put_in_opened_drawer", 0, "bottom",
+       {"put the block in the bottom drawer",
+        "move the block from the top of the chest into the bottom drawer"}},
+      {"put_in_opened_drawer", 2, "top", {"place the block into the open top drawer"}},
+  };
+  std::vector<Demo> demos;
+  unsigned seed = 20;
+  for (const Group& g : groups) {
+    for (const char* text : g.instructions) {
+      for (Demo& d : MakeDemos(2, seed++, 0.1, text)) {
+        d.dataset = g.dataset;
+        d.variation = g.variation;
+        d.variation_name = g.name;
+        demos.push_back(d);
+      }
+    }
+  }
+  const LearnedModel model = TrainFromDemos(demos, {});
+  const InstructionIndex index(model);
+  auto skill = [&](const std::string& text) {
+    const auto m = index.Find(text);
+    if (m.skill < 0) return std::string("none");
+    return model.skills[m.skill].dataset + "/" + model.skills[m.skill].variation_name;
+  };
+  // Nearest by plain TF-IDF would be "place the block into the open top drawer".
+  EXPECT_EQ(skill("open the top drawer"), "open_drawer/top");
+  EXPECT_EQ(skill("slide the bottom drawer out"), "open_drawer/bottom");
+  EXPECT_EQ(skill("put the block in the top drawer"), "put_in_opened_drawer/top");
+  // Naming two drawers ("from the top of the chest into the bottom drawer"): the nearest wording.
+  EXPECT_EQ(skill("move the block from the top of the chest into the bottom drawer"),
+            "put_in_opened_drawer/bottom");
+  EXPECT_EQ(skill("place the block into the open bottom drawer"), "put_in_opened_drawer/bottom");
+}
+
 TEST(LearnedModelTest, SavesAndLoadsTheSameModel) {
   const LearnedModel model = TrainFromDemos(MakeDemos(6, 5, 0.15, "pick up the block"), {});
   const fs::path file = fs::path(testing::TempDir()) / "learned_model_roundtrip.json";
