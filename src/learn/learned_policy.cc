@@ -1,7 +1,6 @@
 #include <decobench/learn/learned_policy.h>
 #include <decobench/render/png_io.h>
 #include <decobench/robot/kinematics.h>
-
 #include <fmt/format.h>
 
 #include <cstdlib>
@@ -89,8 +88,8 @@ std::optional<Pose> ReachablePrediction(const PoseTarget& target,
     if (!first) first = p;
     const bool ok = kinematics.Solve(*p, q0, ik).ok();
     if (debug) {
-      fmt::print(stderr, "reach check #{} (candidate {}): {} -> {}\n", r, order[r],
-                 p->ToString(), ok ? "reachable" : "unreachable");
+      fmt::print(stderr, "reach check #{} (candidate {}): {} -> {}\n", r, order[r], p->ToString(),
+                 ok ? "reachable" : "unreachable");
     }
     if (ok) {
       if (rank) *rank = static_cast<int>(r);
@@ -142,18 +141,19 @@ policy::PolicyReply LearnedPolicy::Act(const policy::Observation& observation) {
     // Debugging aid: the first camera's image before every action.
     static int frame_counter = 0;
     const render::CameraFrame& c = observation.cameras.front();
-    render::WriteRgbPng(std::filesystem::path(dir) / fmt::format("{:04d}_{}_step{}.png",
-                                                                frame_counter++, skill.dataset,
-                                                                step_),
-                        c.rgb, c.width, c.height);
+    render::WriteRgbPng(
+        std::filesystem::path(dir) /
+            fmt::format("{:04d}_{}_step{}.png", frame_counter++, skill.dataset, step_),
+        c.rgb, c.width, c.height);
   }
   const StepModel& step = skill.steps[step_];
   for (const PoseTarget* t : {&step.action, &step.goal}) {
     const double d = MatchDistance(*t, segments);
     if (d > options_.max_match_distance) {
-      return Error(fmt::format("{} step {}: no segment resembles the reference (distance {:.0f} "
-                               "> {:.0f})",
-                               skill.dataset, step_, d, options_.max_match_distance));
+      return Error(
+          fmt::format("{} step {}: no segment resembles the reference (distance {:.0f} "
+                      "> {:.0f})",
+                      skill.dataset, step_, d, options_.max_match_distance));
     }
   }
   std::string why;
@@ -189,13 +189,11 @@ policy::PolicyReply LearnedPolicy::Act(const policy::Observation& observation) {
                step.gripper_open ? "open" : "closed",
                step.ignore_collisions ? "contact" : "checked");
   }
-  reply.detail = fmt::format("{}/{} step {}/{}{}{}", skill.dataset, skill.variation_name,
-                             step_ + 1, skill.steps.size(),
-                             last_exemplar_rank_ > 0
-                                 ? fmt::format(" (reachable candidate #{})",
-                                               last_exemplar_rank_ + 1)
-                                 : "",
-                             line_replaced ? " (no Cartesian line from here: joint move)" : "");
+  reply.detail = fmt::format(
+      "{}/{} step {}/{}{}{}", skill.dataset, skill.variation_name, step_ + 1, skill.steps.size(),
+      last_exemplar_rank_ > 0 ? fmt::format(" (reachable candidate #{})", last_exemplar_rank_ + 1)
+                              : "",
+      line_replaced ? " (no Cartesian line from here: joint move)" : "");
   ++step_;
   return reply;
 }

@@ -1,16 +1,14 @@
 #include <decobench/learn/model.h>
 #include <decobench/policy/oracle_policy.h>
-
 #include <fmt/format.h>
 #include <unistd.h>
-
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
@@ -64,8 +62,8 @@ json TargetJson(const PoseTarget& t) {
           {"exemplars", ExemplarsJson(t.exemplars)},
           {"key_mean", Vec(t.key_mean)},
           {"linear", t.has_linear ? Vec(Eigen::Map<const Eigen::Matrix<double, 24, 1>>(
-                                       Eigen::Matrix<double, 4, 6>(t.linear.transpose()).data()))
-                                 : json(nullptr)}};
+                                        Eigen::Matrix<double, 4, 6>(t.linear.transpose()).data()))
+                                  : json(nullptr)}};
 }
 
 // Reads fields of a JSON object, naming the file and the path of every missing or wrong field.
@@ -84,9 +82,7 @@ class Reader {
     if (it == j_.end()) Fail(field, "missing");
     return *it;
   }
-  Reader Child(const std::string& field) const {
-    return Reader(label_, Sub(field), Get(field));
-  }
+  Reader Child(const std::string& field) const { return Reader(label_, Sub(field), Get(field)); }
   std::string Sub(const std::string& field) const {
     return path_.empty() ? field : path_ + "." + field;
   }
@@ -174,8 +170,7 @@ RotationMode ParseRotationMode(const Reader& r) {
   for (RotationMode m : {RotationMode::kWorld, RotationMode::kTcp, RotationMode::kSegmentYaw}) {
     if (s == RotationModeName(m)) return m;
   }
-  r.Fail("mode",
-         fmt::format("unknown rotation mode '{}' (expected world, tcp, segment_yaw)", s));
+  r.Fail("mode", fmt::format("unknown rotation mode '{}' (expected world, tcp, segment_yaw)", s));
 }
 
 PoseTarget ReadTarget(const Reader& r) {
@@ -187,8 +182,8 @@ PoseTarget ReadTarget(const Reader& r) {
   const bool needs_p =
       t.position_mode == PositionMode::kSegment || t.position_mode == PositionMode::kSegmentYaw;
   if (needs_p != t.position_reference.has_value()) {
-    p.Fail("reference", needs_p ? "missing: a segment mode needs a reference"
-                                : "must be null for this mode");
+    p.Fail("reference",
+           needs_p ? "missing: a segment mode needs a reference" : "must be null for this mode");
   }
   t.position_yaw_center = p.Number("yaw_center");
   t.position_error = p.Number("error_m");
@@ -198,8 +193,8 @@ PoseTarget ReadTarget(const Reader& r) {
   t.rotation_reference = ReadMatcher(q, "reference");
   const bool needs_q = t.rotation_mode == RotationMode::kSegmentYaw;
   if (needs_q != t.rotation_reference.has_value()) {
-    q.Fail("reference", needs_q ? "missing: a segment mode needs a reference"
-                                : "must be null for this mode");
+    q.Fail("reference",
+           needs_q ? "missing: a segment mode needs a reference" : "must be null for this mode");
   }
   t.rotation_yaw_center = q.Number("yaw_center");
   t.world_mean = q.Quaternion("world_mean_xyzw");
@@ -273,19 +268,26 @@ std::string Normalize(const std::string& s) {
 
 const char* PositionModeName(PositionMode mode) {
   switch (mode) {
-    case PositionMode::kWorld: return "world";
-    case PositionMode::kTcp: return "tcp";
-    case PositionMode::kSegment: return "segment";
-    case PositionMode::kSegmentYaw: return "segment_yaw";
+    case PositionMode::kWorld:
+      return "world";
+    case PositionMode::kTcp:
+      return "tcp";
+    case PositionMode::kSegment:
+      return "segment";
+    case PositionMode::kSegmentYaw:
+      return "segment_yaw";
   }
   return "?";
 }
 
 const char* RotationModeName(RotationMode mode) {
   switch (mode) {
-    case RotationMode::kWorld: return "world";
-    case RotationMode::kTcp: return "tcp";
-    case RotationMode::kSegmentYaw: return "segment_yaw";
+    case RotationMode::kWorld:
+      return "world";
+    case RotationMode::kTcp:
+      return "tcp";
+    case RotationMode::kSegmentYaw:
+      return "segment_yaw";
   }
   return "?";
 }
@@ -327,9 +329,12 @@ double GripperAngle(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
 
 const char* PredictorName(Predictor predictor) {
   switch (predictor) {
-    case Predictor::kSingle: return "single";
-    case Predictor::kNearest: return "nearest";
-    case Predictor::kLinear: return "linear";
+    case Predictor::kSingle:
+      return "single";
+    case Predictor::kNearest:
+      return "nearest";
+    case Predictor::kLinear:
+      return "linear";
   }
   return "?";
 }
@@ -402,8 +407,12 @@ std::optional<Pose> PredictPose(const PoseTarget& target, const std::vector<Segm
   };
   Pose out;
   switch (t.position_mode) {
-    case PositionMode::kWorld: out.position = t.offset; break;
-    case PositionMode::kTcp: out.position = tcp.position + t.offset; break;
+    case PositionMode::kWorld:
+      out.position = t.offset;
+      break;
+    case PositionMode::kTcp:
+      out.position = tcp.position + t.offset;
+      break;
     case PositionMode::kSegment:
     case PositionMode::kSegmentYaw: {
       const Segment* s = find(*t.position_reference, "position");
@@ -419,8 +428,12 @@ std::optional<Pose> PredictPose(const PoseTarget& target, const std::vector<Segm
   }
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
   switch (t.rotation_mode) {
-    case RotationMode::kWorld: q = t.rotation; break;
-    case RotationMode::kTcp: q = tcp.orientation * t.rotation; break;
+    case RotationMode::kWorld:
+      q = t.rotation;
+      break;
+    case RotationMode::kTcp:
+      q = tcp.orientation * t.rotation;
+      break;
     case RotationMode::kSegmentYaw: {
       const Segment* s = find(*t.rotation_reference, "rotation");
       if (!s) return std::nullopt;
@@ -480,8 +493,8 @@ void SaveModel(const LearnedModel& model, const std::filesystem::path& path) {
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
     std::filesystem::remove(tmp);
-    throw std::runtime_error(fmt::format("{}: cannot rename into place: {}", path.string(),
-                                         ec.message()));
+    throw std::runtime_error(
+        fmt::format("{}: cannot rename into place: {}", path.string(), ec.message()));
   }
 }
 

@@ -1,11 +1,10 @@
 #include <decobench/dataset/dataset_reader.h>
 #include <decobench/learn/trainer.h>
-
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -19,9 +18,9 @@ struct Sample {
   Pose target;
 };
 
-constexpr double kErrorCap = 0.15;     // metres: one wrong pick must not dominate a mean
-constexpr double kAngleCap = 1.0;      // radians
-constexpr int kYawCenters = 24;        // grid over [0, pi) for the yaw window's centre
+constexpr double kErrorCap = 0.15;  // metres: one wrong pick must not dominate a mean
+constexpr double kAngleCap = 1.0;   // radians
+constexpr int kYawCenters = 24;     // grid over [0, pi) for the yaw window's centre
 // Preference for the simpler explanation when two fit about equally well.
 constexpr double kPositionComplexity[] = {0.0, 0.0005, 0.001, 0.0015};  // world tcp seg seg_yaw
 constexpr double kRotationComplexity[] = {0.0, 0.005, 0.01};            // world tcp seg_yaw
@@ -108,8 +107,10 @@ PositionFit FitPosition(const std::vector<Sample>& samples,
   auto offset_of = [&](size_t i) -> std::optional<Eigen::Vector3d> {
     const Eigen::Vector3d& t = samples[i].target.position;
     switch (mode) {
-      case PositionMode::kWorld: return t;
-      case PositionMode::kTcp: return t - samples[i].obs->tcp.position;
+      case PositionMode::kWorld:
+        return t;
+      case PositionMode::kTcp:
+        return t - samples[i].obs->tcp.position;
       case PositionMode::kSegment:
         if (!picks[i]) return std::nullopt;
         return t - picks[i]->centroid;
@@ -134,7 +135,8 @@ PositionFit FitPosition(const std::vector<Sample>& samples,
   fit.offset = MedianVector(offsets);
   fit.per = per;
   std::vector<double> errors;
-  for (const auto& o : per) errors.push_back(o ? std::min((*o - fit.offset).norm(), kErrorCap) : kErrorCap);
+  for (const auto& o : per)
+    errors.push_back(o ? std::min((*o - fit.offset).norm(), kErrorCap) : kErrorCap);
   fit.error = TrimmedMean(errors);
   fit.score = fit.error + kPositionComplexity[static_cast<int>(mode)];
   // Among references that fit about equally, the nearest one (the handle rather than a chest
@@ -153,8 +155,12 @@ RotationFit FitRotation(const std::vector<Sample>& samples,
   for (size_t i = 0; i < samples.size(); ++i) {
     const Eigen::Quaterniond& t = samples[i].target.orientation;
     switch (mode) {
-      case RotationMode::kWorld: per[i] = t; break;
-      case RotationMode::kTcp: per[i] = samples[i].obs->tcp.orientation.conjugate() * t; break;
+      case RotationMode::kWorld:
+        per[i] = t;
+        break;
+      case RotationMode::kTcp:
+        per[i] = samples[i].obs->tcp.orientation.conjugate() * t;
+        break;
       case RotationMode::kSegmentYaw:
         if (picks[i]) {
           const double yaw = NearestEquivalent(picks[i]->yaw, picks[i]->yaw_period, yaw_center);
@@ -332,8 +338,7 @@ void FitPredictor(const std::vector<const Segment*>& keys,
     }
     const Eigen::Matrix<double, 6, 1> v = FitLinear(xo, yo, options.ridge) * x[i];
     lin_p.push_back(std::min((ex[i].offset - v.head<3>()).norm(), kErrorCap));
-    lin_r.push_back(
-        std::min(GripperAngle(ex[i].rotation, rotation_of(v.tail<3>())), kAngleCap));
+    lin_r.push_back(std::min(GripperAngle(ex[i].rotation, rotation_of(v.tail<3>())), kAngleCap));
     single_p.push_back(std::min((ex[i].offset - t.offset).norm(), kErrorCap));
     single_r.push_back(std::min(GripperAngle(ex[i].rotation, t.rotation), kAngleCap));
   }
@@ -594,8 +599,9 @@ SkillModel FitSkill(const std::vector<const Demo*>& demos, const TrainOptions& o
       std::string line = fmt::format("{}/{}:", skill.dataset, skill.variation_name);
       for (size_t j = 0, f = 0; j < steps; ++j) {
         if (!keep[j]) continue;
-        line += fmt::format(" {}:{}{:.1f}mm/{:.2f}", j, PositionModeName(fitted[f].action.position_mode),
-                            1000 * fitted[f].action.position_error, fitted[f].action.rotation_error);
+        line += fmt::format(
+            " {}:{}{:.1f}mm/{:.2f}", j, PositionModeName(fitted[f].action.position_mode),
+            1000 * fitted[f].action.position_error, fitted[f].action.rotation_error);
         ++f;
       }
       fmt::print(stderr, "{} -> drop {}\n", line, worst);
@@ -611,10 +617,11 @@ SkillModel FitSkill(const std::vector<const Demo*>& demos, const TrainOptions& o
 
 std::string DescribeMatcher(const std::optional<SegmentMatcher>& m) {
   if (!m) return "";
-  return fmt::format(" ref[geom {} rgb {:.2f},{:.2f},{:.2f} size {:.0f}x{:.0f}x{:.0f} mm "
-                     "hit {:.0f}%]",
-                     m->training_geom, m->mean[6], m->mean[7], m->mean[8], 1000 * m->mean[3],
-                     1000 * m->mean[4], 1000 * m->mean[5], 100 * m->hit_rate);
+  return fmt::format(
+      " ref[geom {} rgb {:.2f},{:.2f},{:.2f} size {:.0f}x{:.0f}x{:.0f} mm "
+      "hit {:.0f}%]",
+      m->training_geom, m->mean[6], m->mean[7], m->mean[8], 1000 * m->mean[3], 1000 * m->mean[4],
+      1000 * m->mean[5], 100 * m->hit_rate);
 }
 
 }  // namespace
@@ -688,9 +695,8 @@ LearnedModel TrainFromDemos(const std::vector<Demo>& demos, const TrainOptions& 
 std::vector<Demo> ReadDemos(const std::filesystem::path& data_dir, const TrainOptions& options,
                             const TrainProgress& progress) {
   if (!std::filesystem::is_directory(data_dir)) {
-    throw std::invalid_argument(
-        fmt::format("--data {}: no such folder (make one with decobench decompose)",
-                    data_dir.string()));
+    throw std::invalid_argument(fmt::format(
+        "--data {}: no such folder (make one with decobench decompose)", data_dir.string()));
   }
   std::vector<std::filesystem::path> files;
   for (const auto& e : std::filesystem::directory_iterator(data_dir)) {
@@ -749,8 +755,8 @@ std::string DescribeModel(const LearnedModel& model) {
           j, PredictorName(st.action.predictor), PositionModeName(st.action.position_mode),
           DescribeMatcher(st.action.position_reference), 1000 * st.action.position_error,
           RotationModeName(st.action.rotation_mode),
-          st.action.rotation_mode == RotationMode::kSegmentYaw &&
-                  st.action.rotation_reference && st.action.position_reference &&
+          st.action.rotation_mode == RotationMode::kSegmentYaw && st.action.rotation_reference &&
+                  st.action.position_reference &&
                   st.action.rotation_reference->training_geom ==
                       st.action.position_reference->training_geom
               ? std::string(" (same ref)")

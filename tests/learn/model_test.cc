@@ -6,13 +6,12 @@
 #include <decobench/learn/model.h>
 #include <decobench/learn/trainer.h>
 #include <decobench/robot/kinematics.h>
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <random>
 
 namespace decobench::learn {
@@ -132,8 +131,7 @@ TEST(LearnedModelTest, ConstantOffsetsStaySingleOffsets) {
 
 TEST(LearnedModelTest, ApproachChosenPerEpisodeFollowsTheDemonstrationsTrend) {
   // Approach 8 cm above a block at x = 0.3, 16 cm above one at x = 0.5.
-  const LearnedModel model =
-      TrainFromDemos(MakeDemos(40, 3, 0.15, "pick up the block", 0.4), {});
+  const LearnedModel model = TrainFromDemos(MakeDemos(40, 3, 0.15, "pick up the block", 0.4), {});
   const PoseTarget& approach = model.skills[0].steps[0].action;
   // A linear trend: the regression explains it better than the nearest neighbour.
   ASSERT_EQ(approach.predictor, Predictor::kLinear);
@@ -181,8 +179,8 @@ TEST(LearnedPolicyTest, UnreachableNearestDemonstrationFallsBackToTheNextReachab
   const std::array<double, 7> home = {0, -0.785, 0, -2.356, 0, 1.571, 0.785};
   std::string why;
   int rank = -1;
-  const auto pose = ReachablePrediction(t, scene, TopDown({0.3, 0, 1.2}), home, kinematics, 6,
-                                        &why, &rank);
+  const auto pose =
+      ReachablePrediction(t, scene, TopDown({0.3, 0, 1.2}), home, kinematics, 6, &why, &rank);
   ASSERT_TRUE(pose) << why;
   // Candidates: the target's prediction (the nearest, unreachable), then the nearest samples
   // (the same one, then the reachable one).
@@ -209,15 +207,14 @@ std::vector<Demo> WithKeyframe(std::vector<Demo> demos, size_t index,
 TEST(LearnedModelTest, LeadingContactMovesAreThePreviousSkillsRetreatAndDropped) {
   // Before the approach, a retreat 20 cm above the crate that ignores collisions (the tail of
   // the skill before this one in the source demonstration).
-  const auto demos = WithKeyframe(MakeDemos(12, 1, 0.15, "pick up the block"), 0,
-                                  [](const Demo& d, std::mt19937&) {
-                                    DemoKeyframe k;
-                                    k.pose = TopDown(d.start.segments[2].centroid +
-                                                     Eigen::Vector3d(0, 0, 0.2));
-                                    k.gripper_open = true;
-                                    k.ignore_collisions = true;
-                                    return k;
-                                  });
+  const auto demos = WithKeyframe(
+      MakeDemos(12, 1, 0.15, "pick up the block"), 0, [](const Demo& d, std::mt19937&) {
+        DemoKeyframe k;
+        k.pose = TopDown(d.start.segments[2].centroid + Eigen::Vector3d(0, 0, 0.2));
+        k.gripper_open = true;
+        k.ignore_collisions = true;
+        return k;
+      });
   const LearnedModel model = TrainFromDemos(demos, {});
   ASSERT_EQ(model.skills[0].steps.size(), 3u);
   EXPECT_FALSE(model.skills[0].steps[0].ignore_collisions);
@@ -237,12 +234,14 @@ TEST(LearnedModelTest, ContactMovesAreKeptEvenWhenTheyVaryBetweenDemonstrations)
                                     return k;
                                   });
   int contact = 0;
-  for (const StepModel& st : TrainFromDemos(demos, {}).skills[0].steps) contact += st.ignore_collisions;
+  for (const StepModel& st : TrainFromDemos(demos, {}).skills[0].steps)
+    contact += st.ignore_collisions;
   EXPECT_EQ(contact, 1);
   TrainOptions drop;
   drop.keep_contact_moves = false;
   contact = 0;
-  for (const StepModel& st : TrainFromDemos(demos, drop).skills[0].steps) contact += st.ignore_collisions;
+  for (const StepModel& st : TrainFromDemos(demos, drop).skills[0].steps)
+    contact += st.ignore_collisions;
   EXPECT_EQ(contact, 0);
 }
 
@@ -303,9 +302,17 @@ TEST(LearnedModelTest, UnseenParaphraseOfOneVariationMapsToItsDatasetAndVariatio
     std::vector<const char*> instructions;
   };
   const std::vector<Group> groups = {
-      {"open_drawer", 0, "bottom", {"open the bottom drawer", "pull out the bottom drawer of the chest"}},
-      {"open_drawer", 2, "top", {"pull out the top drawer of the chest", "slide the top drawer out"}},
-      {"put_in_opened_drawer", 0, "bottom",
+      {"open_drawer",
+       0,
+       "bottom",
+       {"open the bottom drawer", "pull out the bottom drawer of the chest"}},
+      {"open_drawer",
+       2,
+       "top",
+       {"pull out the top drawer of the chest", "slide the top drawer out"}},
+      {"put_in_opened_drawer",
+       0,
+       "bottom",
        {"put the block in the bottom drawer",
         "move the block from the top of the chest into the bottom drawer"}},
       {"put_in_opened_drawer", 2, "top", {"place the block into the open top drawer"}},

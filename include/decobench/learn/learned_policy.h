@@ -62,7 +62,6 @@ class LearnedPolicy : public policy::Policy {
   std::optional<Pose> last_goal_;
   std::unique_ptr<robot::Kinematics> kinematics_;  // proprioception-side reach checks
   int last_exemplar_rank_ = 0;  // which nearest sample the last action used (0 = the nearest)
-
 };
 
 // True when the executor's Cartesian line from `from` to `to` has IK solutions all along from

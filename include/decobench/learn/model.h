@@ -201,9 +201,9 @@ class InstructionIndex {
     std::vector<std::pair<int, double>> Vector(const std::vector<std::string>& tokens) const;
   };
   std::vector<std::string> Strip(const std::vector<std::string>& tokens) const;
-  std::vector<std::string> variation_words_;               // sorted, of every dataset
-  std::vector<std::vector<std::string>> skill_specific_;   // per skill, sorted
-  std::vector<std::string> skill_dataset_;                 // per skill
+  std::vector<std::string> variation_words_;              // sorted, of every dataset
+  std::vector<std::vector<std::string>> skill_specific_;  // per skill, sorted
+  std::vector<std::string> skill_dataset_;                // per skill
   TfIdf stripped_;
   std::vector<std::vector<std::pair<int, double>>> stripped_vectors_;  // per training text
 };
