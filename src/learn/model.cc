@@ -1,16 +1,15 @@
 #include <decobench/learn/model.h>
 #include <decobench/policy/oracle_policy.h>
-
 #include <fmt/format.h>
 #include <unistd.h>
-
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 namespace decobench::learn {
@@ -63,8 +62,8 @@ json TargetJson(const PoseTarget& t) {
           {"exemplars", ExemplarsJson(t.exemplars)},
           {"key_mean", Vec(t.key_mean)},
           {"linear", t.has_linear ? Vec(Eigen::Map<const Eigen::Matrix<double, 24, 1>>(
-                                       Eigen::Matrix<double, 4, 6>(t.linear.transpose()).data()))
-                                 : json(nullptr)}};
+                                        Eigen::Matrix<double, 4, 6>(t.linear.transpose()).data()))
+                                  : json(nullptr)}};
 }
 
 // Reads fields of a JSON object, naming the file and the path of every missing or wrong field.
@@ -83,9 +82,7 @@ class Reader {
     if (it == j_.end()) Fail(field, "missing");
     return *it;
   }
-  Reader Child(const std::string& field) const {
-    return Reader(label_, Sub(field), Get(field));
-  }
+  Reader Child(const std::string& field) const { return Reader(label_, Sub(field), Get(field)); }
   std::string Sub(const std::string& field) const {
     return path_.empty() ? field : path_ + "." + field;
   }
@@ -173,8 +170,7 @@ RotationMode ParseRotationMode(const Reader& r) {
   for (RotationMode m : {RotationMode::kWorld, RotationMode::kTcp, RotationMode::kSegmentYaw}) {
     if (s == RotationModeName(m)) return m;
   }
-  r.Fail("mode",
-         fmt::format("unknown rotation mode '{}' (expected world, tcp, segment_yaw)", s));
+  r.Fail("mode", fmt::format("unknown rotation mode '{}' (expected world, tcp, segment_yaw)", s));
 }
 
 PoseTarget ReadTarget(const Reader& r) {
@@ -186,8 +182,8 @@ PoseTarget ReadTarget(const Reader& r) {
   const bool needs_p =
       t.position_mode == PositionMode::kSegment || t.position_mode == PositionMode::kSegmentYaw;
   if (needs_p != t.position_reference.has_value()) {
-    p.Fail("reference", needs_p ? "missing: a segment mode needs a reference"
-                                : "must be null for this mode");
+    p.Fail("reference",
+           needs_p ? "missing: a segment mode needs a reference" : "must be null for this mode");
   }
   t.position_yaw_center = p.Number("yaw_center");
   t.position_error = p.Number("error_m");
@@ -197,8 +193,8 @@ PoseTarget ReadTarget(const Reader& r) {
   t.rotation_reference = ReadMatcher(q, "reference");
   const bool needs_q = t.rotation_mode == RotationMode::kSegmentYaw;
   if (needs_q != t.rotation_reference.has_value()) {
-    q.Fail("reference", needs_q ? "missing: a segment mode needs a reference"
-                                : "must be null for this mode");
+    q.Fail("reference",
+           needs_q ? "missing: a segment mode needs a reference" : "must be null for this mode");
   }
   t.rotation_yaw_center = q.Number("yaw_center");
   t.world_mean = q.Quaternion("world_mean_xyzw");
@@ -272,19 +268,26 @@ std::string Normalize(const std::string& s) {
 
 const char* PositionModeName(PositionMode mode) {
   switch (mode) {
-    case PositionMode::kWorld: return "world";
-    case PositionMode::kTcp: return "tcp";
-    case PositionMode::kSegment: return "segment";
-    case PositionMode::kSegmentYaw: return "segment_yaw";
+    case PositionMode::kWorld:
+      return "world";
+    case PositionMode::kTcp:
+      return "tcp";
+    case PositionMode::kSegment:
+      return "segment";
+    case PositionMode::kSegmentYaw:
+      return "segment_yaw";
   }
   return "?";
 }
 
 const char* RotationModeName(RotationMode mode) {
   switch (mode) {
-    case RotationMode::kWorld: return "world";
-    case RotationMode::kTcp: return "tcp";
-    case RotationMode::kSegmentYaw: return "segment_yaw";
+    case RotationMode::kWorld:
+      return "world";
+    case RotationMode::kTcp:
+      return "tcp";
+    case RotationMode::kSegmentYaw:
+      return "segment_yaw";
   }
   return "?";
 }
@@ -326,9 +329,12 @@ double GripperAngle(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
 
 const char* PredictorName(Predictor predictor) {
   switch (predictor) {
-    case Predictor::kSingle: return "single";
-    case Predictor::kNearest: return "nearest";
-    case Predictor::kLinear: return "linear";
+    case Predictor::kSingle:
+      return "single";
+    case Predictor::kNearest:
+      return "nearest";
+    case Predictor::kLinear:
+      return "linear";
   }
   return "?";
 }
@@ -401,8 +407,12 @@ std::optional<Pose> PredictPose(const PoseTarget& target, const std::vector<Segm
   };
   Pose out;
   switch (t.position_mode) {
-    case PositionMode::kWorld: out.position = t.offset; break;
-    case PositionMode::kTcp: out.position = tcp.position + t.offset; break;
+    case PositionMode::kWorld:
+      out.position = t.offset;
+      break;
+    case PositionMode::kTcp:
+      out.position = tcp.position + t.offset;
+      break;
     case PositionMode::kSegment:
     case PositionMode::kSegmentYaw: {
       const Segment* s = find(*t.position_reference, "position");
@@ -418,8 +428,12 @@ std::optional<Pose> PredictPose(const PoseTarget& target, const std::vector<Segm
   }
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
   switch (t.rotation_mode) {
-    case RotationMode::kWorld: q = t.rotation; break;
-    case RotationMode::kTcp: q = tcp.orientation * t.rotation; break;
+    case RotationMode::kWorld:
+      q = t.rotation;
+      break;
+    case RotationMode::kTcp:
+      q = tcp.orientation * t.rotation;
+      break;
     case RotationMode::kSegmentYaw: {
       const Segment* s = find(*t.rotation_reference, "rotation");
       if (!s) return std::nullopt;
@@ -479,8 +493,8 @@ void SaveModel(const LearnedModel& model, const std::filesystem::path& path) {
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
     std::filesystem::remove(tmp);
-    throw std::runtime_error(fmt::format("{}: cannot rename into place: {}", path.string(),
-                                         ec.message()));
+    throw std::runtime_error(
+        fmt::format("{}: cannot rename into place: {}", path.string(), ec.message()));
   }
 }
 
@@ -552,7 +566,93 @@ LearnedModel LoadModel(const std::filesystem::path& path) {
   return ParseModel(buffer.str(), path.string());
 }
 
+namespace {
+
+double Cosine(const std::vector<std::pair<int, double>>& v,
+              const std::vector<std::pair<int, double>>& u) {
+  double dot = 0.0;
+  size_t a = 0, b = 0;
+  while (a < v.size() && b < u.size()) {
+    if (v[a].first == u[b].first) {
+      dot += v[a++].second * u[b++].second;
+    } else if (v[a].first < u[b].first) {
+      ++a;
+    } else {
+      ++b;
+    }
+  }
+  return dot;
+}
+
+bool Contains(const std::vector<std::string>& sorted, const std::string& w) {
+  return std::binary_search(sorted.begin(), sorted.end(), w);
+}
+
+}  // namespace
+
+void InstructionIndex::TfIdf::Fit(const std::vector<std::vector<std::string>>& docs) {
+  std::map<std::string, int> df;
+  for (const auto& d : docs) {
+    std::vector<std::string> uniq = d;
+    std::sort(uniq.begin(), uniq.end());
+    uniq.erase(std::unique(uniq.begin(), uniq.end()), uniq.end());
+    for (const std::string& w : uniq) ++df[w];
+  }
+  vocabulary.clear();
+  idf.clear();
+  for (const auto& [w, n] : df) {
+    vocabulary.push_back(w);
+    idf.push_back(std::log((1.0 + docs.size()) / (1.0 + n)) + 1.0);
+  }
+}
+
+std::vector<std::pair<int, double>> InstructionIndex::TfIdf::Vector(
+    const std::vector<std::string>& tokens) const {
+  std::map<int, double> tf;
+  for (const std::string& w : tokens) {
+    auto it = std::lower_bound(vocabulary.begin(), vocabulary.end(), w);
+    if (it == vocabulary.end() || *it != w) continue;
+    const int i = static_cast<int>(it - vocabulary.begin());
+    tf[i] += idf[i];
+  }
+  double norm = 0.0;
+  for (const auto& [i, v] : tf) norm += v * v;
+  norm = std::sqrt(norm);
+  std::vector<std::pair<int, double>> out;
+  for (const auto& [i, v] : tf) out.emplace_back(i, v / norm);
+  return out;
+}
+
+std::vector<std::string> InstructionIndex::Strip(const std::vector<std::string>& tokens) const {
+  std::vector<std::string> out;
+  for (const std::string& w : tokens) {
+    if (!Contains(variation_words_, w)) out.push_back(w);
+  }
+  return out;
+}
+
 InstructionIndex::InstructionIndex(const LearnedModel& model) {
+  // Variation words: the words of the variation labels of the datasets with several
+  // variations ("top", "strawberry", "jello"; labels of the training set).
+  std::map<std::string, int> variations_of;
+  for (const SkillModel& skill : model.skills) ++variations_of[skill.dataset];
+  skill_specific_.assign(model.skills.size(), {});
+  skill_dataset_.clear();
+  std::set<std::string> all_specific;
+  for (size_t k = 0; k < model.skills.size(); ++k) {
+    const SkillModel& skill = model.skills[k];
+    skill_dataset_.push_back(skill.dataset);
+    if (variations_of[skill.dataset] < 2) continue;
+    std::string name = skill.variation_name;
+    std::replace(name.begin(), name.end(), '_', ' ');
+    for (const std::string& w : policy::InstructionTokens(name)) {
+      skill_specific_[k].push_back(w);
+      all_specific.insert(w);
+    }
+    std::sort(skill_specific_[k].begin(), skill_specific_[k].end());
+  }
+  variation_words_.assign(all_specific.begin(), all_specific.end());
+
   std::map<std::string, int> vocab;
   std::vector<std::vector<std::string>> docs;
   for (size_t s = 0; s < model.skills.size(); ++s) {
@@ -575,6 +675,10 @@ InstructionIndex::InstructionIndex(const LearnedModel& model) {
     idf_.push_back(std::log((1.0 + docs.size()) / (1.0 + n)) + 1.0);
   }
   for (const std::string& text : texts_) vectors_.push_back(Vectorize(text));
+  std::vector<std::vector<std::string>> stripped;
+  for (const auto& d : docs) stripped.push_back(Strip(d));
+  stripped_.Fit(stripped);
+  for (const auto& d : stripped) stripped_vectors_.push_back(stripped_.Vector(d));
 }
 
 std::vector<std::pair<int, double>> InstructionIndex::Vectorize(const std::string& text) const {
@@ -605,22 +709,42 @@ InstructionIndex::Match InstructionIndex::Find(const std::string& instruction) c
       return m;
     }
   }
+  const std::vector<std::string> tokens = policy::InstructionTokens(instruction);
+  // 1. What to do: the dataset of the most similar training instruction, variation words left
+  //    out (falls back to the full words when the stripped instruction shares none).
+  const auto sv = stripped_.Vector(Strip(tokens));
   const auto v = Vectorize(instruction);
-  for (size_t i = 0; i < vectors_.size(); ++i) {
-    double dot = 0.0;
-    size_t a = 0, b = 0;
-    const auto& u = vectors_[i];
-    while (a < v.size() && b < u.size()) {
-      if (v[a].first == u[b].first) {
-        dot += v[a++].second * u[b++].second;
-      } else if (v[a].first < u[b].first) {
-        ++a;
-      } else {
-        ++b;
-      }
+  std::string dataset;
+  double best = 0.0;
+  for (size_t i = 0; i < texts_.size(); ++i) {
+    const double c = Cosine(sv, stripped_vectors_[i]);
+    if (c > best + 1e-12) best = c, dataset = skill_dataset_[skills_[i]];
+  }
+  if (dataset.empty()) {
+    for (size_t i = 0; i < texts_.size(); ++i) {
+      const double c = Cosine(v, vectors_[i]);
+      if (c > best + 1e-12) best = c, dataset = skill_dataset_[skills_[i]];
     }
-    if (dot > m.score + 1e-12) {
-      m.score = dot;
+  }
+  if (dataset.empty()) return m;  // no word in common with any training instruction
+  // 2. Which variation: those whose label words the instruction names (all of them); among
+  //    several (or none), the nearest training instruction (full words) decides.
+  std::set<int> named;
+  for (size_t s = 0; s < skill_dataset_.size(); ++s) {
+    if (skill_dataset_[s] != dataset || skill_specific_[s].empty()) continue;
+    bool all = true;
+    for (const std::string& w : skill_specific_[s]) {
+      all = all && std::find(tokens.begin(), tokens.end(), w) != tokens.end();
+    }
+    if (all) named.insert(static_cast<int>(s));
+  }
+  m.score = 0.0;
+  for (size_t i = 0; i < texts_.size(); ++i) {
+    if (skill_dataset_[skills_[i]] != dataset) continue;
+    if (!named.empty() && !named.count(skills_[i])) continue;
+    const double c = Cosine(v, vectors_[i]);
+    if (m.skill < 0 || c > m.score + 1e-12) {
+      m.score = c;
       m.skill = skills_[i];
       m.nearest = texts_[i];
     }
