@@ -39,7 +39,7 @@ done
 {
   echo "# Scripted demonstration success"
   echo
-  echo "Produced by \`bash scripts/check_demos.sh $episodes\`, which runs \`decobench generate --task <task>"
+  echo "Produced by \`${TASKS:+TASKS=\"$TASKS\" }bash scripts/check_demos.sh $episodes\`, which runs \`decobench generate --task <task>"
   echo "--episodes $episodes --check\` for every task. Each variation runs $episodes seeded episodes (seed 0, as"
   echo "the datasets); success is judged by the task's own predicates on the final state."
   echo

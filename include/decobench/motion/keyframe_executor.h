@@ -66,7 +66,7 @@ struct ExecutorOptions {
   double cartesian_step = 0.005;       // metres between IK waypoints of a Cartesian line
   // Planning budget: state checks decide (the same on a busy machine as on an idle one); the
   // wall-clock limit only guards against hangs.
-  long planning_max_checks = 10000;
+  long planning_max_checks = 40000;
   double planning_timeout_s = 30.0;
   double settle_budget_s = 1.0;   // extra time to settle after the trajectory
   double gripper_budget_s = 1.5;  // time allowed for the fingers to open/close
