@@ -23,6 +23,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(fmt REQUIRED)
 find_package(PNG REQUIRED)
+find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 
@@ -72,7 +73,8 @@ target_link_libraries(decobench_deco PUBLIC CURL::libcurl nlohmann_json::nlohman
 # without DeCo.
 # The remote policy's codec uses Debian's header-only msgpack-cxx (target msgpackc-cxx).
 find_package(msgpack CONFIG REQUIRED)
-decobench_room(policy DEPS decobench_deco decobench_demo decobench_render decobench_task decobench_dataset msgpackc-cxx)
+# The oracle runs its scripted skill on a thread of its own, in turn with the evaluator.
+decobench_room(policy DEPS decobench_deco decobench_demo decobench_render decobench_task decobench_dataset msgpackc-cxx Threads::Threads)
 # The learned reference policy: segmented point clouds → object-centric keyframes.
 decobench_room(learn DEPS decobench_policy decobench_dataset decobench_render decobench_sim nlohmann_json::nlohmann_json)
 decobench_room(eval DEPS decobench_parallel decobench_learn decobench_decompose decobench_policy decobench_deco decobench_demo decobench_task nlohmann_json::nlohmann_json)

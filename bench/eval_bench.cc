@@ -1,6 +1,8 @@
 // Cost of the composition evaluator: runs the oracle with DeCo over the paper's 12 long-horizon
-// tasks in this process (one worker) and projects the full protocol (12 tasks × 20 episodes ×
-// 3 seeds) onto the machine's cores. Writes results/perf_eval.md.
+// tasks in this process (one worker), once as it runs by default (each skill in step with the
+// robot) and once as the baseline (each skill run privately first, then replayed), and projects
+// the full protocol (12 tasks × 20 episodes × 3 seeds) onto the machine's cores. Writes
+// results/perf_eval.md.
 //
 //   build/bench/eval_bench [--episodes 1] [--out results/perf_eval.md]
 #include <decobench/config.h>
@@ -56,30 +58,44 @@ int main(int argc, char** argv) {
   const auto dir = std::filesystem::temp_directory_path() / "decobench_eval_bench";
   std::filesystem::remove_all(dir);
 
-  eval::EvalOptions options;
-  options.tasks = kPaperTasks;
-  options.deco = {true};
-  options.episodes = episodes;
-  options.seeds = 1;
-  options.workers = 1;  // CPU time per episode, measured in this process
-  options.log = dir / "episodes.jsonl";
-  std::map<std::string, double> cpu_of_task;
-  std::map<std::string, int> ok_of_task;
-  double last_cpu = bench::ProcessCpuSeconds();
-  const double cpu0 = last_cpu;
-  const auto t0 = Clock::now();
-  eval::RunEvaluation(registry, options, [&](int done, int total, const eval::EpisodeRecord& r) {
-    const double now = bench::ProcessCpuSeconds();
-    cpu_of_task[r.task] += now - last_cpu;
-    ok_of_task[r.task] += r.success;
-    last_cpu = now;
-    std::cerr << fmt::format("\r[{}/{}] {}            ", done, total, r.task);
-  });
-  std::cerr << "\n";
-  const double cpu = bench::ProcessCpuSeconds() - cpu0;
-  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  // CPU seconds per task of one run of the oracle with DeCo.
+  struct Run {
+    std::map<std::string, double> cpu_of_task;
+    std::map<std::string, int> ok_of_task;
+    double cpu = 0.0, wall = 0.0;
+    int ok = 0;
+  };
+  auto measure = [&](bool in_step) {
+    eval::EvalOptions options;
+    options.tasks = kPaperTasks;
+    options.deco = {true};
+    options.episodes = episodes;
+    options.seeds = 1;
+    options.workers = 1;  // CPU time per episode, measured in this process
+    options.oracle_in_step = in_step;
+    options.log = dir / (in_step ? "in_step.jsonl" : "private.jsonl");
+    Run run;
+    double last_cpu = bench::ProcessCpuSeconds();
+    const double cpu0 = last_cpu;
+    const auto t0 = Clock::now();
+    eval::RunEvaluation(registry, options, [&](int done, int total, const eval::EpisodeRecord& r) {
+      const double now = bench::ProcessCpuSeconds();
+      run.cpu_of_task[r.task] += now - last_cpu;
+      run.ok_of_task[r.task] += r.success;
+      run.ok += r.success;
+      last_cpu = now;
+      std::cerr << fmt::format("\r{} [{}/{}] {}            ", in_step ? "in step" : "baseline",
+                               done, total, r.task);
+    });
+    std::cerr << "\n";
+    run.cpu = bench::ProcessCpuSeconds() - cpu0;
+    run.wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    return run;
+  };
+  const Run base = measure(false);
+  const Run fast = measure(true);
   const int n = static_cast<int>(kPaperTasks.size()) * episodes;
-  const double per_episode = cpu / n;
+  const double per_episode = fast.cpu / n;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const double full_minutes = per_episode * 12 * 20 * 3 / cores / 60.0;
 
@@ -87,26 +103,31 @@ int main(int argc, char** argv) {
       "# Evaluation cost\n\nProduced by `build/bench/eval_bench --episodes {}` (scripts/run.sh). "
       "Do not edit by hand.\n\n## Machine\n\n{}\n## Oracle + DeCo over the paper's 12 long-horizon "
       "tasks\n\nOne worker in this process, {} episode(s) per task of evaluation seed 1; CPU "
-      "seconds of the process per episode (planning, chaining with cost map and RRT, the oracle's "
-      "twin simulation, four 128 × 128 RGB-D + mask cameras at every keyframe, physics).\n\n"
-      "| task | episodes | success | CPU s / episode |\n|---|---|---|---|\n",
+      "seconds of the process per episode (planning, chaining with cost map and RRT, the oracle, "
+      "physics; the cameras are rendered for the planner and chaining's cost map, since the "
+      "oracle does not look at them). *In step* is how the oracle runs by default: each skill's "
+      "keyframes are computed from the state the real robot reached, and only the part from the "
+      "keyframe that completes the gripper cycle runs privately first (so that its goal pose is "
+      "known). *Baseline*: every skill runs privately first and is then replayed, simulating each "
+      "keyframe twice. Both runs are in this process, one after the other.\n\n"
+      "| task | episodes | success (in step / baseline) | CPU s / episode, in step | baseline | "
+      "ratio |\n|---|---|---|---|---|---|\n",
       episodes, bench::MachineDescription(start_load), episodes);
   for (const std::string& t : kPaperTasks) {
-    md += fmt::format("| {} | {} | {} | {:.2f} |\n", t, episodes, ok_of_task[t],
-                      cpu_of_task[t] / episodes);
+    const double a = fast.cpu_of_task.at(t) / episodes, b = base.cpu_of_task.at(t) / episodes;
+    md += fmt::format("| {} | {} | {} / {} | {:.2f} | {:.2f} | {:.2f} |\n", t, episodes,
+                      fast.ok_of_task.at(t), base.ok_of_task.at(t), a, b, a / b);
   }
   md += fmt::format(
-      "| **all** | {} | {} | **{:.2f}** |\n\nWall time of this run: {:.1f} s for {:.1f} CPU s.\n\n"
+      "| **all** | {} | {} / {} | **{:.2f}** | {:.2f} | **{:.2f}** |\n\nWall time: {:.1f} s for "
+      "{:.1f} CPU s in step, {:.1f} s for {:.1f} CPU s baseline.\n\n"
       "Projected full protocol (12 tasks × 20 episodes × 3 seeds = 720 episodes) with one worker "
       "per core on this machine's {} cores, if the cores are free: {:.2f} CPU s × 720 / {} = "
       "**{:.1f} min**.\n\nTarget (issue 5): the full protocol with DeCo in <= 10 minutes on this "
-      "2-core machine: {} (projected {:.1f} min; needs <= {:.2f} CPU s per episode on 2 cores).\n",
-      n, [&] {
-        int ok = 0;
-        for (const auto& [t, k] : ok_of_task) ok += k;
-        return ok;
-      }(),
-      per_episode, wall, cpu, cores, per_episode, cores, full_minutes,
+      "2-core machine: {} (projected {:.1f} min; needs <= {:.2f} CPU s per episode on 2 cores). "
+      "The measured full run is in perf_full_protocol.md.\n",
+      n, fast.ok, base.ok, per_episode, base.cpu / n, fast.cpu / base.cpu, fast.wall, fast.cpu,
+      base.wall, base.cpu, cores, per_episode, cores, full_minutes,
       full_minutes <= 10.0 ? "met" : "NOT met", full_minutes, 600.0 * 2 / 720);
   std::filesystem::create_directories(out.parent_path().empty() ? "." : out.parent_path());
   std::filesystem::path tmp = out;

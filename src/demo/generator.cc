@@ -138,7 +138,8 @@ EpisodeOutcome DemoGenerator::Run(int k, std::uint64_t seed, dataset::Episode* e
                        recorder_->OnKeyframe(a, skill_index);
                        last_step_end = Clock::now();
                        planning = true;
-                     }};
+                     },
+                     nullptr};
     last_step_end = Clock::now();
     planning = true;
     SkillResult r = SkillRegistry::BuiltIn().Get(step.skill)(ctx);

@@ -84,7 +84,8 @@ bool ClearOfFreeBodies(const sim::Simulation& sim, const Eigen::Vector3d& point,
 
 bool KeyframeRunner::Run(const std::string& label, const motion::KeyframeAction& action) {
   if (!result_.ok) return false;
-  motion::ExecutionResult r = ctx_.executor.Execute(action, ctx_.observer);
+  motion::ExecutionResult r =
+      ctx_.execute ? ctx_.execute(action) : ctx_.executor.Execute(action, ctx_.observer);
   ++result_.keyframes;
   result_.last = r;
   // Only executed keyframes are demonstration keyframes; a refused one moved nothing.

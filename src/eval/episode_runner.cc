@@ -107,9 +107,12 @@ struct EpisodeRunner::Impl {
     }
   }
 
-  // The current observation; its front camera is kept when pictures are asked for.
-  policy::Observation Capture() {
-    policy::Observation obs = source.Capture();
+  // The current observation; its front camera is kept when pictures are asked for. The cameras
+  // are rendered only when someone looks at them: the policy, the pictures, or the caller
+  // (`cameras_needed`: the planner's images, chaining's cost map).
+  policy::Observation Capture(bool cameras_needed = false) {
+    const bool cameras = cameras_needed || policy->UsesImages() || !frames_dir.empty();
+    policy::Observation obs = source.Capture(cameras);
     if (!frames_dir.empty() && !obs.cameras.empty() && !obs.cameras[0].rgb.empty()) {
       frames.push_back(obs.cameras[0].rgb);
       frame_width = obs.cameras[0].width;
@@ -193,7 +196,8 @@ struct EpisodeRunner::Impl {
       std::optional<Pose> library_goal = LibraryGoalPose(steps[i], tolerances);
       SkillMonitor monitor(tolerances, executor.GripperOpen());
       while (outcome.keyframes < options.skill_keyframe_budget && why.empty()) {
-        const policy::Observation obs = Capture();
+        const bool chaining = i > 0 && outcome.keyframes == 0 && options.chaining.num_poses > 0;
+        const policy::Observation obs = Capture(chaining);
         const policy::PolicyReply reply = Act(obs);
         if (!reply.ok()) {
           why = fmt::format("policy_error: {}: {}", policy::PolicyStatusName(reply.status),
@@ -202,7 +206,7 @@ struct EpisodeRunner::Impl {
         }
         // Spatially-aware chaining: from the previous skill's goal pose to this skill's first
         // keyframe (its start pose), through K collision-free poses of the cost map's path.
-        if (i > 0 && outcome.keyframes == 0 && options.chaining.num_poses > 0) {
+        if (chaining) {
           const deco::ChainingResult chained =
               chainer.Chain(executor, obs.cameras, executor.TcpPose(), reply.action.tcp_pose);
           if (!chained.ok()) {
@@ -297,7 +301,7 @@ struct EpisodeRunner::Impl {
       for (int attempt = 0; attempt <= options.max_replans; ++attempt) {
         deco::PlannerObservation observation;
         observation.facts = deco::SceneFactsFromSimulation(sim);
-        const policy::Observation obs = Capture();
+        const policy::Observation obs = Capture(/*cameras_needed=*/true);
         for (const render::CameraFrame& frame : obs.cameras) {
           observation.images.push_back({frame.name, frame.width, frame.height, frame.rgb});
         }

@@ -42,10 +42,11 @@ std::vector<std::string> ResolveEvalTasks(const task::TaskRegistry& registry,
 }
 
 PolicyFactory MakePolicyFactory(const std::string& name, const task::TaskRegistry& registry,
-                                const deco::InstructionLibrary& library) {
+                                const deco::InstructionLibrary& library,
+                                const policy::OracleOptions& oracle) {
   if (name == "oracle") {
-    return [&registry, library](const sim::Simulation& sim) {
-      return std::make_unique<policy::OraclePolicy>(library, registry, sim);
+    return [&registry, library, oracle](const sim::Simulation& sim) {
+      return std::make_unique<policy::OraclePolicy>(library, registry, sim, oracle);
     };
   }
   if (policy::IsRemoteSpec(name)) {  // a bad URL is reported now, before any episode runs
@@ -121,7 +122,11 @@ EvalSummary RunEvaluation(const task::TaskRegistry& registry, const EvalOptions&
   }
   const std::vector<std::string> tasks = ResolveEvalTasks(registry, options.tasks);
   const deco::InstructionLibrary library = deco::LibraryFromRegistry(registry);
-  const PolicyFactory factory = MakePolicyFactory(options.policy, registry, library);
+  policy::OracleOptions oracle;
+  oracle.executor = options.runner.executor;
+  oracle.in_step_gripper_changes =
+      options.oracle_in_step ? options.runner.monitor.required_gripper_changes : 0;
+  const PolicyFactory factory = MakePolicyFactory(options.policy, registry, library, oracle);
   const bool any_deco =
       std::find(options.deco.begin(), options.deco.end(), true) != options.deco.end();
   if (any_deco) MakePlanner(options.planner);  // a bad planner fails before any work

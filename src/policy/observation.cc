@@ -31,7 +31,7 @@ ObservationSource::ObservationSource(const sim::Simulation& sim, render::Rendere
       channels_(channels),
       handles_(robot::PandaHandles::Resolve(sim.model())) {}
 
-Observation ObservationSource::Capture() {
+Observation ObservationSource::Capture(bool with_cameras) {
   // No mj_forward: the kinematics are those of the last physics step, exactly what the recorder
   // stores in datasets and what the executor reads, and observing changes nothing.
   const mjData* d = sim_.d();
@@ -45,7 +45,7 @@ Observation ObservationSource::Capture() {
     obs.joint_positions[i] = q[i];
     obs.joint_velocities[i] = v[i];
   }
-  if (renderer_ != nullptr && !cameras_.empty()) {
+  if (with_cameras && renderer_ != nullptr && !cameras_.empty()) {
     obs.cameras = renderer_->RenderAll(d, cameras_, channels_);
   }
   return obs;

@@ -4,8 +4,12 @@
 
 #include <algorithm>
 #include <cctype>
+#include <condition_variable>
+#include <exception>
 #include <limits>
+#include <mutex>
 #include <set>
+#include <thread>
 
 namespace decobench::policy {
 namespace {
@@ -123,6 +127,9 @@ OraclePolicy::OraclePolicy(deco::InstructionLibrary library, const task::TaskReg
 OraclePolicy::~OraclePolicy() = default;
 
 void OraclePolicy::ResetEpisode() {
+  thread_.reset();
+  handed_.reset();
+  private_.clear();
   instruction_.clear();
   match_ = {};
   resolved_fields_.clear();
@@ -231,10 +238,132 @@ task::Fields OraclePolicy::ResolveFields(const AtomicTask& task,
   return fields;
 }
 
+// Runs a function on a thread of its own strictly in turn with the owner: the function runs only
+// while the owner waits in Next(), and Pause() hands the turn back until the next Next().
+class OraclePolicy::SkillThread {
+ public:
+  // Thrown from Pause() when the owner stops the thread; deliberately not a std::exception, so
+  // that no skill's error handling swallows it.
+  struct Stopped {};
+
+  explicit SkillThread(std::function<void(SkillThread&)> body)
+      : thread_([this, body = std::move(body)] {
+          {
+            std::unique_lock lock(mutex_);
+            turn_.wait(lock, [this] { return body_turn_ || stopped_; });
+          }
+          try {
+            if (!stopped_) body(*this);
+          } catch (const Stopped&) {
+          } catch (...) {
+            error_ = std::current_exception();
+          }
+          std::lock_guard lock(mutex_);
+          finished_ = true;
+          body_turn_ = false;
+          turn_.notify_all();
+        }) {}
+
+  // Stops a paused body (Pause() throws Stopped in it) and joins the thread.
+  ~SkillThread() {
+    {
+      std::lock_guard lock(mutex_);
+      stopped_ = true;
+    }
+    turn_.notify_all();
+    thread_.join();
+  }
+
+  // Runs the body until it pauses (true) or returns (false); rethrows what the body threw.
+  bool Next() {
+    std::unique_lock lock(mutex_);
+    if (!finished_) {
+      body_turn_ = true;
+      turn_.notify_all();
+      turn_.wait(lock, [this] { return !body_turn_; });
+    }
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+    return !finished_;
+  }
+
+  // Called by the body: hands the turn back and waits for the next Next().
+  void Pause() {
+    std::unique_lock lock(mutex_);
+    body_turn_ = false;
+    turn_.notify_all();
+    turn_.wait(lock, [this] { return body_turn_ || stopped_; });
+    if (stopped_) throw Stopped{};
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable turn_;
+  bool body_turn_ = false;
+  bool finished_ = false;
+  bool stopped_ = false;
+  std::exception_ptr error_;
+  std::thread thread_;  // last: it starts once the state above exists
+};
+
+motion::ExecutionResult OraclePolicy::ExecuteKeyframe(SkillThread& thread,
+                                                      const motion::KeyframeAction& a) {
+  const bool changes = a.gripper_open != gripper_open_;
+  if (private_.empty() &&
+      gripper_changes_ + (changes ? 1 : 0) < options_.in_step_gripper_changes) {
+    // In step: the caller's Act() returns the keyframe and the real robot executes it; the
+    // skill then goes on from the state the real robot reached.
+    handed_ = FromKeyframeAction(a);
+    thread.Pause();
+    ++in_step_;
+    if (changes) ++gripper_changes_;
+    gripper_open_ = a.gripper_open;
+    twin_->RestoreState(sim_.SaveState());
+    twin_executor_->ResetToSimulation();
+    motion::ExecutionResult r;
+    r.path_kind = "in step";
+    const Pose tcp = twin_executor_->TcpPose();
+    r.position_error = (tcp.position - a.tcp_pose.position).norm();
+    r.rotation_error = AngleBetween(tcp.orientation, a.tcp_pose.orientation);
+    const motion::ExecutorOptions& o = options_.executor;
+    const bool reached = r.position_error <= o.position_tolerance &&
+                         r.rotation_error <= o.rotation_tolerance &&
+                         twin_executor_->GripperOpen() == a.gripper_open;
+    r.status = reached ? motion::ExecutionStatus::kReached : motion::ExecutionStatus::kDidNotSettle;
+    if (!reached) r.message = "the real robot did not reach the keyframe";
+    return r;
+  }
+  // Privately on the twin: the goal pose is known before the monitor judges the skill.
+  motion::ExecutionResult r = twin_executor_->Execute(a);
+  if (r.ok()) {
+    private_.push_back(FromKeyframeAction(a));
+    if (changes) ++gripper_changes_;
+    gripper_open_ = a.gripper_open;
+  }
+  return r;
+}
+
+void OraclePolicy::RunSkill(SkillThread& thread, const AtomicTask& task) {
+  demo::SkillContext ctx{*twin_, *twin_executor_, resolved_fields_, nullptr, nullptr,
+                         [&](const motion::KeyframeAction& a) { return ExecuteKeyframe(thread, a); }};
+  try {
+    const demo::SkillResult r = (*task.skill)(ctx);
+    skill_ok_ = r.ok;
+    if (!r.ok) plan_failure_ = r.Describe();
+  } catch (const std::exception& e) {
+    plan_failure_ = fmt::format("skill '{}' raised: {}", task.spec->skill, e.what());
+  }
+}
+
 std::string OraclePolicy::Plan() {
+  thread_.reset();
   queue_.clear();
+  handed_.reset();
+  private_.clear();
   plan_complete_ = false;
   plan_failure_.clear();
+  skill_ok_ = false;
+  in_step_ = 0;
+  gripper_changes_ = 0;
   const deco::AtomicInstruction& entry = library_.entries[match_.index];
   const AtomicTask* task = TaskFor(entry.task);
   if (task->skill == nullptr) return task->error;
@@ -244,34 +373,28 @@ std::string OraclePolicy::Plan() {
   }
   twin_->RestoreState(sim_.SaveState());
   twin_executor_->ResetToSimulation();
+  gripper_open_ = twin_executor_->GripperOpen();
   resolved_fields_ = ResolveFields(*task, entry);
-
-  std::vector<PolicyAction> recorded;
-  demo::SkillContext ctx{*twin_, *twin_executor_, resolved_fields_, nullptr,
-                         [&](const motion::KeyframeAction& a, const std::string&) {
-                           recorded.push_back(FromKeyframeAction(a));
-                         }};
   ++plans_;
-  bool ok = false;
-  try {
-    demo::SkillResult r = (*task->skill)(ctx);
-    ok = r.ok;
-    if (!ok) plan_failure_ = r.Describe();
-  } catch (const std::exception& e) {
-    plan_failure_ = fmt::format("skill '{}' raised: {}", task->spec->skill, e.what());
+  thread_ = std::make_unique<SkillThread>([this, task](SkillThread& t) { RunSkill(t, *task); });
+  Advance();
+  if (handed_ || !queue_.empty()) return "";
+  return fmt::format("skill '{}' ({}) produced no keyframe from the current state: {}",
+                     task->spec->skill, entry.text,
+                     skill_ok_ ? "the skill finished without executing a keyframe" : plan_failure_);
+}
+
+void OraclePolicy::Advance() {
+  handed_.reset();
+  if (thread_->Next()) return;  // paused on its next in-step keyframe
+  thread_.reset();
+  plan_complete_ = skill_ok_ && (in_step_ > 0 || !private_.empty());
+  if (plan_complete_ && !private_.empty()) {
+    const Pose goal = private_.back().tcp_pose;
+    for (PolicyAction& a : private_) a.goal_pose = goal;
   }
-  if (ok && recorded.empty()) plan_failure_ = "the skill finished without executing a keyframe";
-  plan_complete_ = ok && !recorded.empty();
-  if (plan_complete_) {
-    const Pose goal = recorded.back().tcp_pose;
-    for (PolicyAction& a : recorded) a.goal_pose = goal;
-  }
-  queue_.assign(recorded.begin(), recorded.end());
-  if (queue_.empty()) {
-    return fmt::format("skill '{}' ({}) produced no keyframe from the current state: {}",
-                       task->spec->skill, entry.text, plan_failure_);
-  }
-  return "";
+  queue_.assign(private_.begin(), private_.end());
+  private_.clear();
 }
 
 bool OraclePolicy::Diverged(const Observation& observation, const PolicyAction& expected) const {
@@ -290,28 +413,42 @@ PolicyReply OraclePolicy::Act(const Observation& observation) {
   }
   std::string note;
   if (last_action_ && Diverged(observation, *last_action_)) {
-    if (!queue_.empty() || plan_complete_) note = "re-planned: the robot did not follow the plan; ";
+    if (thread_ || !queue_.empty() || plan_complete_) {
+      note = "re-planned: the robot did not follow the plan; ";
+    }
+    thread_.reset();
+    handed_.reset();
     queue_.clear();
     plan_complete_ = false;
   }
   if (queue_.empty()) {
-    if (plan_complete_ && last_action_) {
-      PolicyReply hold;
-      hold.action = *last_action_;
-      hold.detail = "the skill is finished; holding its last keyframe";
-      return hold;
+    if (thread_) Advance();  // the robot executed the handed keyframe: the skill goes on
+    if (!handed_ && queue_.empty()) {
+      if (plan_complete_ && last_action_) {
+        PolicyReply hold;
+        hold.action = *last_action_;
+        if (!hold.action.goal_pose) hold.action.goal_pose = hold.action.tcp_pose;
+        hold.detail = "the skill is finished; holding its last keyframe";
+        return hold;
+      }
+      if (last_action_ && note.empty()) note = "re-planned after a partial plan; ";
+      const std::string why = Plan();
+      if (!handed_ && queue_.empty()) return Error(note + why);
     }
-    if (last_action_ && note.empty()) note = "re-planned after a partial plan; ";
-    const std::string why = Plan();
-    if (queue_.empty()) return Error(note + why);
   }
   PolicyReply reply;
-  reply.action = queue_.front();
-  queue_.pop_front();
+  const bool in_step = handed_.has_value();
+  if (in_step) {
+    reply.action = *std::exchange(handed_, std::nullopt);
+  } else {
+    reply.action = queue_.front();
+    queue_.pop_front();
+  }
   last_action_ = reply.action;
-  reply.detail = note + fmt::format("{} ({} left): {}", library_.entries[match_.index].task,
-                                    queue_.size(), library_.entries[match_.index].text);
-  if (!plan_complete_) reply.detail += "; partial plan, the private run " + plan_failure_;
+  reply.detail = note + fmt::format("{} ({}; {} queued): {}", library_.entries[match_.index].task,
+                                    in_step ? "in step" : "private", queue_.size(),
+                                    library_.entries[match_.index].text);
+  if (!in_step && !plan_complete_) reply.detail += "; partial plan, the private run " + plan_failure_;
   return reply;
 }
 

@@ -238,7 +238,8 @@ Episode RunEpisode(const std::string& skill, const std::string& object, int seed
   EpisodeRenderer frames(sim, fmt::format("{}_{}_{}", skill, object, seed));
   frames.Frame("start");
   SkillContext ctx{sim, executor, {}, nullptr,
-                   [&](const motion::KeyframeAction&, const std::string& label) { frames.Frame(label); }};
+                   [&](const motion::KeyframeAction&, const std::string& label) { frames.Frame(label); },
+                   nullptr};
   if (!broom) ctx.fields["g"] = object;
   SkillResult r = SkillRegistry::BuiltIn().Get(skill)(ctx);
   executor.Idle(250);

@@ -261,7 +261,7 @@ class RubbishScene {
     SkillContext ctx{sim_, *exec_, {}, [&](const sim::Simulation& sim) {
                        o.monitor.Observe(sim, *exec_);
                        if (observer) observer(sim);
-                     }, nullptr};
+                     }, nullptr, nullptr};
     if (std::getenv("RUBBISH_TRACE")) {
       ctx.on_keyframe = [&](const motion::KeyframeAction& a, const std::string& label) {
         const Pose head = BodyPose(sim_, "broom");

@@ -231,6 +231,60 @@ TEST(OraclePolicyTest, ReplansWhenTheRobotDidNotFollow) {
   EXPECT_TRUE(second.action.tcp_pose.position.isApprox(first.action.tcp_pose.position, 1e-6));
 }
 
+// Every action of one skill run to completion, as the evaluator would execute them.
+std::vector<PolicyAction> SkillActions(Scene& scene, OraclePolicy& oracle,
+                                       const std::string& instruction) {
+  std::vector<PolicyAction> actions;
+  oracle.ResetSkill(instruction);
+  while (!oracle.Exhausted() && actions.size() < 40) {
+    const PolicyReply reply = oracle.Act(scene.source.Capture());
+    EXPECT_TRUE(reply.ok()) << reply.detail;
+    if (!reply.ok()) break;
+    actions.push_back(reply.action);
+    EXPECT_TRUE(scene.executor.Execute(ToKeyframeAction(reply.action)).ok());
+  }
+  return actions;
+}
+
+TEST(OraclePolicyTest, InStepKeyframesAreThoseOfTheWholePrivateRun) {
+  // Running the skill in step with the real robot (the default) must give the keyframes that
+  // running all of it privately first gives, with the goal pose known from the keyframe that
+  // completes the gripper cycle on.
+  const task::TaskSpec& spec = Registry().Get("put_in_opened_drawer");
+  const std::string instruction = spec.Instructions(1).at(0);
+  std::vector<PolicyAction> by_mode[3];
+  for (int changes : {0, 1, 2}) {
+    Scene scene(spec);
+    scene.Start(1, 5);
+    OracleOptions options;
+    options.in_step_gripper_changes = changes;
+    OraclePolicy oracle(Library(), Registry(), scene.sim, options);
+    by_mode[changes] = SkillActions(scene, oracle, instruction);
+    EXPECT_EQ(oracle.plans(), 1) << "in step until change " << changes;
+    EXPECT_TRUE(scene.bound.Succeeded(scene.sim, 1)) << scene.bound.ExplainSuccess(scene.sim, 1);
+  }
+  const std::vector<PolicyAction>& whole = by_mode[0];
+  ASSERT_GE(whole.size(), 4u);
+  for (int changes : {1, 2}) {
+    const std::vector<PolicyAction>& in_step = by_mode[changes];
+    ASSERT_EQ(in_step.size(), whole.size()) << "in step until change " << changes;
+    int seen = 0;
+    bool open = true;
+    for (size_t k = 0; k < whole.size(); ++k) {
+      EXPECT_LT((in_step[k].tcp_pose.position - whole[k].tcp_pose.position).norm(), 1e-3) << k;
+      EXPECT_EQ(in_step[k].gripper_open, whole[k].gripper_open) << k;
+      if (in_step[k].gripper_open != open) ++seen;
+      open = in_step[k].gripper_open;
+      // No goal while the monitor cannot yet judge the skill; the skill's last pose after.
+      EXPECT_EQ(in_step[k].goal_pose.has_value(), seen >= changes) << "keyframe " << k;
+      if (in_step[k].goal_pose) {
+        EXPECT_TRUE(in_step[k].goal_pose->position.isApprox(in_step.back().tcp_pose.position));
+      }
+    }
+    EXPECT_EQ(seen, 2) << "put_in_opened_drawer is a full interaction";
+  }
+}
+
 TEST(OraclePolicyTest, ErrorsNameTheReason) {
   const task::TaskSpec& spec = Registry().Get("open_drawer");
   Scene scene(spec);

@@ -40,7 +40,7 @@ class KeyframeRunner {
 
  private:
   SkillContext& ctx_;
-  SkillResult result_{true};
+  SkillResult result_{.ok = true};
 };
 
 // Picks up free body `body` top-down (pre-grasp above, descend, close, lift by `lift`). Among the

@@ -21,6 +21,9 @@ struct SkillContext {
   robot::StepObserver observer;
   // Called after each keyframe finished executing (e.g. to record the keyframe action).
   std::function<void(const motion::KeyframeAction&, const std::string& label)> on_keyframe;
+  // Executes a keyframe somewhere else instead of on `executor` (the oracle policy hands its
+  // keyframes to the evaluator's robot this way); null: `executor` executes them.
+  std::function<motion::ExecutionResult(const motion::KeyframeAction&)> execute;
 
   // The field's value; throws std::invalid_argument naming the skill field when it is absent.
   const std::string& Field(const std::string& name) const;

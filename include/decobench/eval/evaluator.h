@@ -6,6 +6,7 @@
 #include <decobench/eval/episode_runner.h>
 #include <decobench/eval/results.h>
 #include <decobench/parallel/worker_pool.h>
+#include <decobench/policy/oracle_policy.h>
 
 #include <cstdint>
 #include <filesystem>
@@ -37,6 +38,9 @@ struct EvalOptions {
   // <frames_dir>/<task>/<deco|alone>/seed<S>_ep<K>/ (empty: none).
   std::filesystem::path frames_dir;
   int frames_episodes = 1;
+  // The oracle runs each skill in step with the robot (false: privately first, then replays it:
+  // every keyframe simulated twice; the benchmarks' baseline). Same records either way.
+  bool oracle_in_step = true;
   RunnerOptions runner;
 };
 
@@ -60,10 +64,11 @@ std::vector<std::string> ResolveEvalTasks(const task::TaskRegistry& registry,
 // The kind of a policy spec: "learned" for "learned:MODEL", the spec itself when it has no ':'.
 std::string PolicyLabel(const std::string& policy);
 
-// Makes a policy by name for one simulation ("oracle"); throws std::invalid_argument listing
-// the known names.
+// Makes a policy by name for one simulation ("oracle", "learned:MODEL", "remote:URL"; `oracle`
+// configures the oracle); throws std::invalid_argument listing the known names.
 PolicyFactory MakePolicyFactory(const std::string& name, const task::TaskRegistry& registry,
-                                const deco::InstructionLibrary& library);
+                                const deco::InstructionLibrary& library,
+                                const policy::OracleOptions& oracle = {});
 
 // Makes a planner by name ("symbolic", "vlm" — configured from the environment).
 std::unique_ptr<deco::Planner> MakePlanner(const std::string& name);

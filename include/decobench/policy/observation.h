@@ -48,9 +48,10 @@ class ObservationSource {
                     std::vector<render::CameraSpec> cameras = render::RlbenchCameras(),
                     render::Channels channels = {});
 
-  // Proprioception and, with a renderer, every camera of the current state. Reads the simulation
-  // only: positions are those MuJoCo computed in the last step (as the recorder stores them).
-  Observation Capture();
+  // Proprioception and, with a renderer and `with_cameras`, every camera of the current state.
+  // Reads the simulation only: positions are those MuJoCo computed in the last step (as the
+  // recorder stores them).
+  Observation Capture(bool with_cameras = true);
 
   const std::vector<render::CameraSpec>& cameras() const { return cameras_; }
   bool renders() const { return renderer_ != nullptr; }

@@ -1,8 +1,11 @@
 // The oracle atomic-skill policy: the upper bound of what DeCo can compose. Like an imitation
 // model trained on the atomic tasks it knows only the instruction library; for an instruction it
 // picks the nearest library entry and, with privileged access to the simulator, runs that atomic
-// task's scripted skill on a private copy of the current state, then replays the skill's
-// keyframes one per Act() call.
+// task's scripted skill from the current state. The skill program runs in step with the real
+// robot: each Act() returns its next keyframe, computed from the state the previous one left.
+// Once the skill's gripper cycle is about to complete, the rest of the skill runs on a private
+// copy of the state, so that every remaining keyframe carries the skill's goal pose (its last
+// keyframe) before the evaluator's monitor judges the skill.
 #pragma once
 
 #include <decobench/deco/planner.h>
@@ -42,6 +45,12 @@ struct OracleOptions {
   // Options of the private executor the skills run with. Keep them equal to the evaluator's
   // executor so that the replayed keyframes behave as they did in the private run.
   motion::ExecutorOptions executor;
+  // Keyframes run in step with the real robot until the one that makes this many gripper
+  // changes in the skill; it and the rest run privately first, so their goal pose is known.
+  // Set it to the monitor's required gripper changes (2: full interaction, 1: half). 0 runs the
+  // whole skill privately before returning its first keyframe (every keyframe is simulated
+  // twice: the slower original scheme, kept as the benchmarks' baseline).
+  int in_step_gripper_changes = 2;
   // While replaying, an observation whose TCP is farther than this from the last returned
   // action's pose (or whose gripper state differs from it) means the real robot did not follow
   // the private run: the oracle re-plans from the current state.
@@ -49,7 +58,8 @@ struct OracleOptions {
   double divergence_rotation = 0.2;   // radians
 };
 
-// Not thread-safe. Binds to one simulation (the evaluator's), which it only reads.
+// Not thread-safe. Binds to one simulation (the evaluator's), which it only reads. The skill
+// program runs on a thread of its own, strictly in turn with the caller of Act().
 class OraclePolicy : public Policy {
  public:
   // `library`: the atomic instructions it knows; `registry`: the atomic tasks' scripted skill ids
@@ -61,11 +71,13 @@ class OraclePolicy : public Policy {
   void ResetEpisode() override;
   // Matches `instruction` to a library entry (MatchInstruction); the plan is made at the next Act.
   void ResetSkill(const std::string& instruction) override;
-  // The next keyframe of the matched skill. Plans (runs the skill privately from the current
-  // state) when it has no keyframes queued or when the real robot diverged from the plan; after
-  // a complete plan has been replayed and the robot is at its goal, it holds the last keyframe.
+  // The next keyframe of the matched skill. Starts the skill from the current state when none
+  // is running or when the real robot diverged from the last keyframe; after the whole skill
+  // has been returned and the robot is at its goal, it holds the last keyframe.
   PolicyReply Act(const Observation& observation) override;
   std::string Name() const override { return "oracle"; }
+  // It reads the simulator, not the cameras.
+  bool UsesImages() const override { return false; }
 
   // The matched library entry of the current skill, or nullptr (no skill, or no match).
   const deco::AtomicInstruction* matched() const;
@@ -73,14 +85,23 @@ class OraclePolicy : public Policy {
   const task::Fields& resolved_fields() const { return resolved_fields_; }
   // True when the last plan ran the skill to completion and all its keyframes were returned.
   bool Exhausted() const;
-  // Number of private skill runs since the last ResetSkill().
+  // Number of times the skill was started since the last ResetSkill().
   int plans() const { return plans_; }
 
  private:
   struct AtomicTask;
-  // Runs the matched skill on the twin from the real state; fills the queue. Returns "" on
-  // success (possibly a partial plan) or the reason nothing could be planned.
+  class SkillThread;
+  // Starts the matched skill from the real state and runs it to its first keyframe (or its
+  // end). Returns "" on success or the reason it could not start.
   std::string Plan();
+  // Runs the started skill to its next in-step keyframe (held in `handed_`) or to its end
+  // (its private keyframes then fill the queue).
+  void Advance();
+  // The skill program; runs on the skill thread.
+  void RunSkill(SkillThread& thread, const AtomicTask& task);
+  // The skill's executor hook: hands an in-step keyframe to the real robot and waits for it, or
+  // executes a private one on the twin.
+  motion::ExecutionResult ExecuteKeyframe(SkillThread& thread, const motion::KeyframeAction& a);
   // The entry's fields with every object param the instruction text does not name resolved to
   // the look-alike body nearest to where the atomic task's demonstrations start it.
   task::Fields ResolveFields(const AtomicTask& task, const deco::AtomicInstruction& entry) const;
@@ -103,6 +124,15 @@ class OraclePolicy : public Policy {
   bool plan_complete_ = false;  // the last plan ran the whole skill
   std::string plan_failure_;    // why the last plan stopped early
   int plans_ = 0;
+
+  // The running skill (declared last: it is stopped before the twin it uses goes away).
+  std::optional<PolicyAction> handed_;  // the in-step keyframe the skill waits on
+  std::vector<PolicyAction> private_;   // keyframes of the private part, run on the twin
+  int in_step_ = 0;                     // in-step keyframes the skill has handed out
+  int gripper_changes_ = 0;             // in the skill's keyframes so far
+  bool gripper_open_ = true;            // the gripper state of its last keyframe
+  bool skill_ok_ = false;               // the skill program returned success
+  std::unique_ptr<SkillThread> thread_;
 };
 
 }  // namespace decobench::policy

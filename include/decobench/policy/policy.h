@@ -60,6 +60,8 @@ class Policy {
   virtual PolicyReply Act(const Observation& observation) = 0;
   // A short name for logs and result tables ("oracle", "rvt2", ...).
   virtual std::string Name() const = 0;
+  // False when Act() never looks at the camera images: the evaluator then skips rendering them.
+  virtual bool UsesImages() const { return true; }
 };
 
 }  // namespace decobench::policy
