@@ -1,7 +1,8 @@
 // Writes results/perf.md: the foundation's performance figures on this machine.
 //   build/bench/perf_report --out results/perf.md
 // (--episodes N: demonstrations per source task, default 3; --throughput-episodes N: per
-// `decobench generate` throughput run, default two per core.)
+// `decobench generate` throughput run, default two per core; --companions-only: only re-quote
+// the companion benchmarks (perf_eval.md, ...) in an existing report.)
 // Every figure is measured here, in this process; ratios compare runs of the same process.
 #include <decobench/config.h>
 #include <decobench/motion/collision_world.h>
@@ -97,11 +98,66 @@ robot::ArmConfig RandomConfig(std::mt19937& rng) {
 
 }  // namespace
 
+// The other bench programs write their own files next to `out`; their verdicts are quoted in it
+// so that every target of the project is visible in one place.
+std::string CompanionSection(const std::filesystem::path& out) {
+  std::string md = "\n## Companion benchmarks\n\n";
+  const std::filesystem::path dir = out.parent_path().empty() ? "." : out.parent_path();
+  for (const char* name : {"perf_eval.md", "perf_full_protocol.md", "perf_chaining.md",
+                           "perf_decompose.md", "perf_learned.md"}) {
+    std::ifstream in(dir / name);
+    if (!in) {
+      md += fmt::format("- `{}`: not produced yet (scripts/run.sh runs its bench program).\n", name);
+      continue;
+    }
+    std::string line;
+    int quoted = 0;
+    while (std::getline(in, line)) {
+      if (line.rfind("Target", 0) == 0 || line.rfind("Produced by", 0) == 0) {
+        md += fmt::format("- `{}`: {}\n", name, line);
+        ++quoted;
+      }
+    }
+    if (quoted == 0) md += fmt::format("- `{}`: (no target line)\n", name);
+  }
+  return md;
+}
+
+// --companions-only: re-quotes the companion benchmarks in an existing report, keeping its own
+// measurements (for after a companion bench ran again).
+int RefreshCompanions(const std::filesystem::path& out) {
+  std::ifstream in(out);
+  if (!in) {
+    std::cerr << fmt::format("perf_report: {} does not exist; run perf_report without "
+                             "--companions-only first\n", out.string());
+    return 1;
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string md = text.str();
+  const size_t cut = md.find("\n## Companion benchmarks\n");
+  if (cut != std::string::npos) md.resize(cut);
+  md += CompanionSection(out);
+  std::filesystem::path tmp = out;
+  tmp += ".tmp";
+  std::ofstream(tmp) << md;
+  std::filesystem::rename(tmp, out);
+  std::cout << md;
+  return 0;
+}
+
 int main(int argc, char** argv) {
   const std::string start_load = LoadAverage();
   std::filesystem::path out = "results/perf.md";
   int demo_episodes = 3;         // per source task
   int throughput_episodes = 0;   // per throughput run; 0 = two per core
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) != "--companions-only") continue;
+    for (int j = 1; j + 1 < argc; ++j) {
+      if (std::string(argv[j]) == "--out") out = argv[j + 1];
+    }
+    return RefreshCompanions(out);
+  }
   for (int i = 1; i + 1 < argc; ++i) {
     if (std::string(argv[i]) == "--out") out = argv[i + 1];
     if (std::string(argv[i]) == "--episodes") demo_episodes = std::max(1, std::atoi(argv[i + 1]));
@@ -453,26 +509,7 @@ int main(int argc, char** argv) {
   }
   md << "\nLoad average when the run ended: " << LoadAverage() << ".\n";
 
-  // The other bench programs write their own files next to this one; their verdicts are quoted
-  // here so that every target of the project is visible in one place.
-  md << "\n## Companion benchmarks\n\n";
-  const std::filesystem::path dir = out.parent_path().empty() ? "." : out.parent_path();
-  for (const char* name : {"perf_eval.md", "perf_chaining.md", "perf_decompose.md", "perf_learned.md"}) {
-    std::ifstream in(dir / name);
-    if (!in) {
-      md << fmt::format("- `{}`: not produced yet (scripts/run.sh runs its bench program).\n", name);
-      continue;
-    }
-    std::string line;
-    int quoted = 0;
-    while (std::getline(in, line)) {
-      if (line.rfind("Target", 0) == 0 || line.rfind("Produced by", 0) == 0) {
-        md << fmt::format("- `{}`: {}\n", name, line);
-        ++quoted;
-      }
-    }
-    if (quoted == 0) md << fmt::format("- `{}`: (no target line)\n", name);
-  }
+  md << CompanionSection(out);
 
   std::filesystem::create_directories(out.parent_path().empty() ? "." : out.parent_path());
   std::filesystem::path tmp = out;
