@@ -20,6 +20,7 @@ tasks="put_in_without_close put_in_and_close take_out_without_close take_out_and
 out=out/full_protocol
 stem=results/eval_oracle_deco_full
 rm -rf "$out"  # a timing needs every episode run, none resumed
+mkdir -p out
 load=$(cut -d' ' -f1-3 /proc/loadavg)
 cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')
 

@@ -4,8 +4,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <vector>
 
 namespace decobench::cli {
 namespace {
@@ -14,6 +18,7 @@ struct EvalArgs {
   eval::EvalOptions options;
   std::string deco = "both";
   int chaining_poses = 6;
+  std::string granularity = "full";
   std::filesystem::path out_dir = "out/eval";
   std::filesystem::path task_dir;
   bool tables_only = false;
@@ -25,13 +30,38 @@ std::string Reproduce(const EvalArgs& a) {
   for (const std::string& t : a.options.tasks) tasks += (tasks.empty() ? "" : ",") + t;
   return fmt::format(
       "decobench eval --policy {} --deco {} --tasks {} --episodes {} --seeds {} --first-seed {} "
-      "--planner {} --chaining-poses {}{}{}{}{}",
+      "--planner {} --chaining-poses {}{}{}{}{}{}",
       a.options.policy, a.deco, tasks, a.options.episodes, a.options.seeds, a.options.first_seed,
       a.options.planner, a.chaining_poses,
       a.options.goal_library.empty() ? "" : " --goal-library " + a.options.goal_library.string(),
       a.options.runner.max_replans == 0 ? "" : fmt::format(" --replan {}", a.options.runner.max_replans),
       a.options.policy_label.empty() ? "" : " --policy-name " + a.options.policy_label,
-      a.options.variant.empty() ? "" : " --variant " + a.options.variant);
+      a.options.variant.empty() ? "" : " --variant " + a.options.variant,
+      a.granularity == "full" ? "" : " --granularity " + a.granularity);
+}
+
+// The commands that wrote into a log folder, one per line of <out>/commands.txt, in order.
+std::vector<std::string> LogCommands(const std::filesystem::path& out_dir) {
+  std::vector<std::string> commands;
+  std::ifstream in(out_dir / "commands.txt");
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty()) commands.push_back(line);
+  }
+  return commands;
+}
+
+// Records `command` as one that wrote into the log folder (once), and returns every such
+// command joined into the shell line that reproduces the log: what the tables state.
+std::string RecordCommand(const std::filesystem::path& out_dir, const std::string& command) {
+  std::vector<std::string> commands = LogCommands(out_dir);
+  if (std::find(commands.begin(), commands.end(), command) == commands.end()) {
+    std::filesystem::create_directories(out_dir);
+    std::ofstream(out_dir / "commands.txt", std::ios::app) << command << "\n";
+    commands.push_back(command);
+  }
+  std::string joined;
+  for (const std::string& c : commands) joined += (joined.empty() ? "" : " && ") + c;
+  return joined;
 }
 
 }  // namespace
@@ -67,6 +97,10 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
                   "Keyframes per skill before it counts as stuck")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--variant", args->options.variant, "Label of this configuration (e.g. K=0)");
+  cmd->add_option("--granularity", args->granularity,
+                  "DeCo's skills: full interactions (open-closed-open, default) or half (one "
+                  "gripper change each: the planned steps' half instructions)")
+      ->check(CLI::IsMember({"full", "half"}));
   cmd->add_option("--goal-library", args->options.goal_library,
                   "instruction_library.json of a decomposition: goal poses for the skill monitor "
                   "when the policy predicts none")
@@ -82,20 +116,28 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--out", args->out_dir, "Folder of the episode log (episodes.jsonl)");
   cmd->add_option("--tables", args->options.tables_stem,
-                  "Table path stem: <stem>_long_horizon.{md,csv,tex}, <stem>_atomic...");
+                  "Table path stem: <stem>_long_horizon.{md,csv,tex,svg}, <stem>_atomic...");
   cmd->add_flag("--tables-only", args->tables_only, "Only rebuild the tables from the log");
   cmd->add_option("--tasks-dir", args->task_dir, "Task folder (default: the shipped tasks/)");
   cmd->callback([args, &exit_code] {
     eval::EvalOptions& o = args->options;
-    if (o.created_by.empty()) o.created_by = Reproduce(*args);
     o.deco = args->deco == "on" ? std::vector<bool>{true}
              : args->deco == "off" ? std::vector<bool>{false}
                                    : std::vector<bool>{false, true};
     o.runner.chaining.num_poses = args->chaining_poses;
+    o.runner.half_interactions = args->granularity == "half";
     o.log = args->out_dir / "episodes.jsonl";
     const task::TaskRegistry registry = task::TaskRegistry::Load(
         args->task_dir.empty() ? std::filesystem::path(kTaskDir) : args->task_dir);
     if (args->tables_only) {
+      // The tables state the commands that wrote the log, not this one.
+      const std::vector<std::string> commands = LogCommands(args->out_dir);
+      o.created_by.clear();
+      for (const std::string& c : commands) o.created_by += (o.created_by.empty() ? "" : " && ") + c;
+      if (o.created_by.empty()) {
+        o.created_by = fmt::format("decobench eval --out {} --tables-only (the log's commands "
+                                   "were not recorded)", args->out_dir.string());
+      }
       const eval::LoadedLog loaded = eval::LoadJsonl(o.log);
       for (const std::string& w : loaded.warnings) std::cerr << "warning: " << w << "\n";
       for (const auto& f : eval::WriteEvalTables(registry, loaded.records, o.tables_stem,
@@ -105,6 +147,10 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
       exit_code = 0;
       return;
     }
+    // Every command that wrote into this log folder (e.g. the K = 0 and K = 6 runs of an
+    // ablation) is stated in the tables.
+    eval::ResolveEvalTasks(registry, o.tasks);  // a bad --tasks fails before anything is written
+    o.created_by = RecordCommand(args->out_dir, Reproduce(*args));
     const eval::EvalSummary summary = eval::RunEvaluation(
         registry, o, [](int done, int total, const eval::EpisodeRecord& r) {
           std::cout << fmt::format("[{:>4}/{}] {} [{}] seed {} ep {} {}: {} ({} keyframes, "

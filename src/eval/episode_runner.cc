@@ -183,6 +183,24 @@ struct EpisodeRunner::Impl {
     return false;
   }
 
+  // The plan's steps as half skills: each atomic step's closing then opening half, named
+  // <task>_half1 / _half2 like the decomposition's datasets. "" or why a step has no halves.
+  std::string HalfSteps(const std::vector<deco::PlannedStep>& steps,
+                        std::vector<deco::PlannedStep>& halves) const {
+    for (const deco::PlannedStep& step : steps) {
+      const std::vector<std::string> texts = registry.Get(step.task).HalfInstructionsFor(step.fields);
+      if (texts.size() != 2) {
+        return fmt::format("atomic task '{}' has {} half instructions (half_instructions in its "
+                           "YAML must list the closing and the opening half)",
+                           step.task, texts.size());
+      }
+      for (int k = 0; k < 2; ++k) {
+        halves.push_back({fmt::format("{}_half{}", step.task, k + 1), step.fields, texts[k]});
+      }
+    }
+    return "";
+  }
+
   // DeCo's scheduler: every planned skill in order, each until the monitor says it is complete.
   void RunPlan(const std::vector<deco::PlannedStep>& steps, EpisodeRecord& record) {
     for (size_t i = 0; i < steps.size(); ++i) {
@@ -193,6 +211,7 @@ struct EpisodeRunner::Impl {
       outcome.task = steps[i].task;
       std::string why = Reset([&] { policy->ResetSkill(steps[i].instruction); });
       MonitorOptions tolerances = options.monitor;
+      if (options.half_interactions) tolerances.required_gripper_changes = 1;
       std::optional<Pose> library_goal = LibraryGoalPose(steps[i], tolerances);
       SkillMonitor monitor(tolerances, executor.GripperOpen());
       while (outcome.keyframes < options.skill_keyframe_budget && why.empty()) {
@@ -305,13 +324,23 @@ struct EpisodeRunner::Impl {
         for (const render::CameraFrame& frame : obs.cameras) {
           observation.images.push_back({frame.name, frame.width, frame.height, frame.rgb});
         }
-        const deco::PlanResult plan = planner->Plan(instruction, observation, library);
+        deco::PlanResult plan = planner->Plan(instruction, observation, library);
+        std::string half_error;
+        if (options.half_interactions && plan.ok()) {
+          std::vector<deco::PlannedStep> halves;
+          half_error = HalfSteps(plan.steps, halves);
+          plan.steps = std::move(halves);
+        }
         if (attempt == 0) {
           for (const deco::PlannedStep& step : plan.steps) record.plan.push_back(step.instruction);
         } else {
           record.replans = attempt;
           // A re-plan that finds the goal already reached ends the episode (judged below).
           if (plan.status == deco::PlanStatus::kAlreadySatisfied) break;
+        }
+        if (!half_error.empty()) {
+          record.failure_reason = "plan_failed: no_half_instructions: " + half_error;
+          break;
         }
         if (!plan.ok()) {
           record.failure_reason =

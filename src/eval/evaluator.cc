@@ -96,7 +96,7 @@ std::vector<std::filesystem::path> WriteEvalTables(const task::TaskRegistry& reg
     std::filesystem::path file = stem;
     file += std::string("_") + task::TaskKindName(kind);
     WriteTables(aggregation, options, file);
-    for (const char* ext : {".md", ".csv", ".tex"}) written.push_back(file.string() + ext);
+    for (const char* ext : {".md", ".csv", ".tex", ".svg"}) written.push_back(file.string() + ext);
   }
   return written;
 }
@@ -124,8 +124,9 @@ EvalSummary RunEvaluation(const task::TaskRegistry& registry, const EvalOptions&
   const deco::InstructionLibrary library = deco::LibraryFromRegistry(registry);
   policy::OracleOptions oracle;
   oracle.executor = options.runner.executor;
-  oracle.in_step_gripper_changes =
-      options.oracle_in_step ? options.runner.monitor.required_gripper_changes : 0;
+  const int changes =
+      options.runner.half_interactions ? 1 : options.runner.monitor.required_gripper_changes;
+  oracle.in_step_gripper_changes = options.oracle_in_step ? changes : 0;
   const PolicyFactory factory = MakePolicyFactory(options.policy, registry, library, oracle);
   const bool any_deco =
       std::find(options.deco.begin(), options.deco.end(), true) != options.deco.end();

@@ -619,6 +619,28 @@ std::string LatexTable(const Aggregation& aggregation, const TableOptions& optio
   return out;
 }
 
+BarChart Chart(const Aggregation& aggregation, const TableOptions& options) {
+  BarChart chart;
+  chart.title = options.title.empty() ? "Success rate" : options.title;
+  chart.caption = options.created_by.empty() ? "" : "Produced by: " + OneLine(options.created_by);
+  chart.y_label = "success % (mean ± std over seeds)";
+  const std::vector<std::string> rows = Rows(aggregation, options);
+  for (const std::string& task : rows) chart.groups.push_back(RowLabel(options, task));
+  chart.groups.push_back("Average");
+  for (const ConfigSummary& c : aggregation.configs) {
+    chart.series.push_back(c.Label());
+    std::vector<std::optional<Bar>> values;
+    for (const std::string& task : rows) {
+      const TaskSummary* t = Find(c, task);
+      values.push_back(t ? std::optional<Bar>(Bar{t->mean, t->std}) : std::nullopt);
+    }
+    const Average a = AverageOver(c, rows);
+    values.push_back(a.tasks == 0 ? std::nullopt : std::optional<Bar>(Bar{a.mean, a.std}));
+    chart.values.push_back(std::move(values));
+  }
+  return chart;
+}
+
 void WriteTables(const Aggregation& aggregation, const TableOptions& options,
                  const std::filesystem::path& stem) {
   auto with = [&](const char* extension) {
@@ -629,6 +651,7 @@ void WriteTables(const Aggregation& aggregation, const TableOptions& options,
   WriteFileAtomically(with(".md"), MarkdownTable(aggregation, options));
   WriteFileAtomically(with(".csv"), CsvTable(aggregation, options));
   WriteFileAtomically(with(".tex"), LatexTable(aggregation, options));
+  WriteFileAtomically(with(".svg"), BarChartSvg(Chart(aggregation, options)));
 }
 
 }  // namespace decobench::eval

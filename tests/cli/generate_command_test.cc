@@ -8,6 +8,8 @@
 #include <decobench/demo/generator.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "cli_run.h"
 #include <unistd.h>
 
 #include <array>
@@ -24,20 +26,8 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-struct CliRun {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
-
-CliRun Decobench(const std::string& args, const std::string& env = "") {
-  std::string command = env + " " + std::string(DECOBENCH_CLI_PATH) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buffer;
-  while (size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
-  int status = pclose(pipe);
-  return {WEXITSTATUS(status), out};
-}
+using decobench::test::CliRun;
+using decobench::test::Decobench;
 
 fs::path FreshDir(const std::string& name) {
   auto dir = fs::path(testing::TempDir()) / ("generate_" + name + "_" + std::to_string(getpid()));

@@ -1,6 +1,8 @@
 // The `decobench render` command end to end, run as a separate process like a user would.
 #include <gtest/gtest.h>
 
+#include "cli_run.h"
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -10,20 +12,8 @@
 
 namespace {
 
-struct CliRun {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
-
-CliRun Decobench(const std::string& args) {
-  std::string command = std::string(DECOBENCH_CLI_PATH) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buffer;
-  while (size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
-  int status = pclose(pipe);
-  return {WEXITSTATUS(status), out};
-}
+using decobench::test::CliRun;
+using decobench::test::Decobench;
 
 std::filesystem::path FreshDir(const std::string& name) {
   auto dir = std::filesystem::path(testing::TempDir()) / name;

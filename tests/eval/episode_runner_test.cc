@@ -148,3 +148,60 @@ TEST(EpisodeRunnerTest, APolicyThatThrowsFailsOnlyItsEpisode) {
 
 }  // namespace
 }  // namespace decobench::eval
+
+namespace decobench::eval {
+namespace {
+
+// Toggles the gripper where the hand is, predicting that pose as the goal; remembers the
+// instructions it was given.
+class GripperToggler : public policy::Policy {
+ public:
+  explicit GripperToggler(std::vector<std::string>* instructions) : instructions_(instructions) {}
+  void ResetSkill(const std::string& instruction) override { instructions_->push_back(instruction); }
+  policy::PolicyReply Act(const policy::Observation& observation) override {
+    policy::PolicyReply reply;
+    reply.action.tcp_pose = observation.tcp_pose;
+    reply.action.gripper_open = !observation.gripper_open;
+    reply.action.goal_pose = observation.tcp_pose;
+    return reply;
+  }
+  std::string Name() const override { return "toggler"; }
+  bool UsesImages() const override { return false; }
+
+ private:
+  std::vector<std::string>* instructions_;
+};
+
+TEST(EpisodeRunnerTest, HalfInteractionsRunEachStepAsItsTwoHalves) {
+  std::vector<std::string> seen;
+  const PolicyFactory toggler = [&seen](const sim::Simulation&) {
+    return std::make_unique<GripperToggler>(&seen);
+  };
+  const std::vector<std::string> halves =
+      Registry().Get("open_drawer").HalfInstructionsFor(Registry().Get("open_drawer").FieldsOf(0));
+  ASSERT_EQ(halves.size(), 2u);
+
+  // Full interactions: one skill, complete after closing and opening (two keyframes).
+  const EpisodeRecord full = RunOpenDrawer({}, toggler);
+  ASSERT_EQ(full.skills.size(), 1u) << full.failure_reason;
+  EXPECT_EQ(full.skills[0].status, "completed") << full.skills[0].reason;
+  EXPECT_EQ(full.skills[0].keyframes, 2);
+
+  // Half interactions: the step's two halves, each complete after one gripper change.
+  seen.clear();
+  RunnerOptions options;
+  options.half_interactions = true;
+  const EpisodeRecord half = RunOpenDrawer(options, toggler);
+  EXPECT_EQ(half.plan, halves);
+  EXPECT_EQ(seen, halves);
+  ASSERT_EQ(half.skills.size(), 2u) << half.failure_reason;
+  EXPECT_EQ(half.skills[0].task, "open_drawer_half1");
+  EXPECT_EQ(half.skills[1].task, "open_drawer_half2");
+  for (const SkillOutcome& s : half.skills) {
+    EXPECT_EQ(s.status, "completed") << s.reason;
+    EXPECT_EQ(s.keyframes, 1);
+  }
+}
+
+}  // namespace
+}  // namespace decobench::eval

@@ -330,6 +330,24 @@ TEST(TablesTest, AllTasksSortedWhenNoneListedAndFilesWritten) {
     EXPECT_NE(first.find("test"), std::string::npos) << p << ": " << first;
   }
   EXPECT_FALSE(fs::exists(dir / "results" / "table2.md.tmp"));
+  std::ifstream svg(dir / "results" / "table2.svg");
+  std::stringstream text;
+  text << svg.rdbuf();
+  EXPECT_EQ(text.str().rfind("<svg", 0), 0u) << "the figure is written next to the tables";
+}
+
+TEST(TablesTest, ChartHasABarPerConfigurationAndRowPlusTheAverage) {
+  TableOptions o;
+  o.title = "Table II";
+  o.tasks = {"put", "sweep"};
+  const BarChart chart = Chart(Aggregate(HandMade()), o);
+  EXPECT_EQ(chart.groups, (std::vector<std::string>{"put", "sweep", "Average"}));
+  EXPECT_EQ(chart.series, (std::vector<std::string>{"oracle", "oracle + DeCo"}));
+  ASSERT_EQ(chart.values.size(), 2u);
+  ASSERT_TRUE(chart.values[1][0].has_value());
+  EXPECT_NEAR(chart.values[1][0]->value, 98.33, 0.01);
+  EXPECT_NEAR(chart.values[1][0]->error, 2.36, 0.01);
+  EXPECT_NEAR(chart.values[1][2]->value, 95.0, 0.01);
 }
 
 }  // namespace

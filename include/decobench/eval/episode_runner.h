@@ -36,6 +36,10 @@ struct RunnerOptions {
   // Re-planning from the current state after a failed skill, at most this many times (0: off, the
   // paper's protocol).
   int max_replans = 0;
+  // DeCo with half interactions (the paper's p^half ablation): every planned atomic step runs
+  // as its two half skills (the atomic task's half_instructions: open → closed, closed → open),
+  // each complete after one gripper change and its goal pose.
+  bool half_interactions = false;
   deco::ChainingOptions chaining;  // chaining.num_poses = K (0 disables chaining)
   int settle_steps = 150;          // physics steps after the initial state is applied
   int image_size = 128;            // camera resolution of the observations

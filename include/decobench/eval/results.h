@@ -4,10 +4,12 @@
 // Markdown, CSV and LaTeX. The format is documented in docs/evaluation.md.
 #pragma once
 
+#include <decobench/eval/chart.h>
+#include <nlohmann/json.hpp>
+
 #include <cstdint>
 #include <filesystem>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 #include <vector>
@@ -161,8 +163,10 @@ std::string MarkdownTable(const Aggregation& aggregation, const TableOptions& op
 std::string CsvTable(const Aggregation& aggregation, const TableOptions& options);
 // A LaTeX tabular in the paper's style (booktabs, "98.33 {$_{\pm 2.36}$}").
 std::string LatexTable(const Aggregation& aggregation, const TableOptions& options);
-// Writes <stem>.md, <stem>.csv and <stem>.tex (each to a temporary name, then renamed); throws
-// std::runtime_error naming the file on failure.
+// The tables' figure: one group of bars per row (and the average), one bar per configuration.
+BarChart Chart(const Aggregation& aggregation, const TableOptions& options);
+// Writes <stem>.md, <stem>.csv, <stem>.tex and the figure <stem>.svg (each to a temporary name,
+// then renamed); throws std::runtime_error naming the file on failure.
 void WriteTables(const Aggregation& aggregation, const TableOptions& options,
                  const std::filesystem::path& stem);
 

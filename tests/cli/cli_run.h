@@ -1,0 +1,28 @@
+// Runs the decobench CLI as a separate process, as a user would; shared by the CLI tests.
+#pragma once
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <string>
+
+namespace decobench::test {
+
+struct CliRun {
+  int exit_code;
+  std::string output;  // stdout and stderr
+};
+
+// `decobench <args>` with `env` (e.g. "VAR=1") before it; waits for it and returns its output.
+inline CliRun Decobench(const std::string& args, const std::string& env = "") {
+  const std::string command = env + " " + std::string(DECOBENCH_CLI_PATH) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buffer;
+  while (size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  return {WEXITSTATUS(status), out};
+}
+
+}  // namespace decobench::test

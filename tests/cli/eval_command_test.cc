@@ -1,0 +1,74 @@
+// The `decobench eval` command end to end, run as a separate process: the log folder remembers
+// every command that wrote into it, and the tables and figure state them all.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "cli_run.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using decobench::test::CliRun;
+using decobench::test::Decobench;
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+std::string Read(const fs::path& path) {
+  std::stringstream s;
+  s << std::ifstream(path).rdbuf();
+  return s.str();
+}
+
+TEST(EvalCommandTest, TablesStateEveryCommandThatWroteTheLog) {
+  const fs::path dir = fs::path(testing::TempDir()) / "eval_cli_commands";
+  fs::remove_all(dir);
+  const std::string common = "eval --policy oracle --deco on --tasks open_drawer --episodes 1 "
+                             "--seeds 1 --workers 1 --out " + dir.string() +
+                             " --tables " + (dir / "t").string();
+  const CliRun k0 = Decobench(common + " --chaining-poses 0 --variant K=0");
+  ASSERT_EQ(k0.exit_code, 0) << k0.output;
+  const CliRun k6 = Decobench(common + " --chaining-poses 6 --variant K=6");
+  ASSERT_EQ(k6.exit_code, 0) << k6.output;
+  // Running a command again (a resume) does not list it twice.
+  ASSERT_EQ(Decobench(common + " --chaining-poses 0 --variant K=0").exit_code, 0);
+
+  const std::string commands = Read(dir / "commands.txt");
+  EXPECT_EQ(std::count(commands.begin(), commands.end(), '\n'), 2) << commands;
+  const std::string md = Read(dir / "t_atomic.md");
+  EXPECT_THAT(md, HasSubstr("--variant K=0 && decobench eval"));
+  EXPECT_THAT(md, HasSubstr("--variant K=6`"));
+  EXPECT_THAT(md, HasSubstr("oracle + DeCo (K=0)"));
+  EXPECT_THAT(md, HasSubstr("oracle + DeCo (K=6)"));
+  const std::string svg = Read(dir / "t_atomic.svg");
+  EXPECT_EQ(svg.rfind("<svg", 0), 0u);
+  EXPECT_THAT(svg, HasSubstr("oracle + DeCo (K=6)"));
+  EXPECT_THAT(k6.output, HasSubstr("t_atomic.svg"));
+
+  // Rebuilding the tables states the log's commands, not the rebuilding one.
+  fs::remove(dir / "t_atomic.md");
+  const CliRun rebuilt =
+      Decobench("eval --tables-only --out " + dir.string() + " --tables " + (dir / "t").string());
+  ASSERT_EQ(rebuilt.exit_code, 0) << rebuilt.output;
+  const std::string again = Read(dir / "t_atomic.md");
+  EXPECT_THAT(again, HasSubstr("--variant K=0 && decobench eval"));
+  EXPECT_THAT(again, Not(HasSubstr("--deco both")));
+}
+
+TEST(EvalCommandTest, AnUnknownTaskIsAClearErrorAndWritesNothing) {
+  const fs::path dir = fs::path(testing::TempDir()) / "eval_cli_unknown";
+  fs::remove_all(dir);
+  const CliRun r = Decobench("eval --tasks open_the_pod_bay_doors --episodes 1 --seeds 1 --out " +
+                             dir.string() + " --tables " + (dir / "t").string());
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_THAT(r.output, HasSubstr("open_the_pod_bay_doors"));
+  EXPECT_THAT(r.output, HasSubstr("decobench tasks"));
+  EXPECT_FALSE(fs::exists(dir / "episodes.jsonl"));
+  EXPECT_FALSE(fs::exists(dir / "commands.txt")) << "a failed command is not one that wrote the log";
+}
+
+}  // namespace
