@@ -7,9 +7,11 @@
 #      datasets                                                   (decobench train)
 #   4. evaluates the oracle atomic-skill policy and the        -> out/eval_<preset>*/episodes.jsonl,
 #      learned policy, each alone and with DeCo, on the 12 (+1)   results/eval_<preset>_*.{md,csv,tex}
-#      long-horizon tasks and the atomic tasks, and writes the
+#      long-horizon tasks and the atomic tasks, and writes the      (+ an .svg bar chart each)
 #      paper-shaped tables
-#   5. refreshes the performance figures                        -> results/perf*.md
+#   5. with DECOBENCH_PRESET=paper (or ABLATIONS=1): the paper's -> results/ablation_*_long_horizon.*
+#      Fig. 5 ablations with the learned policy                    (scripts/ablations.sh)
+#   6. refreshes the performance figures                        -> results/perf*.md
 # DECOBENCH_PRESET=quick (default) keeps it to minutes; DECOBENCH_PRESET=paper runs the paper's
 # protocol (50 demonstrations per atomic task; 20 episodes x 3 seeds per task).
 set -euo pipefail
@@ -35,9 +37,12 @@ fi
 ./build/decobench eval --policy "learned:out/model_$preset.json" --policy-name learned \
   --deco both --tasks long_horizon,atomic --episodes "$episodes" --seeds "$seeds" \
   --out "out/eval_${preset}_learned" --tables "results/eval_${preset}_learned"
+if [[ $preset == paper || ${ABLATIONS:-0} == 1 ]]; then
+  TRAIN=out/trainset EPISODES=$episodes SEEDS=$seeds bash scripts/ablations.sh
+fi
 # The companion benchmarks first: perf_report quotes their verdicts.
 ./build/bench/eval_bench --out results/perf_eval.md
 ./build/bench/decompose_bench --out results/perf_decompose.md
 { echo "Produced by \`build/bench/chaining_bench\` (scripts/run.sh)."; echo; ./build/bench/chaining_bench; } > results/perf_chaining.md
 ./build/bench/perf_report --out results/perf.md
-echo "run.sh: tables in results/eval_${preset}{,_learned}_{long_horizon,atomic}.{md,csv,tex}, figures in results/perf.md"
+echo "run.sh: tables in results/eval_${preset}{,_learned}_{long_horizon,atomic}.{md,csv,tex,svg}, figures in results/perf.md"
