@@ -173,7 +173,7 @@ CheckResult AtomicChecks::Engaged(const sim::Simulation& sim, const std::string&
   const robot::PandaHandles& handles = handles_;
   const double opening = handles.FingerOpening(sim.d());
   const std::string body = sim.model().Name(mjOBJ_BODY, b.target_body);
-  if (opening > robot::kGripperOpenFraction * robot::kFingerOpen) {
+  if (robot::GripperOpenAt(opening)) {
     return {false, fmt::format("the gripper is open ({:.4f} m)", opening)};
   }
   if (b.target->grasp) {

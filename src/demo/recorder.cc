@@ -109,7 +109,7 @@ void Recorder::RecordFrame(bool with_images) {
   f.time = d->time;
   f.tcp_pose = handles_.TcpPose(d).ToXyzXyzw();
   f.gripper_open_amount = handles_.FingerOpening(d);
-  f.gripper_open = f.gripper_open_amount > robot::kGripperOpenFraction * robot::kFingerOpen ? 1 : 0;
+  f.gripper_open = robot::GripperOpenAt(f.gripper_open_amount) ? 1 : 0;
   const robot::ArmConfig q = handles_.ArmQpos(d), v = handles_.ArmQvel(d);
   for (int i = 0; i < robot::kArmDof; ++i) {
     f.joint_positions[i] = q[i];

@@ -90,7 +90,9 @@ std::vector<std::filesystem::path> WriteEvalTables(const task::TaskRegistry& reg
       if (spec.kind != kind) continue;
       const bool present = std::any_of(records.begin(), records.end(),
                                        [&](const EpisodeRecord& r) { return r.task == spec.id; });
-      if (present) options.tasks.push_back(spec.id);
+      if (!present) continue;
+      options.tasks.push_back(spec.id);
+      if (!spec.paper_task) options.non_paper_tasks.insert(spec.id);
     }
     if (options.tasks.empty()) continue;
     std::filesystem::path file = stem;

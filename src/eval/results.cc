@@ -513,8 +513,26 @@ void WriteFileAtomically(const std::filesystem::path& path, const std::string& t
 
 }  // namespace
 
+// The rows that are the paper's tasks, and the label of their average row; empty when every
+// row is (no second average then).
+std::vector<std::string> PaperRows(const std::vector<std::string>& rows,
+                                   const TableOptions& options) {
+  std::vector<std::string> paper;
+  for (const std::string& task : rows) {
+    if (!options.non_paper_tasks.count(task)) paper.push_back(task);
+  }
+  if (paper.size() == rows.size()) paper.clear();
+  return paper;
+}
+
+std::string PaperAverageLabel(const std::vector<std::string>& paper_rows) {
+  return fmt::format("Average (the paper's {} task{})", paper_rows.size(),
+                     paper_rows.size() == 1 ? "" : "s");
+}
+
 std::string MarkdownTable(const Aggregation& aggregation, const TableOptions& options) {
   const std::vector<std::string> rows = Rows(aggregation, options);
+  const std::vector<std::string> paper_rows = PaperRows(rows, options);
   std::string out;
   if (!options.title.empty()) out += fmt::format("# {}\n\n", OneLine(options.title));
   out += fmt::format("Produced by `{}`. ", OneLine(options.created_by));
@@ -536,14 +554,18 @@ std::string MarkdownTable(const Aggregation& aggregation, const TableOptions& op
     }
     out += "\n";
   }
-  out += "| **Average** |";
-  for (const ConfigSummary& c : aggregation.configs) {
-    const Average a = AverageOver(c, rows);
-    out += a.tasks == 0 ? " – |"
-                        : fmt::format(" **{}** ± {}{} |", Number(a.mean), Number(a.std),
-                                      AverageSuffix(a, rows.size()));
-  }
-  out += "\n";
+  auto average_row = [&](const std::string& label, const std::vector<std::string>& over) {
+    out += fmt::format("| **{}** |", label);
+    for (const ConfigSummary& c : aggregation.configs) {
+      const Average a = AverageOver(c, over);
+      out += a.tasks == 0 ? " – |"
+                          : fmt::format(" **{}** ± {}{} |", Number(a.mean), Number(a.std),
+                                        AverageSuffix(a, over.size()));
+    }
+    out += "\n";
+  };
+  average_row("Average", rows);
+  if (!paper_rows.empty()) average_row(PaperAverageLabel(paper_rows), paper_rows);
   if (aggregation.configs.empty()) out += "\nNo episode records.\n";
   if (!aggregation.configs.empty()) {
     out += "\nEpisodes per configuration:";
@@ -576,16 +598,21 @@ std::string CsvTable(const Aggregation& aggregation, const TableOptions& options
     }
     out += "\n";
   }
-  out += "Average";
-  for (const ConfigSummary& c : aggregation.configs) {
-    const Average a = AverageOver(c, rows);
-    int episodes = 0;
-    for (const std::string& task : rows) {
-      if (const TaskSummary* t = Find(c, task)) episodes += t->episodes;
+  auto average_row = [&](const std::string& label, const std::vector<std::string>& over) {
+    out += CsvField(label);
+    for (const ConfigSummary& c : aggregation.configs) {
+      const Average a = AverageOver(c, over);
+      int episodes = 0;
+      for (const std::string& task : over) {
+        if (const TaskSummary* t = Find(c, task)) episodes += t->episodes;
+      }
+      out += a.tasks == 0 ? ",,," : fmt::format(",{},{},{}", Number(a.mean), Number(a.std), episodes);
     }
-    out += a.tasks == 0 ? ",,," : fmt::format(",{},{},{}", Number(a.mean), Number(a.std), episodes);
-  }
-  out += "\n";
+    out += "\n";
+  };
+  average_row("Average", rows);
+  const std::vector<std::string> paper_rows = PaperRows(rows, options);
+  if (!paper_rows.empty()) average_row(PaperAverageLabel(paper_rows), paper_rows);
   return out;
 }
 
@@ -608,14 +635,23 @@ std::string LatexTable(const Aggregation& aggregation, const TableOptions& optio
     }
     out += " \\\\\n";
   }
-  out += "\\midrule\nAvg. Success";
-  for (const ConfigSummary& c : aggregation.configs) {
-    const Average a = AverageOver(c, rows);
-    out += a.tasks == 0 ? " & --"
-                        : fmt::format(" & {} {{$_{{\\pm {}}}$}}{}", Number(a.mean), Number(a.std),
-                                      LatexEscape(AverageSuffix(a, rows.size())));
+  auto average_row = [&](const std::string& label, const std::vector<std::string>& over) {
+    out += label;
+    for (const ConfigSummary& c : aggregation.configs) {
+      const Average a = AverageOver(c, over);
+      out += a.tasks == 0 ? " & --"
+                          : fmt::format(" & {} {{$_{{\\pm {}}}$}}{}", Number(a.mean),
+                                        Number(a.std), LatexEscape(AverageSuffix(a, over.size())));
+    }
+    out += " \\\\\n";
+  };
+  out += "\\midrule\n";
+  average_row("Avg. Success", rows);
+  const std::vector<std::string> paper_rows = PaperRows(rows, options);
+  if (!paper_rows.empty()) {
+    average_row(fmt::format("Avg. (paper's {})", paper_rows.size()), paper_rows);
   }
-  out += " \\\\\n\\bottomrule\n\\end{tabular}\n";
+  out += "\\bottomrule\n\\end{tabular}\n";
   return out;
 }
 
@@ -627,6 +663,8 @@ BarChart Chart(const Aggregation& aggregation, const TableOptions& options) {
   const std::vector<std::string> rows = Rows(aggregation, options);
   for (const std::string& task : rows) chart.groups.push_back(RowLabel(options, task));
   chart.groups.push_back("Average");
+  const std::vector<std::string> paper_rows = PaperRows(rows, options);
+  if (!paper_rows.empty()) chart.groups.push_back(PaperAverageLabel(paper_rows));
   for (const ConfigSummary& c : aggregation.configs) {
     chart.series.push_back(c.Label());
     std::vector<std::optional<Bar>> values;
@@ -634,8 +672,11 @@ BarChart Chart(const Aggregation& aggregation, const TableOptions& options) {
       const TaskSummary* t = Find(c, task);
       values.push_back(t ? std::optional<Bar>(Bar{t->mean, t->std}) : std::nullopt);
     }
-    const Average a = AverageOver(c, rows);
-    values.push_back(a.tasks == 0 ? std::nullopt : std::optional<Bar>(Bar{a.mean, a.std}));
+    for (const auto* over : {&rows, &paper_rows}) {
+      if (over->empty()) continue;
+      const Average a = AverageOver(c, *over);
+      values.push_back(a.tasks == 0 ? std::nullopt : std::optional<Bar>(Bar{a.mean, a.std}));
+    }
     chart.values.push_back(std::move(values));
   }
   return chart;

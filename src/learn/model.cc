@@ -653,7 +653,6 @@ InstructionIndex::InstructionIndex(const LearnedModel& model) {
   }
   variation_words_.assign(all_specific.begin(), all_specific.end());
 
-  std::map<std::string, int> vocab;
   std::vector<std::vector<std::string>> docs;
   for (size_t s = 0; s < model.skills.size(); ++s) {
     for (const std::string& text : model.skills[s].instructions) {
@@ -662,39 +661,12 @@ InstructionIndex::InstructionIndex(const LearnedModel& model) {
       docs.push_back(policy::InstructionTokens(text));
     }
   }
-  std::map<std::string, int> df;
-  for (const auto& d : docs) {
-    std::vector<std::string> uniq = d;
-    std::sort(uniq.begin(), uniq.end());
-    uniq.erase(std::unique(uniq.begin(), uniq.end()), uniq.end());
-    for (const std::string& w : uniq) ++df[w];
-  }
-  for (const auto& [w, n] : df) {
-    vocab[w] = static_cast<int>(vocabulary_.size());
-    vocabulary_.push_back(w);
-    idf_.push_back(std::log((1.0 + docs.size()) / (1.0 + n)) + 1.0);
-  }
-  for (const std::string& text : texts_) vectors_.push_back(Vectorize(text));
+  full_.Fit(docs);
+  for (const auto& d : docs) vectors_.push_back(full_.Vector(d));
   std::vector<std::vector<std::string>> stripped;
   for (const auto& d : docs) stripped.push_back(Strip(d));
   stripped_.Fit(stripped);
   for (const auto& d : stripped) stripped_vectors_.push_back(stripped_.Vector(d));
-}
-
-std::vector<std::pair<int, double>> InstructionIndex::Vectorize(const std::string& text) const {
-  std::map<int, double> tf;
-  for (const std::string& w : policy::InstructionTokens(text)) {
-    auto it = std::lower_bound(vocabulary_.begin(), vocabulary_.end(), w);
-    if (it == vocabulary_.end() || *it != w) continue;  // an unseen word carries no evidence
-    const int i = static_cast<int>(it - vocabulary_.begin());
-    tf[i] += idf_[i];
-  }
-  double norm = 0.0;
-  for (const auto& [i, v] : tf) norm += v * v;
-  norm = std::sqrt(norm);
-  std::vector<std::pair<int, double>> out;
-  for (const auto& [i, v] : tf) out.emplace_back(i, v / norm);
-  return out;
 }
 
 InstructionIndex::Match InstructionIndex::Find(const std::string& instruction) const {
@@ -713,7 +685,7 @@ InstructionIndex::Match InstructionIndex::Find(const std::string& instruction) c
   // 1. What to do: the dataset of the most similar training instruction, variation words left
   //    out (falls back to the full words when the stripped instruction shares none).
   const auto sv = stripped_.Vector(Strip(tokens));
-  const auto v = Vectorize(instruction);
+  const auto v = full_.Vector(tokens);
   std::string dataset;
   double best = 0.0;
   for (size_t i = 0; i < texts_.size(); ++i) {

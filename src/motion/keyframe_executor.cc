@@ -70,8 +70,7 @@ void KeyframeExecutor::ResetToSimulation() { controller_.ResetToSimulation(); }
 Pose KeyframeExecutor::TcpPose() const { return controller_.handles().TcpPose(sim_.d()); }
 
 bool KeyframeExecutor::GripperOpen() const {
-  return controller_.handles().FingerOpening(sim_.d()) >
-         robot::kGripperOpenFraction * robot::kFingerOpen;
+  return robot::GripperOpenAt(controller_.handles().FingerOpening(sim_.d()));
 }
 
 std::vector<int> KeyframeExecutor::GraspedBodies() const {

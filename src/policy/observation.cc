@@ -19,7 +19,7 @@ std::vector<std::string> Observation::CameraNames() const {
 }
 
 bool GripperOpenFromAmount(double open_amount) {
-  return open_amount > robot::kGripperOpenFraction * robot::kFingerOpen;
+  return robot::GripperOpenAt(open_amount);
 }
 
 ObservationSource::ObservationSource(const sim::Simulation& sim, render::Renderer* renderer,

@@ -27,7 +27,7 @@ void Controller::HoldCurrent() {
 void Controller::ResetToSimulation() {
   HoldCurrent();
   finger_setpoint_ = handles_.FingerOpening(sim_.d());
-  gripper_open_ = finger_setpoint_ > kGripperOpenFraction * kFingerOpen;
+  gripper_open_ = GripperOpenAt(finger_setpoint_);
 }
 
 void Controller::SetGripperOpen(bool open) { gripper_open_ = open; }

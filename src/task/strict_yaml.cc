@@ -114,6 +114,16 @@ double YamlReader::Number(const YAML::Node& node, const std::string& path) const
   return value;
 }
 
+bool YamlReader::Bool(const YAML::Node& node, const std::string& path) const {
+  if (!node.IsDefined() || node.IsNull()) Fail(node, path, "missing value; write true or false");
+  if (!node.IsScalar() || node.Tag() == "!" ||
+      (node.Scalar() != "true" && node.Scalar() != "false")) {
+    Fail(node, path, fmt::format("expected true or false, got '{}'",
+                                 node.IsScalar() ? node.Scalar() : TypeName(node)));
+  }
+  return node.Scalar() == "true";
+}
+
 RangeSpec YamlReader::Range(const YAML::Node& node, const std::string& path) const {
   if (node.IsDefined() && node.IsSequence()) {
     if (node.size() != 2) {

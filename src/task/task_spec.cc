@@ -14,7 +14,7 @@ namespace {
 const std::vector<std::string> kTopKeys = {"id",     "kind",       "domain",        "scene",
                                            "description", "skill",  "params",        "variations",
                                            "instructions", "half_instructions", "chain",
-                                           "initial_state", "success"};
+                                           "initial_state", "success", "paper_task"};
 const std::vector<std::string> kKinds = {"atomic", "source", "long_horizon"};
 const std::vector<std::string> kDomains = {"drawer", "cupboard", "rubbish", "cross"};
 
@@ -119,6 +119,7 @@ class TaskParser {
                                kind.value));
     }
 
+    if (auto node = top.Find("paper_task")) spec_.paper_task = reader_.Bool(*node, "paper_task");
     if (auto node = top.Find("params")) ParseParams(*node);
     ParseVariations(top.Required("variations"));
     if (top.Has("description")) CheckTemplate(description_);

@@ -2,6 +2,7 @@
 # {o0}; take it out, close {o0}, open {o1} and put the block in there.
 id: move_block_between_drawers
 kind: long_horizon
+paper_task: false  # tables add an average over the paper's 12 alone
 domain: drawer
 scene: drawer
 variations:

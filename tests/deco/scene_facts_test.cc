@@ -10,15 +10,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "../support/shipped.h"
+
 #include <map>
 
 namespace decobench::deco {
 namespace {
 
-const task::TaskRegistry& Registry() {
-  static const task::TaskRegistry registry = task::TaskRegistry::Load(kTaskDir);
-  return registry;
-}
+const task::TaskRegistry& Registry() { return test::ShippedRegistry(); }
 
 sim::ModelPtr SceneOf(const task::TaskSpec& spec) {
   static std::map<std::string, sim::ModelPtr> cache;

@@ -9,6 +9,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "../support/shipped.h"
+
 #include <chrono>
 #include <iostream>
 #include <map>
@@ -18,10 +20,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-const task::TaskRegistry& Registry() {
-  static const task::TaskRegistry registry = task::TaskRegistry::Load(kTaskDir);
-  return registry;
-}
+const task::TaskRegistry& Registry() { return test::ShippedRegistry(); }
 
 const InstructionLibrary& Library() {
   static const InstructionLibrary library = LibraryFromRegistry(Registry());

@@ -9,6 +9,8 @@
 #include <decobench/decompose/replay.h>
 #include <decobench/demo/generator.h>
 
+#include "../support/shipped.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -28,10 +30,7 @@ namespace fs = std::filesystem;
 using ::testing::ElementsAreArray;
 using ::testing::HasSubstr;
 
-const task::TaskRegistry& Registry() {
-  static const task::TaskRegistry registry = task::TaskRegistry::Load(kTaskDir);
-  return registry;
-}
+const task::TaskRegistry& Registry() { return test::ShippedRegistry(); }
 
 // Which episode of each task is generated (its variation is k modulo the variations) and the
 // atomic chain it must split into.

@@ -5,6 +5,8 @@
 #include <decobench/demo/generator.h>
 #include <gtest/gtest.h>
 
+#include "../support/shipped.h"
+
 #include <cstdio>
 #include <filesystem>
 #include <set>
@@ -12,10 +14,7 @@
 namespace decobench::demo {
 namespace {
 
-const task::TaskRegistry& Registry() {
-  static const task::TaskRegistry registry = task::TaskRegistry::Load(kTaskDir);
-  return registry;
-}
+const task::TaskRegistry& Registry() { return test::ShippedRegistry(); }
 
 GeneratorOptions NoImages() {
   GeneratorOptions o;

@@ -8,6 +8,8 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "../support/shipped.h"
+
 #include <algorithm>
 #include <memory>
 #include <stdexcept>
@@ -15,15 +17,9 @@
 namespace decobench::eval {
 namespace {
 
-const task::TaskRegistry& Registry() {
-  static const task::TaskRegistry registry = task::TaskRegistry::Load(kTaskDir);
-  return registry;
-}
+const task::TaskRegistry& Registry() { return test::ShippedRegistry(); }
 
-const deco::InstructionLibrary& Library() {
-  static const deco::InstructionLibrary library = deco::LibraryFromRegistry(Registry());
-  return library;
-}
+const deco::InstructionLibrary& Library() { return test::ShippedLibrary(); }
 
 // The oracle without its goal-pose predictions, optionally failing the first `failures` Act()
 // calls of every episode (a policy that is wrong once).

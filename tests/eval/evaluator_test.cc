@@ -4,6 +4,8 @@
 #include <decobench/eval/evaluator.h>
 #include <gtest/gtest.h>
 
+#include "../support/shipped.h"
+
 #include <fstream>
 #include <map>
 #include <iterator>
@@ -11,10 +13,7 @@
 namespace decobench::eval {
 namespace {
 
-const task::TaskRegistry& Registry() {
-  static const task::TaskRegistry registry = task::TaskRegistry::Load(kTaskDir);
-  return registry;
-}
+const task::TaskRegistry& Registry() { return test::ShippedRegistry(); }
 
 std::string Slurp(const std::filesystem::path& file) {
   std::ifstream in(file);

@@ -336,6 +336,26 @@ TEST(TablesTest, AllTasksSortedWhenNoneListedAndFilesWritten) {
   EXPECT_EQ(text.str().rfind("<svg", 0), 0u) << "the figure is written next to the tables";
 }
 
+TEST(TablesTest, TasksOfOurOwnGetAnAverageOverThePapersTasksToo) {
+  TableOptions o = Options();
+  o.tasks = {"put", "sweep"};
+  o.non_paper_tasks = {"sweep"};
+  const Aggregation a = Aggregate(HandMade());
+  const std::string md = MarkdownTable(a, o);
+  EXPECT_NE(md.find("| **Average** | **0.83** ± 1.18 | **95.00** ± 5.40 |"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| **Average (the paper's 1 task)** | **1.67** ± 2.36 | **98.33** ± 2.36 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(CsvTable(a, o).find("\nAverage (the paper's 1 task),1.67,2.36,60,98.33,2.36,60\n"),
+            std::string::npos);
+  EXPECT_NE(LatexTable(a, o).find("Avg. (paper's 1) & 1.67 {$_{\\pm 2.36}$}"), std::string::npos);
+  EXPECT_EQ(Chart(a, o).groups.back(), "Average (the paper's 1 task)");
+  // Without tasks of our own among the rows there is one average only.
+  o.non_paper_tasks = {"not_shown"};
+  EXPECT_EQ(MarkdownTable(a, o).find("the paper's"), std::string::npos);
+}
+
 TEST(TablesTest, ChartHasABarPerConfigurationAndRowPlusTheAverage) {
   TableOptions o;
   o.title = "Table II";

@@ -10,6 +10,8 @@
 #include <decobench/learn/learned_policy.h>
 #include <decobench/learn/trainer.h>
 
+#include "../support/shipped.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -20,10 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const task::TaskRegistry& Registry() {
-  static const task::TaskRegistry registry = task::TaskRegistry::Load(kTaskDir);
-  return registry;
-}
+const task::TaskRegistry& Registry() { return test::ShippedRegistry(); }
 
 // Episode numbers of `seed` whose variation is `variation`, the first `n` of them.
 std::vector<int> EpisodesOf(const task::TaskSpec& spec, std::uint64_t seed, int variation, int n) {

@@ -5,6 +5,8 @@
 #include <decobench/policy/oracle_policy.h>
 #include <gtest/gtest.h>
 
+#include "../support/shipped.h"
+
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -13,15 +15,9 @@
 namespace decobench::policy {
 namespace {
 
-const task::TaskRegistry& Registry() {
-  static const task::TaskRegistry registry = task::TaskRegistry::Load(kTaskDir);
-  return registry;
-}
+const task::TaskRegistry& Registry() { return test::ShippedRegistry(); }
 
-const deco::InstructionLibrary& Library() {
-  static const deco::InstructionLibrary library = deco::LibraryFromRegistry(Registry());
-  return library;
-}
+const deco::InstructionLibrary& Library() { return test::ShippedLibrary(); }
 
 const deco::AtomicInstruction& Matched(const std::string& instruction) {
   const InstructionMatch m = MatchInstruction(Library(), instruction);

@@ -23,6 +23,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "../support/shipped.h"
+
 #include <chrono>
 #include <fstream>
 #include <iostream>
@@ -38,10 +40,7 @@ const std::filesystem::path kScripts =
     std::filesystem::path(DECOBENCH_TEST_DATA_DIR).parent_path().parent_path() / "scripts" /
     "python";
 
-const task::TaskRegistry& Registry() {
-  static const task::TaskRegistry registry = task::TaskRegistry::Load(kTaskDir);
-  return registry;
-}
+const task::TaskRegistry& Registry() { return test::ShippedRegistry(); }
 
 std::string Slurp(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);

@@ -4,6 +4,8 @@
 #include <decobench/config.h>
 #include <decobench/task/task_spec.h>
 
+#include "../support/shipped.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -16,10 +18,7 @@
 namespace decobench::task {
 namespace {
 
-const TaskRegistry& Registry() {
-  static const TaskRegistry registry = TaskRegistry::Load(kTaskDir);
-  return registry;
-}
+const TaskRegistry& Registry() { return test::ShippedRegistry(); }
 
 sim::ModelPtr SceneOf(const TaskSpec& spec) {
   static std::map<std::string, sim::ModelPtr> cache;

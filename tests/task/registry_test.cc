@@ -4,6 +4,8 @@
 #include <decobench/config.h>
 #include <decobench/task/task_spec.h>
 
+#include "../support/shipped.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -16,10 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const TaskRegistry& Registry() {
-  static const TaskRegistry registry = TaskRegistry::Load(kTaskDir);
-  return registry;
-}
+const TaskRegistry& Registry() { return test::ShippedRegistry(); }
 
 sim::ModelPtr SceneOf(const TaskSpec& spec) {
   static std::map<std::string, sim::ModelPtr> cache;
@@ -75,6 +74,10 @@ TEST(ShippedTasksTest, VariationCountsFollowTheBenchmark) {
     if (spec.kind == TaskKind::kLongHorizon && it != benchmark.end()) {
       ++paper_long_horizon;
       paper_long_horizon_variations += spec.num_variations();
+    }
+    // Tasks of our own say so, for the tables' average over the paper's tasks.
+    if (spec.kind != TaskKind::kSource) {
+      EXPECT_EQ(spec.paper_task, it != benchmark.end()) << spec.id << ": paper_task";
     }
   }
   if (paper_long_horizon == 12) EXPECT_EQ(paper_long_horizon_variations, 36);

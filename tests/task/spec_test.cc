@@ -174,7 +174,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"region_not_box.yaml", 16, "initial_state.objects[0].region", "not a box"},
         BadCase{"unquoted_template.yaml", 17, "success[0].joint", "must be quoted"},
         BadCase{"negative_margin.yaml", 16, "initial_state.objects[0].margin", "must be >= 0"},
-        BadCase{"empty_success.yaml", 16, "success", "at least one success predicate"}),
+        BadCase{"empty_success.yaml", 16, "success", "at least one success predicate"},
+        BadCase{"bad_paper_task.yaml", 4, "paper_task", "expected true or false, got 'maybe'"}),
     [](const testing::TestParamInfo<BadCase>& info) {
       std::string name = fs::path(info.param.file).replace_extension().string();
       std::replace(name.begin(), name.end(), '/', '_');
@@ -187,7 +188,7 @@ TEST(BadTaskFileTest, EveryBadFileIsInTheTable) {
   for (const auto& entry : fs::recursive_directory_iterator(DataDir() / "bad")) {
     if (entry.path().extension() == ".yaml") ++files;
   }
-  EXPECT_EQ(files, 28u);
+  EXPECT_EQ(files, 29u);
 }
 
 }  // namespace

@@ -154,6 +154,9 @@ struct TableOptions {
   // Rows in this order; tasks not listed are left out. Empty: every task, sorted by id.
   std::vector<std::string> tasks;
   std::map<std::string, std::string> task_labels;  // display names; default: the task id
+  // Tasks that are not the paper's (our own compositions): when rows include some, a second
+  // average row over the paper's tasks alone follows the average (comparable with the paper).
+  std::set<std::string> non_paper_tasks;
 };
 
 // The tables: rows = tasks plus an "Average" row, columns = configurations (policy alone,

@@ -189,11 +189,9 @@ class InstructionIndex {
   std::vector<std::string> texts_;
   std::vector<int> skills_;
   std::vector<std::vector<std::pair<int, double>>> vectors_;  // sparse, unit length
-  std::vector<std::string> vocabulary_;
-  std::vector<double> idf_;
-  std::vector<std::pair<int, double>> Vectorize(const std::string& text) const;
 
-  // TF-IDF over token lists (the stripped instructions of the dataset level).
+  // TF-IDF over token lists: of the full instructions, and of the stripped ones (the dataset
+  // level).
   struct TfIdf {
     std::vector<std::string> vocabulary;  // sorted
     std::vector<double> idf;
@@ -204,6 +202,7 @@ class InstructionIndex {
   std::vector<std::string> variation_words_;              // sorted, of every dataset
   std::vector<std::vector<std::string>> skill_specific_;  // per skill, sorted
   std::vector<std::string> skill_dataset_;                // per skill
+  TfIdf full_;
   TfIdf stripped_;
   std::vector<std::vector<std::pair<int, double>>> stripped_vectors_;  // per training text
 };

@@ -29,6 +29,10 @@ inline constexpr double kFingerOpen = 0.04;     // metres per finger, fully open
 inline constexpr double kFingerSqueeze = -0.03; // set-point when closing: the force limit caps the grip
 // RLBench's binary gripper state: open when the opening exceeds this fraction of full.
 inline constexpr double kGripperOpenFraction = 0.9;
+// The binary gripper state of a finger opening (metres per finger): the one rule every part uses.
+inline constexpr bool GripperOpenAt(double finger_opening) {
+  return finger_opening > kGripperOpenFraction * kFingerOpen;
+}
 
 // Path of the robot-only MJCF (used for IK and by every scene through <include>).
 std::filesystem::path PandaModelPath();

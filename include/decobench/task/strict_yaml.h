@@ -64,6 +64,8 @@ class YamlReader {
   LocatedString String(const YAML::Node& node, const std::string& path) const;
   // A finite number; quoted strings and non-numbers are rejected.
   double Number(const YAML::Node& node, const std::string& path) const;
+  // true or false (unquoted); anything else is rejected.
+  bool Bool(const YAML::Node& node, const std::string& path) const;
   // A number (exact value) or a [min, max] pair with min <= max.
   RangeSpec Range(const YAML::Node& node, const std::string& path) const;
   // A sequence (possibly empty); anything else is rejected.

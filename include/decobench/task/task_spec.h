@@ -97,6 +97,9 @@ struct TaskSpec {
   // drawer handle", "pull the {o} drawer open"); empty when not given.
   std::vector<std::string> half_instructions;
   std::string skill;                      // scripted skill id (atomic tasks)
+  // One of the paper's DeCoBench tasks (YAML `paper_task`, default true). Tables showing other
+  // tasks too add an average over the paper's tasks alone, comparable with the paper's.
+  bool paper_task = true;
   std::vector<ChainStep> chain;           // unexpanded templates (source / long-horizon)
   // Parsed initial state, success and chain with file positions, kept for binding.
   struct Detail {
