@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <vector>
 
 namespace decobench::eval {
 namespace {
@@ -23,6 +24,31 @@ std::string Escape(const std::string& text) {
     }
   }
   return out;
+}
+
+// `text` broken at blanks into lines of at most `width` characters (a longer word stands alone).
+std::vector<std::string> Wrap(const std::string& text, size_t width) {
+  std::vector<std::string> lines;
+  std::string line, word;
+  auto flush_word = [&] {
+    if (word.empty()) return;
+    if (!line.empty() && line.size() + 1 + word.size() > width) {
+      lines.push_back(line);
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + word;
+    word.clear();
+  };
+  for (char c : text) {
+    if (c == ' ') {
+      flush_word();
+    } else {
+      word += c;
+    }
+  }
+  flush_word();
+  if (!line.empty()) lines.push_back(line);
+  return lines;
 }
 
 }  // namespace
@@ -50,9 +76,11 @@ std::string BarChartSvg(const BarChart& chart) {
   const double left = 14 + 6.2 * longest, plot_w = 420;
   const double top = 48 + 16.0 * n_series;
   const double plot_h = n_groups * group_height;
-  const double width = std::max({left + plot_w + 40, 20 + 8.5 * chart.title.size(),
-                                 20 + 5.0 * chart.caption.size()});
-  const double height = top + plot_h + 46 + (chart.caption.empty() ? 0 : 18);
+  const double width = std::max(left + plot_w + 40, 20 + 8.5 * chart.title.size());
+  // The caption wraps to the chart's width (a log written by several commands names them all).
+  const std::vector<std::string> caption =
+      Wrap(chart.caption, static_cast<size_t>(std::max(40.0, (width - 28) / 5.0)));
+  const double height = top + plot_h + 46 + 12.0 * caption.size() + (caption.empty() ? 0 : 6);
   auto x_of = [&](double v) {
     return left + plot_w * std::clamp(v, 0.0, chart.y_max) / chart.y_max;
   };
@@ -103,9 +131,9 @@ std::string BarChartSvg(const BarChart& chart) {
       }
     }
   }
-  if (!chart.caption.empty()) {
+  for (size_t i = 0; i < caption.size(); ++i) {
     svg += fmt::format("<text x=\"14\" y=\"{:.0f}\" font-size=\"9\" fill=\"#555\">{}</text>\n",
-                       height - 8, Escape(chart.caption));
+                       top + plot_h + 58 + 12.0 * i, Escape(caption[i]));
   }
   svg += "</svg>\n";
   return svg;

@@ -51,6 +51,18 @@ TEST(BarChartTest, BarLengthIsProportionalToTheValue) {
   EXPECT_NEAR(length(full), 2 * length(half), 0.2);
 }
 
+TEST(BarChartTest, ALongCaptionWrapsInsteadOfWideningTheChart) {
+  BarChart c = TwoByThree();
+  const std::string narrow = BarChartSvg(c);
+  std::string command = "decobench eval --policy learned:model.json --deco on --variant K=0";
+  c.caption = command + " && " + command + " && " + command + " && " + command;
+  const std::string svg = BarChartSvg(c);
+  auto width = [](const std::string& s) { return std::stod(s.substr(s.find("width=\"") + 7)); };
+  EXPECT_EQ(width(svg), width(narrow));
+  EXPECT_GE(Count(svg, "font-size=\"9\""), 2) << "the caption takes several lines";
+  EXPECT_EQ(Count(svg, "K=0"), 4) << "no word of it is lost";
+}
+
 TEST(BarChartTest, MismatchedShapesAreRejected) {
   BarChart c = TwoByThree();
   c.values.pop_back();
