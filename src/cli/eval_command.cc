@@ -50,8 +50,15 @@ std::vector<std::string> LogCommands(const std::filesystem::path& out_dir) {
   return commands;
 }
 
-// Records `command` as one that wrote into the log folder (once), and returns every such
-// command joined into the shell line that reproduces the log: what the tables state.
+// The commands as the one shell line that reproduces their log: what the tables state.
+std::string ShellLine(const std::vector<std::string>& commands) {
+  std::string line;
+  for (const std::string& c : commands) line += (line.empty() ? "" : " && ") + c;
+  return line;
+}
+
+// Records `command` as one that wrote into the log folder (once), and returns the shell line of
+// every such command.
 std::string RecordCommand(const std::filesystem::path& out_dir, const std::string& command) {
   std::vector<std::string> commands = LogCommands(out_dir);
   if (std::find(commands.begin(), commands.end(), command) == commands.end()) {
@@ -59,9 +66,7 @@ std::string RecordCommand(const std::filesystem::path& out_dir, const std::strin
     std::ofstream(out_dir / "commands.txt", std::ios::app) << command << "\n";
     commands.push_back(command);
   }
-  std::string joined;
-  for (const std::string& c : commands) joined += (joined.empty() ? "" : " && ") + c;
-  return joined;
+  return ShellLine(commands);
 }
 
 }  // namespace
@@ -131,9 +136,7 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
         args->task_dir.empty() ? std::filesystem::path(kTaskDir) : args->task_dir);
     if (args->tables_only) {
       // The tables state the commands that wrote the log, not this one.
-      const std::vector<std::string> commands = LogCommands(args->out_dir);
-      o.created_by.clear();
-      for (const std::string& c : commands) o.created_by += (o.created_by.empty() ? "" : " && ") + c;
+      o.created_by = ShellLine(LogCommands(args->out_dir));
       if (o.created_by.empty()) {
         o.created_by = fmt::format("decobench eval --out {} --tables-only (the log's commands "
                                    "were not recorded)", args->out_dir.string());
