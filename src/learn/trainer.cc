@@ -474,30 +474,73 @@ std::vector<Alignment> Align(const std::vector<const Demo*>& demos, std::vector<
     p.emplace_back(begin, static_cast<int>(used[d].size()));
     phases.push_back(p);
   }
-  std::vector<int> lengths(mode + 1);
-  for (int p = 0; p <= mode; ++p) {
-    std::vector<double> n;
-    for (const auto& ph : phases) n.push_back(ph[p].second - ph[p].first);
-    lengths[p] = static_cast<int>(std::lround(Median(n)));
-  }
-  std::vector<Alignment> out;
-  for (size_t i = 0; i < phases.size(); ++i) {
-    const auto& ph = phases[i];
+  // Within a phase, the keyframes come in runs of one collision flag: contact moves (grasp,
+  // lift, pull, sweep) and collision-checked moves. How many stops a checked run has depends on
+  // the path the demonstrator's planner found, so every run is aligned at its own end (its last
+  // keyframes: the planned move's target, the pre-grasp before an approach) to the median run
+  // length, and the runs before it keep their place. A demo whose runs in a phase differ from
+  // the most common pattern is aligned at the phase's end instead.
+  struct Run {
+    int begin = 0, end = 0;  // [begin, end) in used[d]
+  };
+  auto runs_of = [&](int i, int p) {
+    const auto& kf = demos[kept[i]]->keyframes;
     const std::vector<int>& u = used[kept[i]];
-    Alignment a;
-    for (int p = 0; p <= mode; ++p) {
-      const int n = ph[p].second - ph[p].first;
-      for (int j = 0; j < lengths[p]; ++j) {
-        if (n == 0) {
-          a.push_back(a.empty() ? 0 : a.back());  // hold the previous keyframe
-        } else {
-          // Aligned at the phase's end: its last keyframes (pre-grasp, grasp) are the ones
-          // that mean the same in every demo; extra early stops are waypoints of the approach.
-          a.push_back(u[std::max(ph[p].first, ph[p].second - (lengths[p] - j))]);
+    std::vector<Run> runs;
+    for (int k = phases[i][p].first; k < phases[i][p].second; ++k) {
+      if (runs.empty() ||
+          kf[u[k]].ignore_collisions != kf[u[runs.back().end - 1]].ignore_collisions) {
+        runs.push_back({k, k});
+      }
+      runs.back().end = k + 1;
+    }
+    return runs;
+  };
+  auto pattern_of = [&](int i, const std::vector<Run>& runs) {
+    std::vector<bool> flags;
+    for (const Run& r : runs) flags.push_back(demos[kept[i]]->keyframes[used[kept[i]][r.begin]].ignore_collisions);
+    return flags;
+  };
+  const int n_kept = static_cast<int>(phases.size());
+  std::vector<Alignment> out(n_kept);
+  for (int p = 0; p <= mode; ++p) {
+    std::vector<std::vector<Run>> runs(n_kept);
+    std::map<std::vector<bool>, int> pattern_votes;
+    for (int i = 0; i < n_kept; ++i) {
+      runs[i] = runs_of(i, p);
+      ++pattern_votes[pattern_of(i, runs[i])];
+    }
+    std::vector<bool> pattern;
+    int pattern_n = -1;
+    for (const auto& [flags, n] : pattern_votes) {
+      if (n > pattern_n) pattern = flags, pattern_n = n;
+    }
+    std::vector<int> run_lengths(pattern.size());
+    for (size_t r = 0; r < pattern.size(); ++r) {
+      std::vector<double> n;
+      for (int i = 0; i < n_kept; ++i) {
+        if (pattern_of(i, runs[i]) == pattern) n.push_back(runs[i][r].end - runs[i][r].begin);
+      }
+      run_lengths[r] = static_cast<int>(std::lround(Median(n)));
+    }
+    int total = 0;
+    for (int l : run_lengths) total += l;
+    for (int i = 0; i < n_kept; ++i) {
+      const std::vector<int>& u = used[kept[i]];
+      Alignment& a = out[i];
+      const auto [first, last] = phases[i][p];
+      if (first == last) {
+        for (int j = 0; j < total; ++j) a.push_back(a.empty() ? 0 : a.back());  // hold
+      } else if (pattern_of(i, runs[i]) == pattern) {
+        for (size_t r = 0; r < pattern.size(); ++r) {
+          for (int j = 0; j < run_lengths[r]; ++j) {
+            a.push_back(u[std::max(runs[i][r].begin, runs[i][r].end - (run_lengths[r] - j))]);
+          }
         }
+      } else {
+        for (int j = 0; j < total; ++j) a.push_back(u[std::max(first, last - (total - j))]);
       }
     }
-    out.push_back(a);
   }
   return out;
 }

@@ -245,6 +245,50 @@ TEST(LearnedModelTest, ContactMovesAreKeptEvenWhenTheyVaryBetweenDemonstrations)
   EXPECT_EQ(contact, 0);
 }
 
+TEST(LearnedModelTest, PlannedPathStopsDoNotShiftTheContactMovesBeforeThem) {
+  // After the lift (a contact move), a collision-checked carry to 20 cm above the crate that
+  // the demonstrator's planner made with 0..3 stops on the way, then the release there.
+  std::vector<Demo> demos = MakeDemos(16, 1, 0.15, "pick up the block");
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-0.2, 0.2);
+  for (size_t i = 0; i < demos.size(); ++i) {
+    Demo& d = demos[i];
+    d.keyframes[2].ignore_collisions = true;  // the lift
+    const Pose carry = TopDown(d.start.segments[2].centroid + Eigen::Vector3d(0, 0, 0.2));
+    std::vector<DemoKeyframe> inserted;
+    for (size_t s = 0; s < i % 4; ++s) {
+      DemoKeyframe stop;
+      stop.pose = TopDown(Eigen::Vector3d(0.45 + u(rng), u(rng), 1.0 + 0.5 * u(rng)));
+      stop.gripper_open = false;
+      inserted.push_back(stop);
+    }
+    DemoKeyframe target;
+    target.pose = carry;
+    target.gripper_open = false;
+    inserted.push_back(target);
+    for (DemoKeyframe& k : inserted) {
+      k.after.segments = d.start.segments;
+      k.after.tcp = k.pose;
+      k.after.gripper_open = false;
+    }
+    d.keyframes.insert(d.keyframes.begin() + 3, inserted.begin(), inserted.end());
+    d.keyframes.back().pose = carry;  // the release, where the carry ended
+    d.keyframes.back().after.tcp = carry;
+  }
+  const SkillModel& skill = TrainFromDemos(demos, {}).skills.at(0);
+  ASSERT_EQ(skill.episodes, 16);
+  // approach, grasp, lift, release at the carry's end (the carry target merges into it, as a
+  // keyframe the next one repeats): every demonstration's lift is the lift step.
+  ASSERT_EQ(skill.steps.size(), 4u);
+  const StepModel& lift = skill.steps[2];
+  EXPECT_TRUE(lift.ignore_collisions);
+  EXPECT_FALSE(lift.gripper_open);
+  EXPECT_LT(lift.action.position_error, 0.002);
+  const StepModel& release = skill.steps[3];
+  EXPECT_TRUE(release.gripper_open);
+  EXPECT_LT(release.action.position_error, 0.002);
+}
+
 TEST(LearnedPolicyTest, CartesianLineCheckFollowsTheArmsReach) {
   robot::Kinematics kinematics;
   const std::array<double, 7> home = {0, -0.785, 0, -2.356, 0, 1.571, 0.785};
