@@ -184,6 +184,16 @@ policy::PolicyReply LearnedPolicy::Act(const policy::Observation& observation) {
   reply.action.goal_pose = *goal;
   last_goal_ = *goal;
   if (std::getenv("DECOBENCH_LEARN_DEBUG")) {
+    if (const SegmentMatcher* key = step.action.KeyReference()) {
+      double d = 0.0;
+      const int b = key->Best(segments, &d);
+      if (b >= 0) {
+        const Segment& s = segments[b];
+        fmt::print(stderr, "  key ref: geom {} at ({:.3f}, {:.3f}, {:.3f}) size {:.0f}x{:.0f}x{:.0f} mm, {} points, distance {:.2f} (training geom {})\n",
+                   s.geom_id, s.centroid.x(), s.centroid.y(), s.centroid.z(), 1e3 * s.extent.x(),
+                   1e3 * s.extent.y(), 1e3 * s.extent.z(), s.count, d, key->training_geom);
+      }
+    }
     fmt::print(stderr, "act {}/{} step {}: tcp {} -> {} gripper {} {}\n", skill.dataset,
                skill.variation_name, step_, observation.tcp_pose.ToString(), action->ToString(),
                step.gripper_open ? "open" : "closed",

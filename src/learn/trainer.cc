@@ -21,6 +21,7 @@ struct Sample {
 constexpr double kErrorCap = 0.15;  // metres: one wrong pick must not dominate a mean
 constexpr double kAngleCap = 1.0;   // radians
 constexpr int kYawCenters = 24;     // grid over [0, pi) for the yaw window's centre
+constexpr double kHeldDistance = 0.1;  // metres from the TCP: a segment this near a closed hand is held
 // Preference for the simpler explanation when two fit about equally well.
 constexpr double kPositionComplexity[] = {0.0, 0.0005, 0.001, 0.0015};  // world tcp seg seg_yaw
 constexpr double kRotationComplexity[] = {0.0, 0.005, 0.01};            // world tcp seg_yaw
@@ -364,7 +365,25 @@ void FitPredictor(const std::vector<const Segment*>& keys,
   }
 }
 
-PoseTarget FitTarget(const std::vector<Sample>& samples, const TrainOptions& options) {
+// True when the role is the object in the hand: in most samples the gripper is closed and the
+// role's segment lies next to the TCP. It moves with the hand, so a pose relative to it is
+// relative to the TCP, with the noise of how much of it the fingers hide; it is not a reference.
+bool HeldInHand(const std::vector<Sample>& samples, const Role& role) {
+  int held = 0;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const DemoObservation& obs = *samples[i].obs;
+    if (!obs.gripper_open && role.picks[i] &&
+        (role.picks[i]->centroid - obs.tcp.position).norm() < kHeldDistance) {
+      ++held;
+    }
+  }
+  return 2 * held > static_cast<int>(samples.size());
+}
+
+// `held_references`: whether the object in the hand may be the reference (for contact moves:
+// a lift, an insertion, are moves of the hand with what it holds).
+PoseTarget FitTarget(const std::vector<Sample>& samples, const TrainOptions& options,
+                     bool held_references) {
   // Seeds: geom ids seen in enough samples (ids are consistent within one training dataset).
   std::map<int, int> presence;
   for (const Sample& s : samples) {
@@ -393,6 +412,7 @@ PoseTarget FitTarget(const std::vector<Sample>& samples, const TrainOptions& opt
   consider_r(FitRotation(samples, none, RotationMode::kTcp, 0.0), -1);
   for (size_t r = 0; r < roles.size(); ++r) {
     const int ri = static_cast<int>(r);
+    if (!held_references && HeldInHand(samples, roles[r])) continue;
     consider_p(FitPosition(samples, roles[r].picks, PositionMode::kSegment, 0.0), ri);
     for (int c = 0; c < kYawCenters; ++c) {
       const double center = M_PI * c / kYawCenters;
@@ -579,12 +599,15 @@ SkillModel FitSkill(const std::vector<const Demo*>& demos, const TrainOptions& o
         prev[a] = alignment[a][j];
       }
       StepModel step;
-      step.action = FitTarget(action, options);
-      step.goal = FitTarget(goal, options);
+      const bool contact = 2 * ignore > static_cast<int>(kept.size());
+      // A collision-checked move goes to a place in the scene (a carry, a placement), and so
+      // does the skill's end: not relative to the object in the hand.
+      step.action = FitTarget(action, options, /*held_references=*/contact);
+      step.goal = FitTarget(goal, options, /*held_references=*/false);
       step.gripper_open_vote = static_cast<double>(open) / kept.size();
       step.ignore_collisions_vote = static_cast<double>(ignore) / kept.size();
       step.gripper_open = 2 * open >= static_cast<int>(kept.size());
-      step.ignore_collisions = 2 * ignore > static_cast<int>(kept.size());
+      step.ignore_collisions = contact;
       out.push_back(std::move(step));
     }
     return out;
