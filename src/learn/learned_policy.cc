@@ -109,6 +109,11 @@ void LearnedPolicy::ResetEpisode() {
 void LearnedPolicy::ResetSkill(const std::string& instruction) {
   instruction_ = instruction;
   match_ = index_.Find(instruction);
+  if (std::getenv("DECOBENCH_LEARN_DEBUG") && match_.skill >= 0) {
+    const SkillModel& s = model_->skills[match_.skill];
+    fmt::print(stderr, "skill '{}' -> {}/{} ({} steps; nearest '{}', score {:.2f})\n", instruction,
+               s.dataset, s.variation_name, s.steps.size(), match_.nearest, match_.score);
+  }
   step_ = 0;
   last_goal_.reset();
 }

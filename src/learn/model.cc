@@ -50,7 +50,8 @@ json TargetJson(const PoseTarget& t) {
             {"offset", Vec(t.offset)},
             {"reference", MatcherJson(t.position_reference)},
             {"yaw_center", t.position_yaw_center},
-            {"error_m", t.position_error}}},
+            {"error_m", t.position_error},
+            {"fixed_height", t.fixed_height ? json(*t.fixed_height) : json(nullptr)}}},
           {"rotation",
            {{"mode", RotationModeName(t.rotation_mode)},
             {"quaternion_xyzw", Quat(t.rotation)},
@@ -187,6 +188,7 @@ PoseTarget ReadTarget(const Reader& r) {
   }
   t.position_yaw_center = p.Number("yaw_center");
   t.position_error = p.Number("error_m");
+  if (!p.IsNull("fixed_height")) t.fixed_height = p.Number("fixed_height");
   const Reader q = r.Child("rotation");
   t.rotation_mode = ParseRotationMode(q);
   t.rotation = q.Quaternion("quaternion_xyzw");
@@ -426,6 +428,7 @@ std::optional<Pose> PredictPose(const PoseTarget& target, const std::vector<Segm
       break;
     }
   }
+  if (t.fixed_height) out.position.z() = *t.fixed_height;
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
   switch (t.rotation_mode) {
     case RotationMode::kWorld:
@@ -667,6 +670,20 @@ InstructionIndex::InstructionIndex(const LearnedModel& model) {
   for (const auto& d : docs) stripped.push_back(Strip(d));
   stripped_.Fit(stripped);
   for (const auto& d : stripped) stripped_vectors_.push_back(stripped_.Vector(d));
+  // A label word another variation's instructions use too ("top" in "put it on top of the chest"
+  // of the middle drawer's) does not name this variation for sure.
+  label_ambiguous_.assign(model.skills.size(), false);
+  for (size_t k = 0; k < model.skills.size(); ++k) {
+    for (size_t i = 0; i < docs.size(); ++i) {
+      const int other = skills_[i];
+      if (other == static_cast<int>(k) || skill_dataset_[other] != skill_dataset_[k]) continue;
+      for (const std::string& w : skill_specific_[k]) {
+        if (std::find(docs[i].begin(), docs[i].end(), w) != docs[i].end()) {
+          label_ambiguous_[k] = true;
+        }
+      }
+    }
+  }
 }
 
 InstructionIndex::Match InstructionIndex::Find(const std::string& instruction) const {
@@ -710,6 +727,12 @@ InstructionIndex::Match InstructionIndex::Find(const std::string& instruction) c
     }
     if (all) named.insert(static_cast<int>(s));
   }
+  // Of several named variations, those named by words used only for them win.
+  std::set<int> sure;
+  for (int s : named) {
+    if (!label_ambiguous_[s]) sure.insert(s);
+  }
+  if (!sure.empty()) named = sure;
   m.score = 0.0;
   for (size_t i = 0; i < texts_.size(); ++i) {
     if (skill_dataset_[skills_[i]] != dataset) continue;

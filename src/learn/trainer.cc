@@ -21,6 +21,7 @@ struct Sample {
 constexpr double kErrorCap = 0.15;  // metres: one wrong pick must not dominate a mean
 constexpr double kAngleCap = 1.0;   // radians
 constexpr int kYawCenters = 24;     // grid over [0, pi) for the yaw window's centre
+constexpr double kFixedHeightShare = 0.9;  // of the demonstrations at the median height
 constexpr double kHeldDistance = 0.1;  // metres from the TCP: a segment this near a closed hand is held
 // Preference for the simpler explanation when two fit about equally well.
 constexpr double kPositionComplexity[] = {0.0, 0.0005, 0.001, 0.0015};  // world tcp seg seg_yaw
@@ -437,6 +438,14 @@ PoseTarget FitTarget(const std::vector<Sample>& samples, const TrainOptions& opt
   const int key_role = best_p_role >= 0 ? best_p_role : best_r_role;
   if (key_role >= 0) {
     FitPredictor(roles[key_role].picks, best_p.per, best_r.per, options, t);
+  }
+  if (t.position_mode != PositionMode::kWorld) {
+    std::vector<double> z;
+    for (const Sample& s : samples) z.push_back(s.target.position.z());
+    const double height = Median(z);
+    int near = 0;  // a stray demonstration (a different approach once) does not count
+    for (double v : z) near += std::abs(v - height) <= options.max_fixed_height_spread;
+    if (near >= kFixedHeightShare * z.size()) t.fixed_height = height;
   }
   return t;
 }

@@ -6,6 +6,7 @@
 #include <decobench/learn/model.h>
 #include <decobench/learn/trainer.h>
 #include <decobench/robot/kinematics.h>
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -388,6 +389,10 @@ TEST(LearnedModelTest, UnseenParaphraseOfOneVariationMapsToItsDatasetAndVariatio
   EXPECT_EQ(skill("move the block from the top of the chest into the bottom drawer"),
             "put_in_opened_drawer/bottom");
   EXPECT_EQ(skill("place the block into the open bottom drawer"), "put_in_opened_drawer/bottom");
+  // "top" in another sense ("on top of the chest", which the bottom drawer's instructions use
+  // too) does not name the top drawer; "bottom" does.
+  EXPECT_EQ(skill("place the block on top into the open bottom drawer"),
+            "put_in_opened_drawer/bottom");
 }
 
 TEST(LearnedModelTest, SavesAndLoadsTheSameModel) {
@@ -412,10 +417,11 @@ TEST(LearnedModelTest, BadModelFilesErrorNamingFileAndField) {
   EXPECT_THAT(load_error("{\"format\": \"x\"}"), HasSubstr("format: is 'x'"));
   const std::string good = ModelToJson(TrainFromDemos(MakeDemos(4, 6, 0.1, "pick it"), {}));
   std::string wrong_version = good;
-  wrong_version.replace(wrong_version.find("\"version\": 2"), 12, "\"version\": 7");
+  wrong_version.replace(wrong_version.find(fmt::format("\"version\": {}", kModelVersion)), 12,
+                        "\"version\": 7");
   const std::string e = load_error(wrong_version);
   EXPECT_THAT(e, HasSubstr(file.string()));
-  EXPECT_THAT(e, HasSubstr("version: is 7, this build reads version 2"));
+  EXPECT_THAT(e, HasSubstr(fmt::format("version: is 7, this build reads version {}", kModelVersion)));
   std::string bad_mode = good;
   bad_mode.replace(bad_mode.find("\"mode\": \""), 9, "\"mode\": \"sideways");
   EXPECT_THAT(load_error(bad_mode), HasSubstr("skills[0].steps[0].action.position.mode: unknown"));

@@ -20,7 +20,7 @@ namespace decobench::learn {
 // "format" of a model file.
 inline constexpr const char* kModelFormat = "decobench-learned-policy";
 // "version" of the model files this build writes and reads.
-inline constexpr int kModelVersion = 2;
+inline constexpr int kModelVersion = 3;
 
 // A model file that cannot be used: the message names the file and the field.
 class ModelError : public std::runtime_error {
@@ -82,6 +82,10 @@ struct PoseTarget {
   std::optional<SegmentMatcher> position_reference;  // for the segment modes
   double position_yaw_center = 0.0;  // the segment yaw's equivalent nearest this is used
   double position_error = 0.0;       // mean training error, metres
+  // The height every demonstration went to (a shelf, the table, a handle at a fixed height):
+  // when set, it replaces the predicted z (a partly hidden reference shifts its centroid, the
+  // world does not).
+  std::optional<double> fixed_height;
 
   RotationMode rotation_mode = RotationMode::kWorld;
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  // meaning per mode
@@ -205,6 +209,8 @@ class InstructionIndex {
   TfIdf full_;
   TfIdf stripped_;
   std::vector<std::vector<std::pair<int, double>>> stripped_vectors_;  // per training text
+  // Per skill: a label word of it occurs in another variation's training instructions.
+  std::vector<bool> label_ambiguous_;
 };
 
 }  // namespace decobench::learn

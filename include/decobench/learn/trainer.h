@@ -56,6 +56,9 @@ struct TrainOptions {
   int min_exemplars = 5;
   // Steps that ignore collisions (contact moves) are never dropped for their error.
   bool keep_contact_moves = true;
+  // A target whose height differs by at most this from the median in 90 % of the
+  // demonstrations keeps that height whatever its reference (PoseTarget::fixed_height).
+  double max_fixed_height_spread = 0.002;  // metres
   double ridge = 1e-4;  // m^2 per sample: the regression's shrinkage toward the mean offset
   std::string created_by;
 };
