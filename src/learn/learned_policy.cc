@@ -28,6 +28,10 @@ double MatchDistance(const PoseTarget& t, const std::vector<Segment>& segments) 
   return worst;
 }
 
+// Tilts (rad) of the reach check's last candidates; positive leans the hand toward the robot
+// (the approach axis points away from it).
+constexpr double kReachTilts[] = {0.0, 0.2, 0.35, 0.5, -0.2};
+
 }  // namespace
 
 bool CartesianLineFeasible(robot::Kinematics& kinematics, const Pose& from, const Pose& to,
@@ -68,7 +72,6 @@ std::optional<Pose> ReachablePrediction(const PoseTarget& target,
                                         robot::Kinematics& kinematics, int candidates,
                                         std::string* why, int* rank) {
   if (rank) *rank = 0;
-  if (target.exemplars.empty()) return PredictPose(target, segments, tcp, why);
   // The target's own prediction, its regression, then the training samples nearest first.
   std::vector<int> order = {-1};
   if (target.has_linear && target.predictor != Predictor::kLinear) {
@@ -82,18 +85,43 @@ std::optional<Pose> ReachablePrediction(const PoseTarget& target,
   ik.rotation_tolerance = 1e-2;
   const bool debug = std::getenv("DECOBENCH_LEARN_DEBUG") != nullptr;
   std::optional<Pose> first;
+  auto reachable = [&](const Pose& p, int r, const std::string& what) {
+    const bool ok = kinematics.Solve(p, q0, ik).ok();
+    if (debug) {
+      fmt::print(stderr, "reach check #{} ({}): {} -> {}\n", r, what, p.ToString(),
+                 ok ? "reachable" : "unreachable");
+    }
+    if (ok && rank) *rank = r;
+    return ok;
+  };
   for (size_t r = 0; r < order.size(); ++r) {
     std::optional<Pose> p = PredictPose(target, segments, tcp, why, order[r]);
     if (!p) return p;
     if (!first) first = p;
-    const bool ok = kinematics.Solve(*p, q0, ik).ok();
-    if (debug) {
-      fmt::print(stderr, "reach check #{} (candidate {}): {} -> {}\n", r, order[r], p->ToString(),
-                 ok ? "reachable" : "unreachable");
-    }
-    if (ok) {
-      if (rank) *rank = static_cast<int>(r);
-      return p;
+    if (reachable(*p, static_cast<int>(r), fmt::format("candidate {}", order[r]))) return p;
+  }
+  // None is: the demonstrator, too, leant the hand toward the robot for a far object and may
+  // have held a square one by its other faces. The prediction, turned by a quarter turn about
+  // its approach axis when its rotation reference is square, tilted about the horizontal axis
+  // across the direction from the shoulder.
+  int r = static_cast<int>(order.size());
+  std::vector<double> turns = {0.0};
+  if (target.rotation_mode == RotationMode::kSegmentYaw && target.rotation_reference) {
+    const int k = target.rotation_reference->Best(segments);
+    if (k >= 0 && segments[k].yaw_period < 0.75 * M_PI) turns = {0.0, M_PI / 2, -M_PI / 2};
+  }
+  Eigen::Vector3d out = first->position - kinematics.ShoulderPosition();
+  out.z() = 0.0;
+  if (out.norm() < 1e-6) return first;
+  const Eigen::Vector3d across = Eigen::Vector3d::UnitZ().cross(out.normalized());
+  for (double turn : turns) {
+    for (double tilt : kReachTilts) {
+      if (turn == 0.0 && tilt == 0.0) continue;
+      Pose p = *first;
+      p.orientation = (Eigen::AngleAxisd(-tilt, across) * first->orientation *
+                       Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ()))
+                          .normalized();
+      if (reachable(p, r++, fmt::format("turned {:.2f}, tilted {:.2f}", turn, tilt))) return p;
     }
   }
   return first;

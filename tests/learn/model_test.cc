@@ -34,6 +34,8 @@ Segment MakeSegment(int id, const Eigen::Vector3d& c, const Eigen::Vector3d& rgb
   return s;
 }
 
+// A block just beyond the straight-down reach of the arm.
+constexpr double kFarBlockX = 0.52;
 const Eigen::Vector3d kRed(0.85, 0.15, 0.15), kBlue(0.15, 0.35, 0.85), kGrey(0.5, 0.5, 0.5);
 
 // A scene: a table, a 'target' block (red or blue) and a distractor crate, randomly placed.
@@ -189,6 +191,43 @@ TEST(LearnedPolicyTest, UnreachableNearestDemonstrationFallsBackToTheNextReachab
   EXPECT_NEAR(pose->position.z(), 0.87, 1e-9);
   // Plain prediction uses the nearest.
   EXPECT_NEAR(PredictPose(t, scene, TopDown({0.3, 0, 1.2}), &why)->position.z(), 2.77, 1e-9);
+}
+
+TEST(LearnedPolicyTest, OutOfReachVerticalApproachFallsBackToOneLeaningTowardTheRobot) {
+  // Every sample approaches a far block straight down, which the arm cannot reach; as the
+  // demonstrator did, the hand then leans toward the robot (the approach axis points away).
+  PoseTarget t;
+  t.position_mode = PositionMode::kSegment;
+  t.offset = {0, 0, 0.02};
+  t.rotation_mode = RotationMode::kWorld;
+  t.rotation = Eigen::Quaterniond(0, 1, 0, 0);
+  t.world_mean = t.rotation;
+  const Eigen::Vector3d block(kFarBlockX, 0, 1.15);  // on top of a chest
+  SegmentMatcher m;
+  m.mean = MakeSegment(7, block, kRed, {0.032, 0.032, 0.032}, 0).Features();
+  t.position_reference = m;
+  const std::vector<Segment> scene = {MakeSegment(7, block, kRed, {0.032, 0.032, 0.032}, 0)};
+  robot::Kinematics kinematics;
+  const std::array<double, 7> home = {0, -0.785, 0, -2.356, 0, 1.571, 0.785};
+  robot::ArmConfig q0;
+  for (int i = 0; i < 7; ++i) q0[i] = home[i];
+  robot::IkOptions strict;
+  strict.position_tolerance = 1e-3;
+  strict.rotation_tolerance = 1e-2;
+  std::string why;
+  const auto plain = PredictPose(t, scene, TopDown({0.3, 0, 1.2}), &why);
+  ASSERT_TRUE(plain) << why;
+  ASSERT_FALSE(kinematics.Solve(*plain, q0, strict).ok());
+  int rank = -1;
+  const auto pose =
+      ReachablePrediction(t, scene, TopDown({0.3, 0, 1.2}), home, kinematics, 6, &why, &rank);
+  ASSERT_TRUE(pose) << why;
+  EXPECT_GT(rank, 0);
+  EXPECT_TRUE(kinematics.Solve(*pose, q0, strict).ok());
+  EXPECT_NEAR((pose->position - plain->position).norm(), 0.0, 1e-9);
+  const Eigen::Vector3d approach = pose->orientation * Eigen::Vector3d::UnitZ();
+  EXPECT_GT(approach.x(), 0.1);  // tilted, away from the robot (which stands at x < block)
+  EXPECT_LT(approach.z(), 0.0);  // still from above
 }
 
 // Inserts keyframe `kf` at `index` of every demo (its observation: the demo's scene).
