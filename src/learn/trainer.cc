@@ -21,6 +21,10 @@ struct Sample {
 constexpr double kErrorCap = 0.15;  // metres: one wrong pick must not dominate a mean
 constexpr double kAngleCap = 1.0;   // radians
 constexpr int kYawCenters = 24;     // grid over [0, pi) for the yaw window's centre
+// Score added per unit of a reference's miss rate (training samples where the matcher picks
+// another segment than the role's).
+constexpr double kMissPenaltyM = 0.05;
+constexpr double kMissPenaltyRad = 0.5;
 constexpr double kFixedHeightShare = 0.9;  // of the demonstrations at the median height
 constexpr double kHeldDistance = 0.1;  // metres from the TCP: a segment this near a closed hand is held
 // Preference for the simpler explanation when two fit about equally well.
@@ -414,11 +418,26 @@ PoseTarget FitTarget(const std::vector<Sample>& samples, const TrainOptions& opt
   for (size_t r = 0; r < roles.size(); ++r) {
     const int ri = static_cast<int>(r);
     if (!held_references && HeldInHand(samples, roles[r])) continue;
-    consider_p(FitPosition(samples, roles[r].picks, PositionMode::kSegment, 0.0), ri);
+    // The trimmed mean hides a matcher that picks another object (the next drawer's side) in a
+    // few samples; at test time such a pick sends the hand elsewhere.
+    const double miss = 1.0 - roles[r].matcher.hit_rate;
+    auto penalised_p = [&](PositionFit f) {
+      f.score += kMissPenaltyM * miss;
+      return f;
+    };
+    auto penalised_r = [&](RotationFit f) {
+      f.score += kMissPenaltyRad * miss;
+      return f;
+    };
+    consider_p(penalised_p(FitPosition(samples, roles[r].picks, PositionMode::kSegment, 0.0)), ri);
     for (int c = 0; c < kYawCenters; ++c) {
       const double center = M_PI * c / kYawCenters;
-      consider_p(FitPosition(samples, roles[r].picks, PositionMode::kSegmentYaw, center), ri);
-      consider_r(FitRotation(samples, roles[r].picks, RotationMode::kSegmentYaw, center), ri);
+      consider_p(
+          penalised_p(FitPosition(samples, roles[r].picks, PositionMode::kSegmentYaw, center)),
+          ri);
+      consider_r(
+          penalised_r(FitRotation(samples, roles[r].picks, RotationMode::kSegmentYaw, center)),
+          ri);
     }
   }
   PoseTarget t;
