@@ -329,6 +329,59 @@ TEST(LearnedModelTest, PlannedPathStopsDoNotShiftTheContactMovesBeforeThem) {
   EXPECT_LT(release.action.position_error, 0.002);
 }
 
+TEST(LearnedModelTest, PlacementsAreRelativeToTheSceneNotToTheObjectInTheHand) {
+  // After the lift, the block is in the closed hand (its centroid a few mm off the TCP, a
+  // different grasp each time) and the release goes 20 cm above the crate. The demonstrations
+  // happen to lift so that the release is also a constant offset from the held block, which
+  // is nearer: the crate must still be the reference (the held block moves with the hand and
+  // the fingers hide part of it at test time).
+  std::vector<Demo> demos = MakeDemos(12, 3, 0.15, "pick up the block");
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-0.01, 0.01);
+  for (Demo& d : demos) {
+    const Eigen::Vector3d crate = d.start.segments[2].centroid;
+    const Eigen::Vector3d grasp_offset(u(rng), u(rng), u(rng));
+    const Eigen::Vector3d held = crate + Eigen::Vector3d(0, 0, 0.15);
+    DemoKeyframe& lift = d.keyframes[2];
+    lift.pose = TopDown(held - grasp_offset);
+    lift.ignore_collisions = true;
+    lift.after.tcp = lift.pose;
+    lift.after.gripper_open = false;
+    lift.after.segments[1].centroid = held;
+    DemoKeyframe& release = d.keyframes[3];
+    release.pose = TopDown(crate + Eigen::Vector3d(0, 0, 0.2));
+    release.after.tcp = release.pose;
+  }
+  const SkillModel& skill = TrainFromDemos(demos, {}).skills.at(0);
+  ASSERT_EQ(skill.steps.size(), 4u);
+  const PoseTarget& release = skill.steps[3].action;
+  ASSERT_TRUE(release.position_reference.has_value());
+  EXPECT_EQ(release.position_reference->training_geom, 9);  // the crate, not the block (7, 8)
+  EXPECT_LT(release.position_error, 0.002);
+}
+
+TEST(LearnedModelTest, AHeightEveryDemonstrationWentToStaysFixed) {
+  // Every approach is 8 cm above the blocks, which all stand on the same table: the learned
+  // approach keeps that height when the block's visible part (its centroid) is lower.
+  const LearnedModel model = TrainFromDemos(MakeDemos(12, 1, 0.15, "pick up the block"), {});
+  const PoseTarget& approach = model.skills.at(0).steps.at(0).action;
+  ASSERT_TRUE(approach.fixed_height.has_value());
+  EXPECT_NEAR(*approach.fixed_height, 0.85, 1e-9);
+  std::mt19937 rng(4);
+  Eigen::Vector3d block;
+  std::vector<Segment> scene = Scene(rng, false, &block);
+  scene[1].centroid.z() -= 0.01;  // the top of the block hidden
+  std::string why;
+  const auto pose = PredictPose(approach, scene, TopDown({0.3, 0, 1.2}), &why);
+  ASSERT_TRUE(pose) << why;
+  EXPECT_NEAR(pose->position.z(), 0.85, 1e-9);
+  EXPECT_NEAR(pose->position.x(), block.x(), 0.005);
+  // A height chosen per episode (higher for farther blocks) is not fixed.
+  const LearnedModel sloped =
+      TrainFromDemos(MakeDemos(12, 1, 0.15, "pick up the block", 0.4), {});
+  EXPECT_FALSE(sloped.skills.at(0).steps.at(0).action.fixed_height.has_value());
+}
+
 TEST(LearnedPolicyTest, CartesianLineCheckFollowsTheArmsReach) {
   robot::Kinematics kinematics;
   const std::array<double, 7> home = {0, -0.785, 0, -2.356, 0, 1.571, 0.785};
