@@ -370,6 +370,30 @@ void FitPredictor(const std::vector<const Segment*>& keys,
   }
 }
 
+// The grid's yaw centre moved to the middle of the training yaws (each taken as its equivalent
+// nearest `center`, as the fit took them), when that keeps every one's equivalent: equally good
+// on the training set, it leaves the most room before a test scene's yaw (a chest turned a
+// little farther than any demonstration's) flips to the other equivalent, which would mirror
+// the offset.
+double CenteredYaw(const std::vector<const Segment*>& picks, double center) {
+  double sum = 0.0;
+  int n = 0;
+  for (const Segment* s : picks) {
+    if (!s) continue;
+    sum += NearestEquivalent(s->yaw, s->yaw_period, center);
+    ++n;
+  }
+  if (n == 0) return center;
+  const double middle = sum / n;
+  for (const Segment* s : picks) {
+    if (s && std::abs(NearestEquivalent(s->yaw, s->yaw_period, middle) -
+                      NearestEquivalent(s->yaw, s->yaw_period, center)) > 1e-9) {
+      return center;
+    }
+  }
+  return middle;
+}
+
 // True when the role is the object in the hand: in most samples the gripper is closed and the
 // role's segment lies next to the TCP. It moves with the hand, so a pose relative to it is
 // relative to the TCP, with the noise of how much of it the fingers hide; it is not a reference.
@@ -443,12 +467,18 @@ PoseTarget FitTarget(const std::vector<Sample>& samples, const TrainOptions& opt
   PoseTarget t;
   t.position_mode = best_p.mode;
   t.offset = best_p.offset;
-  t.position_yaw_center = best_p.yaw_center;
+  t.position_yaw_center =
+      best_p.mode == PositionMode::kSegmentYaw
+          ? CenteredYaw(roles[best_p_role].picks, best_p.yaw_center)
+          : best_p.yaw_center;
   t.position_error = best_p.error;
   if (best_p_role >= 0) t.position_reference = roles[best_p_role].matcher;
   t.rotation_mode = best_r.mode;
   t.rotation = best_r.rotation;
-  t.rotation_yaw_center = best_r.yaw_center;
+  t.rotation_yaw_center =
+      best_r.mode == RotationMode::kSegmentYaw
+          ? CenteredYaw(roles[best_r_role].picks, best_r.yaw_center)
+          : best_r.yaw_center;
   t.rotation_error = best_r.error;
   if (best_r_role >= 0) t.rotation_reference = roles[best_r_role].matcher;
   std::vector<Eigen::Quaterniond> world;
