@@ -140,11 +140,14 @@ int main(int argc, char** argv) {
       "| training total | {:.1f} s |\n"
       "| Act() per keyframe (128x128, 4 cameras), {} observations | mean {:.1f} ms, median "
       "{:.1f} ms, p95 {:.1f} ms |\n"
-      "| of which segment extraction | median {:.1f} ms |\n",
+      "| of which segment extraction | median {:.1f} ms |\n\n"
+      "Summary: training {:.0f} s for {} episodes; Act() per keyframe median {:.1f} ms, p95 "
+      "{:.1f} ms.\n",
       command, Cpu(), std::thread::hardware_concurrency(), load_before, Load(), demos.size(),
       keyframes, files.size(), read_s, 1000 * read_s / std::max<size_t>(1, demos.size()), fit_s,
       model->skills.size(), steps, read_s + fit_s, act_ms.size(), mean, Percentile(act_ms, 0.5),
-      Percentile(act_ms, 0.95), Percentile(segment_ms, 0.5));
+      Percentile(act_ms, 0.95), Percentile(segment_ms, 0.5), read_s + fit_s, demos.size(),
+      Percentile(act_ms, 0.5), Percentile(act_ms, 0.95));
   std::cout << md;
   if (!out.empty()) {
     if (!out.parent_path().empty()) fs::create_directories(out.parent_path());

@@ -113,7 +113,8 @@ std::string CompanionSection(const std::filesystem::path& out) {
     std::string line;
     int quoted = 0;
     while (std::getline(in, line)) {
-      if (line.rfind("Target", 0) == 0 || line.rfind("Produced by", 0) == 0) {
+      if (line.rfind("Target", 0) == 0 || line.rfind("Produced by", 0) == 0 ||
+          line.rfind("Summary", 0) == 0) {
         md += fmt::format("- `{}`: {}\n", name, line);
         ++quoted;
       }
