@@ -222,7 +222,9 @@ policy::PolicyReply LearnedPolicy::Act(const policy::Observation& observation) {
       const int b = key->Best(segments, &d);
       if (b >= 0) {
         const Segment& s = segments[b];
-        fmt::print(stderr, "  key ref: geom {} at ({:.3f}, {:.3f}, {:.3f}) size {:.0f}x{:.0f}x{:.0f} mm, {} points, distance {:.2f} (training geom {})\n",
+        fmt::print(stderr,
+                   "  key ref: geom {} at ({:.3f}, {:.3f}, {:.3f}) size {:.0f}x{:.0f}x{:.0f} mm, "
+                   "{} points, distance {:.2f} (training geom {})\n",
                    s.geom_id, s.centroid.x(), s.centroid.y(), s.centroid.z(), 1e3 * s.extent.x(),
                    1e3 * s.extent.y(), 1e3 * s.extent.z(), s.count, d, key->training_geom);
       }

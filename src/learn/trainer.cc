@@ -26,7 +26,8 @@ constexpr int kYawCenters = 24;     // grid over [0, pi) for the yaw window's ce
 constexpr double kMissPenaltyM = 0.05;
 constexpr double kMissPenaltyRad = 0.5;
 constexpr double kFixedHeightShare = 0.9;  // of the demonstrations at the median height
-constexpr double kHeldDistance = 0.1;  // metres from the TCP: a segment this near a closed hand is held
+// Metres from the TCP: a segment this near a closed hand is held.
+constexpr double kHeldDistance = 0.1;
 // Preference for the simpler explanation when two fit about equally well.
 constexpr double kPositionComplexity[] = {0.0, 0.0005, 0.001, 0.0015};  // world tcp seg seg_yaw
 constexpr double kRotationComplexity[] = {0.0, 0.005, 0.01};            // world tcp seg_yaw
@@ -457,28 +458,24 @@ PoseTarget FitTarget(const std::vector<Sample>& samples, const TrainOptions& opt
     for (int c = 0; c < kYawCenters; ++c) {
       const double center = M_PI * c / kYawCenters;
       consider_p(
-          penalised_p(FitPosition(samples, roles[r].picks, PositionMode::kSegmentYaw, center)),
-          ri);
+          penalised_p(FitPosition(samples, roles[r].picks, PositionMode::kSegmentYaw, center)), ri);
       consider_r(
-          penalised_r(FitRotation(samples, roles[r].picks, RotationMode::kSegmentYaw, center)),
-          ri);
+          penalised_r(FitRotation(samples, roles[r].picks, RotationMode::kSegmentYaw, center)), ri);
     }
   }
   PoseTarget t;
   t.position_mode = best_p.mode;
   t.offset = best_p.offset;
-  t.position_yaw_center =
-      best_p.mode == PositionMode::kSegmentYaw
-          ? CenteredYaw(roles[best_p_role].picks, best_p.yaw_center)
-          : best_p.yaw_center;
+  t.position_yaw_center = best_p.mode == PositionMode::kSegmentYaw
+                              ? CenteredYaw(roles[best_p_role].picks, best_p.yaw_center)
+                              : best_p.yaw_center;
   t.position_error = best_p.error;
   if (best_p_role >= 0) t.position_reference = roles[best_p_role].matcher;
   t.rotation_mode = best_r.mode;
   t.rotation = best_r.rotation;
-  t.rotation_yaw_center =
-      best_r.mode == RotationMode::kSegmentYaw
-          ? CenteredYaw(roles[best_r_role].picks, best_r.yaw_center)
-          : best_r.yaw_center;
+  t.rotation_yaw_center = best_r.mode == RotationMode::kSegmentYaw
+                              ? CenteredYaw(roles[best_r_role].picks, best_r.yaw_center)
+                              : best_r.yaw_center;
   t.rotation_error = best_r.error;
   if (best_r_role >= 0) t.rotation_reference = roles[best_r_role].matcher;
   std::vector<Eigen::Quaterniond> world;
@@ -576,7 +573,8 @@ std::vector<Alignment> Align(const std::vector<const Demo*>& demos, std::vector<
   };
   auto pattern_of = [&](int i, const std::vector<Run>& runs) {
     std::vector<bool> flags;
-    for (const Run& r : runs) flags.push_back(demos[kept[i]]->keyframes[used[kept[i]][r.begin]].ignore_collisions);
+    for (const Run& r : runs)
+      flags.push_back(demos[kept[i]]->keyframes[used[kept[i]][r.begin]].ignore_collisions);
     return flags;
   };
   const int n_kept = static_cast<int>(phases.size());

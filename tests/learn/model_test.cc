@@ -377,8 +377,7 @@ TEST(LearnedModelTest, AHeightEveryDemonstrationWentToStaysFixed) {
   EXPECT_NEAR(pose->position.z(), 0.85, 1e-9);
   EXPECT_NEAR(pose->position.x(), block.x(), 0.005);
   // A height chosen per episode (higher for farther blocks) is not fixed.
-  const LearnedModel sloped =
-      TrainFromDemos(MakeDemos(12, 1, 0.15, "pick up the block", 0.4), {});
+  const LearnedModel sloped = TrainFromDemos(MakeDemos(12, 1, 0.15, "pick up the block", 0.4), {});
   EXPECT_FALSE(sloped.skills.at(0).steps.at(0).action.fixed_height.has_value());
 }
 
@@ -513,7 +512,8 @@ TEST(LearnedModelTest, BadModelFilesErrorNamingFileAndField) {
                         "\"version\": 7");
   const std::string e = load_error(wrong_version);
   EXPECT_THAT(e, HasSubstr(file.string()));
-  EXPECT_THAT(e, HasSubstr(fmt::format("version: is 7, this build reads version {}", kModelVersion)));
+  EXPECT_THAT(e,
+              HasSubstr(fmt::format("version: is 7, this build reads version {}", kModelVersion)));
   std::string bad_mode = good;
   bad_mode.replace(bad_mode.find("\"mode\": \""), 9, "\"mode\": \"sideways");
   EXPECT_THAT(load_error(bad_mode), HasSubstr("skills[0].steps[0].action.position.mode: unknown"));
