@@ -581,10 +581,12 @@ std::vector<Alignment> Align(const std::vector<const Demo*>& demos, std::vector<
   std::vector<Alignment> out(n_kept);
   for (int p = 0; p <= mode; ++p) {
     std::vector<std::vector<Run>> runs(n_kept);
+    std::vector<std::vector<bool>> patterns(n_kept);
     std::map<std::vector<bool>, int> pattern_votes;
     for (int i = 0; i < n_kept; ++i) {
       runs[i] = runs_of(i, p);
-      ++pattern_votes[pattern_of(i, runs[i])];
+      patterns[i] = pattern_of(i, runs[i]);
+      ++pattern_votes[patterns[i]];
     }
     std::vector<bool> pattern;
     int pattern_n = -1;
@@ -595,7 +597,7 @@ std::vector<Alignment> Align(const std::vector<const Demo*>& demos, std::vector<
     for (size_t r = 0; r < pattern.size(); ++r) {
       std::vector<double> n;
       for (int i = 0; i < n_kept; ++i) {
-        if (pattern_of(i, runs[i]) == pattern) n.push_back(runs[i][r].end - runs[i][r].begin);
+        if (patterns[i] == pattern) n.push_back(runs[i][r].end - runs[i][r].begin);
       }
       run_lengths[r] = static_cast<int>(std::lround(Median(n)));
     }
@@ -607,7 +609,7 @@ std::vector<Alignment> Align(const std::vector<const Demo*>& demos, std::vector<
       const auto [first, last] = phases[i][p];
       if (first == last) {
         for (int j = 0; j < total; ++j) a.push_back(a.empty() ? 0 : a.back());  // hold
-      } else if (pattern_of(i, runs[i]) == pattern) {
+      } else if (patterns[i] == pattern) {
         for (size_t r = 0; r < pattern.size(); ++r) {
           for (int j = 0; j < run_lengths[r]; ++j) {
             a.push_back(u[std::max(runs[i][r].begin, runs[i][r].end - (run_lengths[r] - j))]);
