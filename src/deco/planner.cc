@@ -47,6 +47,8 @@ const char* PlanStatusName(PlanStatus status) {
     case PlanStatus::kUnknownSkill: return "unknown_skill";
     case PlanStatus::kTimeout: return "timeout";
     case PlanStatus::kTransportError: return "transport_error";
+    case PlanStatus::kUnknownWord: return "unknown_word";
+    case PlanStatus::kInvalidInput: return "invalid_input";
   }
   return "unknown";
 }

@@ -5,6 +5,7 @@
 
 #include <decobench/task/template.h>
 
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -79,7 +80,13 @@ enum class PlanStatus {
   kUnknownSkill,      // the backend named a skill that is not in the library
   kTimeout,           // the backend did not answer within its budget
   kTransportError,    // the backend could not be reached
+  kUnknownWord,       // a word the planner cannot place; the detail names it and the nearest
+                      // words it knows
+  kInvalidInput,      // the instruction is empty, longer than kMaxInstructionChars or not text
+                      // (invalid UTF-8, control characters)
 };
+// Instructions longer than this are rejected with kInvalidInput.
+inline constexpr std::size_t kMaxInstructionChars = 1000;
 // "ok", "already_satisfied", "unparsable", ...
 const char* PlanStatusName(PlanStatus status);
 

@@ -1,0 +1,81 @@
+// The development set of the symbolic planner (tests/data/deco/planner_dev_set.yaml): it covers
+// the paper's 12 long-horizon tasks and at least 10 compositions in no task file, and the
+// planner's exact skill-sequence accuracy on it stays at or above the measured figure.
+#include <decobench/config.h>
+#include <decobench/deco/planner_dev_set.h>
+#include <decobench/deco/symbolic_planner.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "../support/shipped.h"
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <set>
+
+namespace decobench::deco {
+namespace {
+
+using ::testing::HasSubstr;
+
+// The measured accuracy of the planner this commit ships (results/planner_accuracy.md): any
+// regression fails. Baseline before any tuning: 92 / 191 (results/planner_accuracy_baseline.md).
+constexpr double kMinAccuracy = 92.0 / 191.0;
+
+const std::filesystem::path kDevSet =
+    std::filesystem::path(DECOBENCH_TEST_DATA_DIR) / "deco/planner_dev_set.yaml";
+
+const DevSet& Set() {
+  static const DevSet set = LoadDevSet(kDevSet, test::ShippedRegistry(), kAssetDir);
+  return set;
+}
+
+TEST(PlannerDevSetTest, CoversThePaperTasksAndTenCompositions) {
+  std::set<std::string> paper, compositions, categories;
+  for (const task::TaskSpec& spec : test::ShippedRegistry().tasks()) {
+    if (spec.kind == task::TaskKind::kLongHorizon && spec.paper_task) paper.insert(spec.id);
+  }
+  for (const DevSetItem& item : Set().items) {
+    categories.insert(item.category);
+    if (!test::ShippedRegistry().Find(item.category) && item.category != "atomic")
+      compositions.insert(item.category);
+  }
+  EXPECT_EQ(paper.size(), 12u);
+  for (const std::string& id : paper) EXPECT_TRUE(categories.count(id)) << id;
+  EXPECT_GE(compositions.size(), 10u);
+  EXPECT_GE(Set().items.size(), 150u);
+}
+
+TEST(PlannerDevSetTest, AccuracyStaysAtTheMeasuredFigure) {
+  SymbolicPlanner planner;
+  const DevSetReport report = RunDevSet(Set(), planner, test::ShippedLibrary());
+  for (const DevSetOutcome& o : report.outcomes) {
+    if (o.correct) continue;
+    std::cout << "[ miss ] line " << o.item->line << " \"" << o.item->text << "\": "
+              << PlanStatusName(o.status) << " " << o.detail << "\n";
+  }
+  std::cout << "[ accuracy ] " << report.correct << " / " << report.outcomes.size() << "\n";
+  EXPECT_GE(report.Accuracy(), kMinAccuracy);
+}
+
+TEST(PlannerDevSetTest, MalformedFilesNameTheLine) {
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / "decobench_dev_set_bad.yaml";
+  {
+    std::ofstream f(path);
+    f << "items:\n  - {category: x, text: \"open the top drawer\", scene: nowhere,\n"
+         "     expect: [open_drawer top]}\n";
+  }
+  try {
+    LoadDevSet(path, test::ShippedRegistry(), kAssetDir);
+    ADD_FAILURE() << "no error";
+  } catch (const DevSetError& e) {
+    EXPECT_THAT(e.what(), HasSubstr(":2:"));
+    EXPECT_THAT(e.what(), HasSubstr("unknown scene 'nowhere'"));
+  }
+  std::filesystem::remove(path);
+}
+
+}  // namespace
+}  // namespace decobench::deco
