@@ -7,7 +7,6 @@
 #include <decobench/deco/planner_dev_set.h>
 #include <decobench/deco/symbolic_planner.h>
 #include <decobench/task/task_spec.h>
-
 #include <fmt/format.h>
 
 #include <filesystem>

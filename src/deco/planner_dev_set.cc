@@ -60,7 +60,8 @@ SceneFacts ExplicitFacts(const std::filesystem::path& path, const YAML::Node& no
   }
   if (const YAML::Node o = node["objects"]) {
     if (!o.IsMap()) Fail(path, o, "objects must map a body to its place");
-    for (const auto& kv : o) f.object_place[kv.first.as<std::string>()] = kv.second.as<std::string>();
+    for (const auto& kv : o)
+      f.object_place[kv.first.as<std::string>()] = kv.second.as<std::string>();
   }
   if (node["dirt_total"]) f.dirt_total = node["dirt_total"].as<int>();
   if (node["dirt_in_dustpan"]) f.dirt_in_dustpan = node["dirt_in_dustpan"].as<int>();

@@ -1,6 +1,8 @@
+#include <decobench/config.h>
 #include <decobench/deco/scene_facts.h>
 #include <decobench/deco/skill_model.h>
 #include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 
@@ -26,11 +28,13 @@ bool OtherDrawersClosed(const SymbolicState& s, int drawer) {
   return true;
 }
 
-bool CupboardHoldsOther(const SymbolicState& s, int object) {
+// Objects other than `object` at `place`.
+int CountAt(const SymbolicState& s, int place, int object) {
+  int n = 0;
   for (size_t o = 0; o < s.places.size(); ++o) {
-    if (static_cast<int>(o) != object && s.places[o] == kPlaceIdCupboard) return true;
+    if (static_cast<int>(o) != object && s.places[o] == place) ++n;
   }
-  return false;
+  return n;
 }
 
 SkillArg DrawerArg() { return {SkillArg::Kind::kDrawer, "o", true, nullptr}; }
@@ -53,7 +57,7 @@ SkillSchema Skill(std::string task, std::vector<SkillArg> args, Applicable appli
   return skill;
 }
 
-std::vector<SkillSchema> MakeSkills() {
+std::vector<SkillSchema> MakeSkills(const ContainerCapacity& capacity) {
   using Args = std::vector<int>;
   std::vector<SkillSchema> skills;
   // Drawer domain. Only one drawer is open at a time: the atomic tasks start with every other
@@ -67,13 +71,16 @@ std::vector<SkillSchema> MakeSkills() {
       "drawer o not open and every other drawer closed -> drawer o open"));
   skills.push_back(Skill(
       "put_in_opened_drawer", {DrawerArg(), {SkillArg::Kind::kObject, "object", false, IsBlock}},
-      [](const World&, const SymbolicState& s, const Args& a) {
-        return s.drawers[a[0]] == DrawerState::kOpen && s.places[a[1]] == kPlaceIdChestTop;
+      [drawer_capacity = capacity.drawer](const World& w, const SymbolicState& s, const Args& a) {
+        return s.drawers[a[0]] == DrawerState::kOpen && s.places[a[1]] == kPlaceIdChestTop &&
+               CountAt(s, w.DrawerPlaceIndex(a[0]), a[1]) < drawer_capacity;
       },
       [](const World& w, SymbolicState& s, const Args& a) {
         s.places[a[1]] = w.DrawerPlaceIndex(a[0]);
       },
-      "drawer o open, block on the chest top -> block in drawer o"));
+      fmt::format("drawer o open, block on the chest top, fewer than {} objects in drawer o -> "
+                  "block in drawer o",
+                  capacity.drawer)));
   skills.push_back(Skill(
       "take_out_of_opened_drawer",
       {DrawerArg(), {SkillArg::Kind::kObject, "object", false, IsBlock}},
@@ -97,8 +104,8 @@ std::vector<SkillSchema> MakeSkills() {
       },
       [](const World&, SymbolicState& s, const Args& a) { s.drawers[a[0]] = DrawerState::kClosed; },
       "drawer o not closed -> drawer o closed"));
-  // Cupboard domain. box_in_cupboard was shown only with an empty cupboard (box_exchange takes
-  // the sugar out before putting the spam in); it picks a grocery from a surface top-down.
+  // Cupboard domain. box_in_cupboard picks a grocery from a surface top-down and puts it into a
+  // free slot of the cupboard: as many fit as the cupboard has slots (container_capacity.yaml).
   skills.push_back(Skill(
       "box_out_of_cupboard", {{SkillArg::Kind::kObject, "g", true, IsGrocery}},
       [](const World&, const SymbolicState& s, const Args& a) {
@@ -108,14 +115,15 @@ std::vector<SkillSchema> MakeSkills() {
       "grocery g in the cupboard -> g on the table"));
   skills.push_back(Skill(
       "box_in_cupboard", {{SkillArg::Kind::kObject, "g", true, IsGrocery}},
-      [](const World&, const SymbolicState& s, const Args& a) {
+      [cupboard_capacity = capacity.cupboard](const World&, const SymbolicState& s, const Args& a) {
         const int place = s.places[a[0]];
         return (place == kPlaceIdTable || place == kPlaceIdChestTop) &&
-               !CupboardHoldsOther(s, a[0]);
+               CountAt(s, kPlaceIdCupboard, a[0]) < cupboard_capacity;
       },
       [](const World&, SymbolicState& s, const Args& a) { s.places[a[0]] = kPlaceIdCupboard; },
-      "grocery g on the table (or the chest top), nothing else in the cupboard -> g in the "
-      "cupboard"));
+      fmt::format("grocery g on the table (or the chest top), fewer than {} objects in the "
+                  "cupboard -> g in the cupboard",
+                  capacity.cupboard)));
   skills.push_back(Skill(
       "broom_out_of_cupboard", {},
       [](const World& w, const SymbolicState& s, const Args&) {
@@ -233,8 +241,44 @@ std::uint64_t HashState(const SymbolicState& state) {
   return hash;
 }
 
+ContainerCapacity LoadContainerCapacity(const std::filesystem::path& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path.string());
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(
+        fmt::format("container capacity file {}: {}", path.string(), e.what()));
+  }
+  auto read = [&](const char* container) {
+    const YAML::Node n = root[container];
+    if (!n || !n["capacity"]) {
+      throw std::runtime_error(fmt::format("{}: missing {}.capacity", path.string(), container));
+    }
+    const int value = n["capacity"].as<int>();
+    if (value < 1) {
+      throw std::runtime_error(fmt::format("{}:{}: {}.capacity must be at least 1", path.string(),
+                                           n["capacity"].Mark().line + 1, container));
+    }
+    return value;
+  };
+  ContainerCapacity c;
+  c.cupboard = read("cupboard");
+  c.drawer = read("drawer");
+  return c;
+}
+
+const ContainerCapacity& DefaultContainerCapacity() {
+  static const ContainerCapacity capacity = LoadContainerCapacity(
+      std::filesystem::path(kAssetDir) / "objects" / "container_capacity.yaml");
+  return capacity;
+}
+
+std::vector<SkillSchema> MakeBuiltInSkills(const ContainerCapacity& capacity) {
+  return MakeSkills(capacity);
+}
+
 const std::vector<SkillSchema>& BuiltInSkills() {
-  static const std::vector<SkillSchema> skills = MakeSkills();
+  static const std::vector<SkillSchema> skills = MakeSkills(DefaultContainerCapacity());
   return skills;
 }
 

@@ -226,7 +226,9 @@ SearchOutcome SearchPlan(const World& world, const SymbolicState& start, const G
 }
 
 SymbolicPlanner::SymbolicPlanner(SymbolicPlannerOptions options, std::vector<SkillSchema> skills)
-    : options_(options), skills_(std::move(skills)) {}
+    : options_(std::move(options)),
+      lexicon_(Lexicon::Shared(options_.lexicon)),
+      skills_(std::move(skills)) {}
 
 PlanResult SymbolicPlanner::Plan(const std::string& instruction,
                                  const PlannerObservation& observation,
@@ -243,8 +245,8 @@ PlanResult SymbolicPlanner::Plan(const std::string& instruction,
   const World world = World::FromFacts(facts);
   const SymbolicState start = StateFromFacts(world, facts);
 
-  const InstructionParse parse = ParseInstruction(instruction);
-  if (!parse.ok) return fail(PlanStatus::kUnparsable, parse.error);
+  const InstructionParse parse = ParseInstruction(instruction, *lexicon_);
+  if (!parse.ok) return fail(parse.status, parse.error);
   GroundedGoal grounded = GroundInstruction(parse, world, start);
   if (grounded.status != PlanStatus::kOk) return fail(grounded.status, grounded.detail);
   const Goal& goal = grounded.goal;

@@ -7,12 +7,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "../support/shipped.h"
-
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <set>
+
+#include "../support/shipped.h"
 
 namespace decobench::deco {
 namespace {
@@ -21,7 +21,7 @@ using ::testing::HasSubstr;
 
 // The measured accuracy of the planner this commit ships (results/planner_accuracy.md): any
 // regression fails. Baseline before any tuning: 92 / 191 (results/planner_accuracy_baseline.md).
-constexpr double kMinAccuracy = 92.0 / 191.0;
+constexpr double kMinAccuracy = 191.0 / 191.0;
 
 const std::filesystem::path kDevSet =
     std::filesystem::path(DECOBENCH_TEST_DATA_DIR) / "deco/planner_dev_set.yaml";
@@ -52,8 +52,8 @@ TEST(PlannerDevSetTest, AccuracyStaysAtTheMeasuredFigure) {
   const DevSetReport report = RunDevSet(Set(), planner, test::ShippedLibrary());
   for (const DevSetOutcome& o : report.outcomes) {
     if (o.correct) continue;
-    std::cout << "[ miss ] line " << o.item->line << " \"" << o.item->text << "\": "
-              << PlanStatusName(o.status) << " " << o.detail << "\n";
+    std::cout << "[ miss ] line " << o.item->line << " \"" << o.item->text
+              << "\": " << PlanStatusName(o.status) << " " << o.detail << "\n";
   }
   std::cout << "[ accuracy ] " << report.correct << " / " << report.outcomes.size() << "\n";
   EXPECT_GE(report.Accuracy(), kMinAccuracy);

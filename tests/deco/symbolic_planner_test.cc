@@ -9,11 +9,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "../support/shipped.h"
-
 #include <chrono>
 #include <iostream>
 #include <map>
+
+#include "../support/shipped.h"
 
 namespace decobench::deco {
 namespace {
@@ -360,9 +360,10 @@ TEST(SymbolicPlannerTest, CrossDomainCompositionsPlanWhereTheSceneHasBoth) {
   EXPECT_EQ(
       Tasks(PlanFor("sweep the dirt into the dustpan and put the sugar in the cupboard", both)),
       (std::vector<std::string>{"sweep_to_dustpan {}", "box_in_cupboard {g: sugar, item: sugar}"}));
-  // Only one grocery fits into the cupboard at a time (box_in_cupboard's demonstrations).
-  const PlanResult r = PlanFor("put the spam and the sugar in the cupboard", both);
-  EXPECT_EQ(r.status, PlanStatus::kNoPlan) << r.detail;
+  // The cupboard has a free slot for each grocery (assets/objects/container_capacity.yaml).
+  EXPECT_EQ(Tasks(PlanFor("put the spam and the sugar in the cupboard", both)),
+            (std::vector<std::string>{"box_in_cupboard {g: spam, item: spam}",
+                                      "box_in_cupboard {g: sugar, item: sugar}"}));
 }
 
 TEST(SymbolicPlannerTest, PreconditionsTheInstructionDoesNotSayArePlanned) {
@@ -382,11 +383,20 @@ TEST(SymbolicPlannerTest, PreconditionsTheInstructionDoesNotSayArePlanned) {
             (std::vector<std::string>{kOpenTop, Put("top")}));
   EXPECT_EQ(Tasks(PlanFor("open the bottom drawer", ajar)),
             (std::vector<std::string>{kCloseTop, kOpenBottom}));
-  // The sugar must leave the cupboard before the spam goes in.
-  EXPECT_EQ(Tasks(PlanFor("put the spam in the cupboard",
-                          CupboardScene({{"spam", "table"}, {"sugar", "cupboard"}}))),
-            (std::vector<std::string>{"box_out_of_cupboard {g: sugar, item: sugar}",
-                                      "box_in_cupboard {g: spam, item: spam}"}));
+  // The spam goes into a free slot beside the sugar; with a one-slot cupboard the sugar must
+  // leave first.
+  const SceneFacts sugar_in = CupboardScene({{"spam", "table"}, {"sugar", "cupboard"}});
+  EXPECT_EQ(Tasks(PlanFor("put the spam in the cupboard", sugar_in)),
+            (std::vector<std::string>{"box_in_cupboard {g: spam, item: spam}"}));
+  {
+    ContainerCapacity one;
+    SymbolicPlanner small({}, MakeBuiltInSkills(one));
+    PlannerObservation observation;
+    observation.facts = sugar_in;
+    EXPECT_EQ(Tasks(small.Plan("put the spam in the cupboard", observation, Library())),
+              (std::vector<std::string>{"box_out_of_cupboard {g: sugar, item: sugar}",
+                                        "box_in_cupboard {g: spam, item: spam}"}));
+  }
 }
 
 TEST(SymbolicPlannerTest, SatisfiedGoalsGiveEmptyPlans) {
@@ -423,16 +433,17 @@ TEST(SymbolicPlannerTest, UnknownObjectsAndGibberishFailWithAReason) {
   r = PlanFor("sweep dirt to dustpan", one_block);
   EXPECT_EQ(r.status, PlanStatus::kUnknownObject);
 
+  // Words the lexicon cannot place are kUnknownWord (issue 13: a typed error naming the word).
   r = PlanFor("flibber the wobble", one_block);
-  EXPECT_EQ(r.status, PlanStatus::kUnparsable);
+  EXPECT_EQ(r.status, PlanStatus::kUnknownWord);
   EXPECT_THAT(r.detail, HasSubstr("flibber"));
   r = PlanFor("put the block in the top drawer and frobnicate it", one_block);
-  EXPECT_EQ(r.status, PlanStatus::kUnparsable);
+  EXPECT_EQ(r.status, PlanStatus::kUnknownWord);
   EXPECT_THAT(r.detail, HasSubstr("frobnicate"));
   r = PlanFor("put the block in the glorp", one_block);
-  EXPECT_EQ(r.status, PlanStatus::kUnparsable);
+  EXPECT_EQ(r.status, PlanStatus::kUnknownWord);
   EXPECT_THAT(r.detail, HasSubstr("glorp"));
-  EXPECT_EQ(PlanFor("", one_block).status, PlanStatus::kUnparsable);
+  EXPECT_EQ(PlanFor("", one_block).status, PlanStatus::kInvalidInput);
   EXPECT_EQ(PlanFor("put the block", one_block).status, PlanStatus::kUnparsable);
   EXPECT_EQ(PlanFor("open the spam", CupboardScene({{"spam", "table"}})).status,
             PlanStatus::kUnparsable);

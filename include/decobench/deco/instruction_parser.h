@@ -1,13 +1,16 @@
-// The symbolic planner's instruction parser. Two stages:
-//  1. ParseInstruction: words → clauses (verb, object phrases, location phrases) with a lexicon of
-//     objects, drawers, places, verbs and their synonyms, relations and connectives. No scene
-//     knowledge; unknown words are reported.
-//  2. GroundInstruction: clauses → a Goal over one scene (World + current state): names become
-//     objects, drawers and places of the scene, pronouns ("it", "them", bare "in") are resolved by
-//     the kind of thing the verb needs, "one/the other/two/both" become objects or variables.
+// The symbolic planner's instruction parser: the types shared by its two stages.
+//  1. ParseInstruction (instruction_grammar.cc): words → clauses (verb, object phrases, location
+//     phrases). Content words come from the lexicon (lexicon.h: a data file plus WordNet); the
+//     grammar owns the function words. No scene knowledge; unknown words are reported with the
+//     nearest known words.
+//  2. GroundInstruction (instruction_grounding.cc): clauses → a Goal over one scene (World +
+//     current state): names become objects, drawers and places of the scene, pronouns ("it",
+//     "them", bare "in") are resolved by the kind of thing the verb needs, "one/the other/two/
+//     both" become objects or variables.
 // The grammar is described in docs/planner.md.
 #pragma once
 
+#include <decobench/deco/lexicon.h>
 #include <decobench/deco/planner.h>
 #include <decobench/deco/skill_model.h>
 
@@ -17,8 +20,13 @@
 
 namespace decobench::deco {
 
-// A lowercase word list: letters/digits runs, "'s" split off, ",", "." and ";" kept as ",".
+// A lowercase word list: letters/digits runs (UTF-8 letters kept), "'s" split off, ",", ".",
+// ";", ":", "?" and "!" kept as ",".
 std::vector<std::string> TokenizeInstruction(const std::string& text);
+
+// Why `text` is not an instruction at all: empty, longer than kMaxInstructionChars characters,
+// invalid UTF-8 or a control character (naming its position); nullopt when it is text.
+std::optional<std::string> InvalidInstructionText(const std::string& text);
 
 // What a verb asks for, after synonyms ("shut" → kClose, "swap" → kExchange, "clean" → kSweep).
 enum class VerbClass {
@@ -32,6 +40,8 @@ enum class VerbClass {
   kPull,      // a drawer: open; an object: take
   kPush,      // a drawer: close; an object: move
   kSlide,     // a drawer: open with "out", close with "in"/"back"; an object: move
+  kEmpty,     // a drawer or the cupboard: everything out of it; an object: take
+  kReplace,   // "replace X with Y": Y where X is, X out
 };
 const char* VerbClassName(VerbClass verb);
 
@@ -54,13 +64,16 @@ struct EntityPhrase {
     kCount,       // "two blocks"
   };
   Kind kind = Kind::kObject;
-  std::string noun;
+  std::string noun;                 // the lexicon's object concept, e.g. "block"
+  std::string noun_class;           // its body class (lexicon.yaml `class`)
+  std::string default_destination;  // where "throw away" puts it ("" when nowhere)
   std::vector<std::string> drawers;
   std::string place;
   Quantity quantity = Quantity::kDefinite;
   int count = 0;  // kCount, and kAll with "both"/"the two" (0: any number)
   bool plural = false;
-  std::string words;  // the phrase as written
+  bool distributive = false;  // "each block": "it" afterwards means every one of them
+  std::string words;          // the phrase as written
 };
 
 // A location phrase: a preposition and what it points at.
@@ -68,7 +81,8 @@ struct RelationPhrase {
   enum class Role {
     kSource,       // from, out of, off
     kDestination,  // into, onto, to, back into
-    kAmbiguous,    // in, inside, on, on top of, at: destination or a description of the object
+    kAmbiguous,    // in, inside, on, on top of, at, next to: destination or a description of the
+                   // object
   };
   Role role = Role::kAmbiguous;
   std::string preposition;  // as written, e.g. "out of", "on top of"
@@ -85,18 +99,26 @@ struct ClauseParse {
   std::optional<DrawerState> state;  // "open", "closed", "shut" after the object
   bool direction_out = false;        // a bare "out" (slide/pull a drawer out)
   bool direction_in = false;         // "in", "back" without a location (slide/push a drawer in)
-  bool elided = false;  // "... and the other block into the top drawer": verb carried over
-  std::string text;     // the clause's words
+  bool elided = false;      // "... and the other block into the top drawer": verb carried over
+  bool after_next = false;  // "A after B" / "A once B": this clause (B) is reached before A
+  bool one_by_one = false;  // "one after the other": each object or drawer its own milestone
+  std::string text;         // the clause's words
 };
 
 struct InstructionParse {
   bool ok = false;
+  // On failure: kUnknownWord (a word the lexicon cannot place), kInvalidInput (not text, empty,
+  // too long) or kUnparsable (known words in an order the grammar does not take).
+  PlanStatus status = PlanStatus::kOk;
   std::vector<ClauseParse> clauses;
-  std::string word;   // the word that stopped parsing (on failure)
-  std::string error;  // why, naming the word and its position
+  std::string word;                  // the word that stopped parsing (on failure)
+  std::vector<std::string> nearest;  // kUnknownWord: the nearest words the lexicon knows
+  std::string error;                 // why, naming the word and its position
 };
 
-// Parses an instruction into clauses; fails on unknown or misplaced words.
+// Parses an instruction into clauses with `lexicon`; fails on unknown or misplaced words.
+InstructionParse ParseInstruction(const std::string& text, const Lexicon& lexicon);
+// The same with the shared default lexicon (Lexicon::Shared()).
 InstructionParse ParseInstruction(const std::string& text);
 
 struct GroundedGoal {

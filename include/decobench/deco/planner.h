@@ -21,9 +21,9 @@ namespace decobench::deco {
 // One atomic instruction the policy knows: an atomic task, the fields of one of its variations
 // (e.g. {o: bottom} or {g: spam}) and the instruction text a policy is conditioned on.
 struct AtomicInstruction {
-  std::string task;       // atomic task id, e.g. "open_drawer"
-  task::Fields fields;    // variation fields plus params, e.g. {o: bottom, object: block_a}
-  std::string text;       // e.g. "open the bottom drawer"
+  std::string task;     // atomic task id, e.g. "open_drawer"
+  task::Fields fields;  // variation fields plus params, e.g. {o: bottom, object: block_a}
+  std::string text;     // e.g. "open the bottom drawer"
   bool operator==(const AtomicInstruction& other) const = default;
 };
 
@@ -51,9 +51,9 @@ struct SceneFacts {
 };
 
 struct PlannerImage {
-  std::string camera;              // e.g. "front"
+  std::string camera;  // e.g. "front"
   int width = 0, height = 0;
-  std::vector<std::uint8_t> rgb;   // H*W*3, row 0 at the top
+  std::vector<std::uint8_t> rgb;  // H*W*3, row 0 at the top
 };
 
 struct PlannerObservation {

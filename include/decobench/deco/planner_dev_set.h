@@ -22,9 +22,9 @@ class DevSetError : public std::runtime_error {
 };
 
 struct DevSetItem {
-  std::string category;  // a task id or a composition name
-  std::string text;      // the instruction
-  std::string scene;     // scene name (a task's own scene is named "<task>/<variation>")
+  std::string category;             // a task id or a composition name
+  std::string text;                 // the instruction
+  std::string scene;                // scene name (a task's own scene is named "<task>/<variation>")
   std::vector<std::string> expect;  // compact steps, e.g. "put_in_opened_drawer top block_a"
   PlanStatus expect_status = PlanStatus::kOk;
   int line = 0;  // in the file, for messages

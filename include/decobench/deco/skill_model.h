@@ -7,6 +7,7 @@
 #include <decobench/deco/planner.h>
 
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -155,8 +156,21 @@ struct SkillSchema {
   bool acts_on_dirt = false;
 };
 
-// The ten atomic skills of DeCoBench, in tie-breaking order.
+// How many objects a container holds at once (assets/objects/container_capacity.yaml, measured
+// in simulation by tests/deco/container_capacity_test.cc).
+struct ContainerCapacity {
+  int cupboard = 1;
+  int drawer = 1;
+};
+// Reads a capacity file; throws std::runtime_error naming the file and field.
+ContainerCapacity LoadContainerCapacity(const std::filesystem::path& path);
+// The shipped capacities (<kAssetDir>/objects/container_capacity.yaml), read once.
+const ContainerCapacity& DefaultContainerCapacity();
+
+// The ten atomic skills of DeCoBench, in tie-breaking order, with the shipped capacities.
 const std::vector<SkillSchema>& BuiltInSkills();
+// The same skills with other capacities (tests, what-if planning).
+std::vector<SkillSchema> MakeBuiltInSkills(const ContainerCapacity& capacity);
 
 // A skill bound to arguments of one world, with its library instruction.
 struct GroundedAction {

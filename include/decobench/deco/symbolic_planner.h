@@ -8,6 +8,7 @@
 #include <decobench/deco/planner.h>
 #include <decobench/deco/skill_model.h>
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,9 @@ namespace decobench::deco {
 
 struct SymbolicPlannerOptions {
   int max_states = 200000;  // per search; beyond it the plan fails with kNoPlan
+  // The lexicon data file and the WordNet folder (empty: the shipped lexicon and
+  // /usr/share/wordnet of Debian's wordnet-base).
+  LexiconOptions lexicon;
 };
 
 // What a search found: indices into the action list, in order.
@@ -40,12 +44,15 @@ std::vector<std::vector<int>> GoalAssignments(const Goal& goal);
 
 class SymbolicPlanner : public Planner {
  public:
+  // Loads the lexicon and opens WordNet (shared between planners naming the same files); throws
+  // LexiconError or WordNetError naming the missing or malformed file.
   explicit SymbolicPlanner(SymbolicPlannerOptions options = {},
                            std::vector<SkillSchema> skills = BuiltInSkills());
 
-  // Plans `instruction` from observation.facts. Failures: kUnparsable (with the word),
-  // kUnknownObject (the scene lacks it), kNoPlan (no skill sequence, a step missing from the
-  // library, an object held).
+  // Plans `instruction` from observation.facts. Failures: kInvalidInput (empty, too long, not
+  // text), kUnknownWord (naming the word and the nearest known words), kUnparsable (known words
+  // the grammar does not take), kUnknownObject (the scene lacks it), kNoPlan (no skill sequence,
+  // a step missing from the library, an object held).
   PlanResult Plan(const std::string& instruction, const PlannerObservation& observation,
                   const InstructionLibrary& library) override;
   std::string Name() const override { return "symbolic"; }
@@ -57,6 +64,7 @@ class SymbolicPlanner : public Planner {
 
  private:
   SymbolicPlannerOptions options_;
+  std::shared_ptr<const Lexicon> lexicon_;
   std::vector<SkillSchema> skills_;
   int last_states_ = 0;
 };

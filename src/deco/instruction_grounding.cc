@@ -1,574 +1,23 @@
-// Instruction parsing: a hand-written recursive-descent parser over a small lexicon (see
-// docs/planner.md for the grammar), then grounding against one scene.
+// Instruction grounding: parsed clauses → a Goal over one scene (instruction_parser.h). Names
+// become the scene's objects, drawers and places; pronouns, "one/the other", "both", "each",
+// descriptions and implicit places are resolved against what was mentioned before and the
+// scene's current state.
 #include <decobench/deco/instruction_parser.h>
 #include <decobench/deco/scene_facts.h>
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cctype>
 #include <map>
 #include <set>
 
 namespace decobench::deco {
 namespace {
 
-// ------------------------------------------------------------------------------------------------
-// Lexicon
-// ------------------------------------------------------------------------------------------------
-
-const std::map<std::string, VerbClass>& Verbs() {
-  static const std::map<std::string, VerbClass> verbs = {
-      {"put", VerbClass::kMove},          {"place", VerbClass::kMove},
-      {"move", VerbClass::kMove},         {"drop", VerbClass::kMove},
-      {"store", VerbClass::kMove},        {"set", VerbClass::kMove},
-      {"stand", VerbClass::kMove},        {"transfer", VerbClass::kMove},
-      {"insert", VerbClass::kMove},       {"lay", VerbClass::kMove},
-      {"bring", VerbClass::kMove},        {"deposit", VerbClass::kMove},
-      {"throw", VerbClass::kMove},        {"toss", VerbClass::kMove},
-      {"dump", VerbClass::kMove},         {"carry", VerbClass::kMove},
-      {"relocate", VerbClass::kMove},     {"return", VerbClass::kMove},
-      {"take", VerbClass::kTake},         {"remove", VerbClass::kTake},
-      {"get", VerbClass::kTake},          {"lift", VerbClass::kTake},
-      {"pick", VerbClass::kTake},         {"grab", VerbClass::kTake},
-      {"retrieve", VerbClass::kTake},     {"fetch", VerbClass::kTake},
-      {"extract", VerbClass::kTake},      {"open", VerbClass::kOpen},
-      {"close", VerbClass::kClose},       {"shut", VerbClass::kClose},
-      {"exchange", VerbClass::kExchange}, {"swap", VerbClass::kExchange},
-      {"switch", VerbClass::kExchange},   {"interchange", VerbClass::kExchange},
-      {"sweep", VerbClass::kSweep},       {"clean", VerbClass::kSweep},
-      {"brush", VerbClass::kSweep},       {"leave", VerbClass::kLeave},
-      {"keep", VerbClass::kLeave},        {"pull", VerbClass::kPull},
-      {"push", VerbClass::kPush},         {"slide", VerbClass::kSlide},
-  };
-  return verbs;
-}
-
-// Drawer names and their synonyms.
-const std::map<std::string, std::string>& DrawerNames() {
-  static const std::map<std::string, std::string> names = {
-      {"bottom", "bottom"}, {"lowest", "bottom"},  {"middle", "middle"}, {"center", "middle"},
-      {"centre", "middle"}, {"central", "middle"}, {"top", "top"},       {"highest", "top"},
-      {"topmost", "top"},   {"uppermost", "top"},
-  };
-  return names;
-}
-
-// Words between clauses.
-const std::set<std::string>& Connectives() {
-  static const std::set<std::string> words = {
-      ",",      "and",   "then",   "also", "next",   "finally",  "afterwards",
-      "lastly", "first", "please", "now",  "before", "afterward"};
-  return words;
-}
-
-// Words inside a clause that add nothing the planner uses.
-const std::set<std::string>& Fillers() {
-  static const std::set<std::string> words = {
-      "up",  "down", "again", "too",  "please", "carefully",  "gently", "slowly", "quickly",
-      "now", "just", "also",  "away", "there",  "completely", "fully",  "all"};
-  return words;
-}
-
-const std::set<std::string>& Determiners() {
-  static const std::set<std::string> words = {
-      "the",   "a",     "an",      "one",    "both",  "all",  "two",  "three",
-      "each",  "every", "another", "its",    "their", "this", "that", "these",
-      "those", "some",  "other",   "second", "first", "2",    "3"};
-  return words;
-}
-
-// Nouns of movable objects → canonical noun; plural forms mark plurality.
-struct NounInfo {
-  std::string noun;
-  bool plural = false;
-};
-const std::map<std::string, NounInfo>& ObjectNouns() {
-  static const std::map<std::string, NounInfo> nouns = {
-      {"block", {"block"}},
-      {"blocks", {"block", true}},
-      {"cube", {"block"}},
-      {"cubes", {"block", true}},
-      {"jello", {"strawberry jello"}},
-      {"spam", {"spam"}},
-      {"sugar", {"sugar"}},
-      {"box", {"box"}},
-      {"boxes", {"box", true}},
-      {"broom", {"broom"}},
-      {"rubbish", {"rubbish"}},
-      {"trash", {"rubbish"}},
-      {"garbage", {"rubbish"}},
-      {"litter", {"rubbish"}},
-      {"dirt", {"dirt"}},
-      {"dust", {"dirt"}},
-      {"debris", {"dirt"}},
-      {"crumbs", {"dirt", true}},
-  };
-  return nouns;
-}
-
-// Words that may follow an object noun and add nothing ("the strawberry jello box").
-const std::set<std::string>& NounTails() {
-  static const std::set<std::string> words = {"box",    "boxes", "can",    "tin",       "bag",
-                                              "packet", "piece", "pieces", "particles", "cube"};
-  return words;
-}
-
-// Place nouns → place name.
-const std::map<std::string, std::string>& PlaceNouns() {
-  static const std::map<std::string, std::string> nouns = {
-      {"table", "table"},       {"tabletop", "table"}, {"cupboard", "cupboard"},
-      {"cabinet", "cupboard"},  {"shelf", "cupboard"}, {"dustpan", "dustpan"},
-      {"pan", "dustpan"},       {"holder", "holder"},  {"chest", "chest"},
-      {"surface", "chest_top"},
-  };
-  return nouns;
-}
-
-bool Contains(const std::set<std::string>& set, const std::string& word) {
-  return set.count(word) > 0;
-}
-
-std::string Join(const std::vector<std::string>& words, size_t begin, size_t end) {
-  std::string out;
-  for (size_t i = begin; i < end && i < words.size(); ++i) {
-    if (!out.empty() && words[i] != ",") out += ' ';
-    out += words[i];
-  }
-  return out;
-}
-
 std::string JoinNames(const std::vector<std::string>& names) {
   std::string out;
   for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
   return out.empty() ? "none" : out;
 }
-
-// ------------------------------------------------------------------------------------------------
-// Parser
-// ------------------------------------------------------------------------------------------------
-
-struct ParseFailure {
-  std::string word;
-  std::string message;
-};
-
-class Parser {
- public:
-  explicit Parser(std::vector<std::string> tokens) : tokens_(std::move(tokens)) {}
-
-  std::vector<ClauseParse> Run() {
-    std::vector<ClauseParse> clauses;
-    while (true) {
-      SkipConnectives();
-      if (AtEnd()) break;
-      const size_t start = pos_;
-      if (At("use") || At("using")) {  // "use the broom to sweep ..."
-        Advance();
-        ParseNp();
-        if (!At("to")) Fail("expected 'to' after 'use ...'");
-        Advance();
-        if (!IsVerb(Peek())) Fail("expected a verb after 'use ... to'");
-      }
-      ClauseParse clause;
-      if (IsVerb(Peek())) {
-        clause.verb = Verbs().at(Peek());
-        clause.verb_word = Peek();
-        Advance();
-      } else if (!clauses.empty() && StartsNp(pos_)) {
-        clause.verb = clauses.back().verb;
-        clause.verb_word = clauses.back().verb_word;
-        clause.elided = true;
-      } else {
-        FailUnexpected(clauses.empty() ? "an instruction starts with a verb" : "expected a verb");
-      }
-      ParseClauseBody(clause);
-      clause.text = Join(tokens_, start, pos_);
-      clauses.push_back(std::move(clause));
-    }
-    if (clauses.empty()) throw ParseFailure{"", "the instruction has no verb"};
-    return clauses;
-  }
-
- private:
-  const std::string& Peek(size_t k = 0) const {
-    static const std::string kNone;
-    return pos_ + k < tokens_.size() ? tokens_[pos_ + k] : kNone;
-  }
-  bool At(const char* word, size_t k = 0) const { return Peek(k) == word; }
-  bool AtEnd() const { return pos_ >= tokens_.size(); }
-  void Advance(size_t n = 1) { pos_ += n; }
-  static bool IsVerb(const std::string& word) { return Verbs().count(word) > 0; }
-  static bool IsDrawerName(const std::string& word) { return DrawerNames().count(word) > 0; }
-
-  [[noreturn]] void Fail(const std::string& message) const {
-    const std::string word = AtEnd() ? "" : Peek();
-    throw ParseFailure{word, AtEnd() ? message + " at the end of the instruction"
-                                     : fmt::format("{} at word {} '{}'", message, pos_ + 1, word)};
-  }
-  [[noreturn]] void FailUnexpected(const std::string& context) const {
-    if (AtEnd()) Fail(context);
-    const std::string& w = Peek();
-    const bool known = IsVerb(w) || IsDrawerName(w) || ObjectNouns().count(w) ||
-                       PlaceNouns().count(w) || Contains(Determiners(), w) ||
-                       Contains(Connectives(), w) || Contains(Fillers(), w);
-    if (known) Fail(fmt::format("unexpected word ({})", context));
-    throw ParseFailure{w, fmt::format("unknown word '{}' (word {})", w, pos_ + 1)};
-  }
-
-  void SkipConnectives() {
-    while (!AtEnd()) {
-      if (Contains(Connectives(), Peek())) {
-        Advance();
-      } else if (At("after") && At("that", 1)) {
-        Advance(2);
-      } else {
-        break;
-      }
-    }
-  }
-
-  // True when the tokens at `at` start a noun phrase.
-  bool StartsNp(size_t at) const {
-    const std::string& w = at < tokens_.size() ? tokens_[at] : "";
-    if (w.empty()) return false;
-    return Contains(Determiners(), w) || w == "it" || w == "them" || w == "they" ||
-           ObjectNouns().count(w) || PlaceNouns().count(w) || IsDrawerName(w) ||
-           w == "strawberry" || w == "drawer" || w == "drawers" || w == "pieces";
-  }
-
-  // Skips "of the chest" / "of the chest of drawers" after a drawer.
-  void SkipOfTheChest() {
-    if (At("of") && (At("chest", 1) || (At("the", 1) && At("chest", 2)))) {
-      Advance(At("the", 1) ? 3 : 2);
-      if (At("of") && At("drawers", 1)) Advance(2);
-    }
-  }
-
-  // At "of": consumes "of [the] chest/drawer(s)" ("the top of the chest", "the surface of the
-  // drawer"); false (nothing consumed) otherwise.
-  bool TryOfChest() {
-    if (!At("of")) return false;
-    size_t k = 1;
-    if (Peek(k) == "the") ++k;
-    const std::string& w = Peek(k);
-    if (w == "chest" || w == "drawer" || w == "drawers") {
-      Advance(k + 1);
-      if (At("of") && At("drawers", 1)) Advance(2);
-      return true;
-    }
-    return false;
-  }
-
-  EntityPhrase ParseNp() {
-    const size_t start = pos_;
-    EntityPhrase np = ParseNpInner();
-    np.words = Join(tokens_, start, pos_);
-    return np;
-  }
-
-  EntityPhrase ParseNpInner() {
-    EntityPhrase np;
-    if (At("it")) {
-      Advance();
-      np.kind = EntityPhrase::Kind::kIt;
-      return np;
-    }
-    if (At("them") || At("they")) {
-      Advance();
-      np.kind = EntityPhrase::Kind::kThem;
-      np.plural = true;
-      return np;
-    }
-    // Determiners.
-    bool definite = false;
-    bool saw_one = false;  // "another one": the noun is the one mentioned before
-    while (Contains(Determiners(), Peek())) {
-      const std::string w = Peek();
-      if (w == "the" || w == "its" || w == "their" || w == "this" || w == "that") {
-        definite = true;
-      } else if (w == "a" || w == "an" || w == "some") {
-        if (np.quantity == EntityPhrase::Quantity::kDefinite && !definite) {
-          np.quantity = EntityPhrase::Quantity::kIndefinite;
-        }
-      } else if (w == "one" || w == "first") {
-        saw_one = saw_one || w == "one";
-        if (np.quantity == EntityPhrase::Quantity::kDefinite)
-          np.quantity = EntityPhrase::Quantity::kIndefinite;
-      } else if (w == "other" || w == "another" || w == "second") {
-        np.quantity = EntityPhrase::Quantity::kOther;
-      } else if (w == "both") {
-        np.quantity = EntityPhrase::Quantity::kAll;
-        np.count = 2;
-        if (At("of", 1)) Advance();
-      } else if (w == "all" || w == "each" || w == "every" || w == "these" || w == "those") {
-        np.quantity = EntityPhrase::Quantity::kAll;
-        if (At("of", 1)) Advance();
-      } else if (w == "two" || w == "three" || w == "2" || w == "3") {
-        const int n = (w == "two" || w == "2") ? 2 : 3;
-        np.quantity = definite ? EntityPhrase::Quantity::kAll : EntityPhrase::Quantity::kCount;
-        np.count = n;
-      }
-      Advance();
-    }
-    // "the positions of the spam and the sugar": the phrase is the objects themselves.
-    if ((At("positions") || At("position") || At("places") || At("locations")) && At("of", 1)) {
-      Advance(2);
-      return ParseNpInner();
-    }
-    // Adjectives that describe the current state of a drawer.
-    while (At("open") || At("opened") || At("closed") || At("empty")) Advance();
-
-    // Drawers, or "top of the chest".
-    if (IsDrawerName(Peek())) {
-      if (At("top") && At("of", 1)) {
-        Advance();
-        if (!TryOfChest()) Fail("expected 'the chest' after 'top of'");
-        np.kind = EntityPhrase::Kind::kPlace;
-        np.place = "chest_top";
-        return np;
-      }
-      np.kind = EntityPhrase::Kind::kDrawer;
-      np.drawers.push_back(DrawerNames().at(Peek()));
-      Advance();
-      while ((At("and") || At("or") || At(",")) &&
-             (IsDrawerName(Peek(1)) || (At("the", 1) && IsDrawerName(Peek(2))))) {
-        Advance(At("the", 1) ? 2 : 1);
-        np.drawers.push_back(DrawerNames().at(Peek()));
-        Advance();
-      }
-      if (At("drawer") || At("drawers")) {
-        np.plural = At("drawers") || np.drawers.size() > 1;
-        Advance();
-      } else {
-        Fail("expected 'drawer' after the drawer's name");
-      }
-      if (At("handle")) Advance();
-      SkipOfTheChest();
-      return np;
-    }
-    if (At("drawer") || At("drawers")) {
-      const bool plural = At("drawers");
-      Advance();
-      if (At("'s") && (At("surface", 1) || At("top", 1))) {
-        Advance(2);
-        np.kind = EntityPhrase::Kind::kPlace;
-        np.place = "chest_top";
-        return np;
-      }
-      np.kind = EntityPhrase::Kind::kDrawer;
-      np.plural = plural;
-      if (At("handle")) Advance();
-      SkipOfTheChest();
-      return np;
-    }
-    if (At("chest")) {
-      Advance();
-      np.kind = EntityPhrase::Kind::kPlace;
-      if ((At("'s") && (At("surface", 1) || At("top", 1)))) {
-        Advance(2);
-        np.place = "chest_top";
-      } else if (At("top") || At("surface")) {
-        Advance();
-        np.place = "chest_top";
-      } else {
-        if (At("of") && At("drawers", 1)) Advance(2);
-        np.place = "chest";
-      }
-      return np;
-    }
-    if (At("surface")) {
-      Advance();
-      np.kind = EntityPhrase::Kind::kPlace;
-      np.place = "chest_top";
-      TryOfChest();
-      return np;
-    }
-    if (At("dust") && At("pan", 1)) {
-      Advance(2);
-      np.kind = EntityPhrase::Kind::kPlace;
-      np.place = "dustpan";
-      return np;
-    }
-    if (At("broom") && (At("holder", 1) || At("stand", 1))) {
-      Advance(2);
-      np.kind = EntityPhrase::Kind::kPlace;
-      np.place = "holder";
-      return np;
-    }
-    if (At("table") && At("top", 1)) {
-      Advance(2);
-      np.kind = EntityPhrase::Kind::kPlace;
-      np.place = "table";
-      return np;
-    }
-    if (auto it = PlaceNouns().find(Peek()); it != PlaceNouns().end()) {
-      Advance();
-      np.kind = EntityPhrase::Kind::kPlace;
-      np.place = it->second;
-      return np;
-    }
-    if (At("pieces") && At("of", 1)) {  // "the pieces of dirt"
-      Advance(2);
-      EntityPhrase inner = ParseNpInner();
-      inner.quantity = EntityPhrase::Quantity::kAll;
-      return inner;
-    }
-    if (At("strawberry")) {
-      Advance();
-      if (!At("jello")) Fail("expected 'jello' after 'strawberry'");
-    }
-    if (auto it = ObjectNouns().find(Peek()); it != ObjectNouns().end()) {
-      np.kind = EntityPhrase::Kind::kObject;
-      np.noun = it->second.noun;
-      np.plural = it->second.plural;
-      Advance();
-      while (Contains(NounTails(), Peek())) {
-        if (Peek() == "boxes" || Peek() == "pieces" || Peek() == "particles") np.plural = true;
-        Advance();
-      }
-      if (np.noun == "dirt") np.quantity = EntityPhrase::Quantity::kAll;
-      if (np.plural && np.quantity == EntityPhrase::Quantity::kDefinite) {
-        np.quantity = EntityPhrase::Quantity::kAll;
-      }
-      return np;
-    }
-    if (saw_one) {  // the grounder takes the noun of the object mentioned last
-      np.kind = EntityPhrase::Kind::kObject;
-      return np;
-    }
-    FailUnexpected("expected an object, a drawer or a place");
-  }
-
-  void AddRelation(ClauseParse& clause, RelationPhrase::Role role, std::string preposition) {
-    RelationPhrase r;
-    r.role = role;
-    r.preposition = std::move(preposition);
-    r.after_object = static_cast<int>(clause.objects.size());
-    if (StartsNp(pos_)) {
-      r.location = ParseNp();
-    } else {
-      r.location.kind = EntityPhrase::Kind::kImplicit;
-    }
-    clause.relations.push_back(std::move(r));
-  }
-
-  bool AtClauseEnd() const {
-    return AtEnd() || At(",") || At("and") || At("then") || At("before") ||
-           (At("after") && At("that", 1));
-  }
-
-  void ParseClauseBody(ClauseParse& clause) {
-    // Particles before the object: "pick up the rubbish", "pull out the drawer".
-    while (At("up") || At("down") || At("out") || At("back")) {
-      if (At("out")) clause.direction_out = true;
-      if (At("back")) clause.direction_in = true;
-      Advance();
-    }
-    if (StartsNp(pos_)) {
-      clause.objects.push_back(ParseNp());
-      while ((At("and") || At(",")) && StartsNp(pos_ + 1) && !IsVerb(Peek(1))) {
-        Advance();
-        clause.objects.push_back(ParseNp());
-      }
-    }
-    while (!AtClauseEnd()) {
-      const std::string w = Peek();
-      if (w == "as" && At("well", 1)) {
-        Advance(2);
-      } else if ((w == "that" || w == "which") && (At("is", 1) || At("are", 1) || At("lies", 1) ||
-                                                   At("sits", 1) || At("stands", 1))) {
-        Advance(2);  // "the block that is in the top drawer": a description follows
-      } else if (w == "open" || w == "opened") {
-        clause.state = DrawerState::kOpen;
-        Advance();
-      } else if (w == "closed" || w == "shut") {
-        clause.state = DrawerState::kClosed;
-        Advance();
-      } else if (w == "out") {
-        if (At("of", 1) || At("from", 1)) {
-          const std::string prep = "out " + Peek(1);
-          Advance(2);
-          AddRelation(clause, RelationPhrase::Role::kSource, prep);
-        } else {
-          Advance();
-          clause.direction_out = true;
-        }
-      } else if (w == "from" || w == "off") {
-        Advance();
-        if (w == "off" && At("of")) Advance();
-        AddRelation(clause, RelationPhrase::Role::kSource, w);
-      } else if (w == "into" || w == "onto" || w == "to" || w == "towards" || w == "toward") {
-        Advance();
-        AddRelation(clause, RelationPhrase::Role::kDestination, w);
-      } else if (w == "back") {
-        Advance();
-        clause.direction_in = true;
-        if (At("into") || At("in") || At("to") || At("onto") || At("inside")) {
-          const std::string prep = "back " + Peek();
-          Advance();
-          if (At("to")) Advance();  // "back in to"
-          AddRelation(clause, RelationPhrase::Role::kDestination, prep);
-        }
-      } else if (w == "in" || w == "inside" || w == "within") {
-        Advance();
-        if (At("to")) {  // "in to the drawer"
-          Advance();
-          AddRelation(clause, RelationPhrase::Role::kDestination, "into");
-          continue;
-        }
-        if (At("of")) Advance();
-        if (!StartsNp(pos_)) clause.direction_in = true;
-        AddRelation(clause, RelationPhrase::Role::kAmbiguous, w);
-      } else if (w == "on" || w == "upon" || w == "at") {
-        Advance();
-        if (At("top") && At("of", 1)) {
-          Advance(2);
-          RelationPhrase r;
-          r.role = RelationPhrase::Role::kAmbiguous;
-          r.preposition = "on top of";
-          r.after_object = static_cast<int>(clause.objects.size());
-          r.location = ParseNp();
-          if (r.location.kind == EntityPhrase::Kind::kPlace && r.location.place == "chest") {
-            r.location.place = "chest_top";
-          } else if (r.location.kind == EntityPhrase::Kind::kDrawer ||
-                     r.location.kind == EntityPhrase::Kind::kIt) {
-            r.location = EntityPhrase{};
-            r.location.kind = EntityPhrase::Kind::kPlace;
-            r.location.place = "chest_top";
-          }
-          clause.relations.push_back(std::move(r));
-          continue;
-        }
-        if (!StartsNp(pos_)) Fail(fmt::format("expected a place after '{}'", w));
-        AddRelation(clause, RelationPhrase::Role::kAmbiguous, w);
-      } else if (w == "with" || w == "using") {
-        Advance();
-        if (clause.verb == VerbClass::kExchange && w == "with") {
-          clause.objects.push_back(ParseNp());
-        } else {
-          EntityPhrase tool = ParseNp();
-          if (!(tool.kind == EntityPhrase::Kind::kObject && tool.noun == "broom")) {
-            throw ParseFailure{tool.words,
-                               fmt::format("'{} {}': only the broom is a tool", w, tool.words)};
-          }
-        }
-      } else if (Contains(Fillers(), w)) {
-        Advance();
-      } else if (StartsNp(pos_) && clause.objects.empty()) {
-        clause.objects.push_back(ParseNp());
-      } else {
-        FailUnexpected(IsVerb(w) ? "a new verb needs 'and', 'then' or ','" : "unexpected word");
-      }
-    }
-  }
-
-  std::vector<std::string> tokens_;
-  size_t pos_ = 0;
-};
-
-// ------------------------------------------------------------------------------------------------
-// Grounding
-// ------------------------------------------------------------------------------------------------
 
 struct GroundFailure {
   PlanStatus status;
@@ -585,13 +34,15 @@ struct GroundFailure {
   throw GroundFailure{PlanStatus::kNoPlan, detail};
 }
 
-bool NounMatches(const std::string& noun, const std::string& body) {
-  if (noun == "block") return IsBlock(body);
-  if (noun == "strawberry jello") return IsJelloBox(body);
-  if (noun == "box") return IsJelloBox(body) || IsGrocery(body);
-  if (noun == "broom") return IsBroom(body);
-  if (noun == "rubbish") return IsRubbish(body);
-  return noun == body;  // spam, sugar
+// Whether `body` is of the lexicon's object class `cls` (lexicon.yaml `class`).
+bool ClassMatches(const std::string& cls, const std::string& body) {
+  if (cls == "block") return IsBlock(body);
+  if (cls == "jello") return IsJelloBox(body);
+  if (cls == "box") return IsJelloBox(body) || IsGrocery(body);
+  if (cls == "grocery") return IsGrocery(body);
+  if (cls == "broom") return IsBroom(body);
+  if (cls == "rubbish") return IsRubbish(body);
+  return cls == body;  // spam, sugar
 }
 
 // A resolved location phrase.
@@ -608,7 +59,8 @@ struct Mention {
   std::vector<ObjectTerm> terms;
   bool dirt = false;
   bool plural = false;
-  std::string noun;
+  bool distributive = false;  // "each block": a later "it" is every one of them
+  std::string noun, noun_class, default_destination;
   Location location;  // kDrawer, kPlace
 };
 
@@ -634,6 +86,16 @@ class Grounder {
       GoalClause out;
       out.text = clause.text;
       Ground(clause, out.literals);
+      if (clause.one_by_one && out.literals.size() > 1) {
+        // "one after the other": every literal its own milestone, in the order named.
+        for (const GoalLiteral& l : out.literals) clauses_.push_back({{l}, clause.text});
+        continue;
+      }
+      if (clause.after_next && !clauses_.empty()) {
+        // "A after B": B is reached first.
+        clauses_.insert(clauses_.end() - 1, std::move(out));
+        continue;
+      }
       clauses_.push_back(std::move(out));
     }
     // "pick up the rubbish and drop it in the dustpan": a take without a place is only a step.
@@ -736,8 +198,27 @@ class Grounder {
       }
       case EntityPhrase::Kind::kPlace: {
         Location loc;
+        if (p.place == "its_place") {  // where the object named last is now
+          const Mention* m = LastMention({Mention::Kind::kObject}, true);
+          if (!m || m->terms.size() != 1 || m->terms[0].object < 0)
+            Unparsable(fmt::format("'{} {}': whose place?", r.preposition, p.words));
+          loc.places = {state_.places[m->terms[0].object]};
+          return loc;
+        }
         loc.places = PlacesOf(p.place);
         loc.chest = p.place == "chest";
+        return loc;
+      }
+      case EntityPhrase::Kind::kObject: {
+        if (r.preposition != "next to") break;
+        // "next to the sugar": where the sugar is, or is to go.
+        const std::vector<int> candidates = RawCandidates(WithNoun(p));
+        if (candidates.size() != 1)
+          Unparsable(fmt::format("'{} {}': which one?", r.preposition, p.words));
+        Location loc;
+        auto it = destination_of_.find(candidates[0]);
+        loc.places = it != destination_of_.end() ? it->second
+                                                 : std::vector<int>{state_.places[candidates[0]]};
         return loc;
       }
       case EntityPhrase::Kind::kIt:
@@ -753,7 +234,6 @@ class Grounder {
         Unparsable(fmt::format("'{}{}' does not say where: no place was named before",
                                r.preposition, p.kind == EntityPhrase::Kind::kIt ? " it" : ""));
       }
-      case EntityPhrase::Kind::kObject:
       case EntityPhrase::Kind::kThem:
         break;
     }
@@ -778,7 +258,7 @@ class Grounder {
     std::vector<int> out;
     if (p.kind == EntityPhrase::Kind::kObject) {
       for (size_t o = 0; o < world_.objects().size(); ++o) {
-        if (NounMatches(p.noun, world_.objects()[o])) out.push_back(static_cast<int>(o));
+        if (ClassMatches(p.noun_class, world_.objects()[o])) out.push_back(static_cast<int>(o));
       }
     } else if (p.kind == EntityPhrase::Kind::kIt || p.kind == EntityPhrase::Kind::kThem) {
       if (const Mention* m = LastMention({Mention::Kind::kObject})) {
@@ -832,19 +312,59 @@ class Grounder {
       if (it->kind == Mention::Kind::kObject && !it->noun.empty()) {
         EntityPhrase q = p;
         q.noun = it->noun;
+        q.noun_class = it->noun_class;
+        q.default_destination = it->default_destination;
         return q;
       }
     }
     Unparsable(fmt::format("'{}': one what?", p.words));
   }
 
+  // Drawers a phrase without names means: "the drawers", "both drawers", "each one" are the
+  // drawers mentioned (every drawer when fewer than two were); "two drawers" the first two.
+  std::vector<int> UnnamedDrawers(const EntityPhrase& p) const {
+    std::vector<int> out;
+    if (p.quantity == EntityPhrase::Quantity::kCount) {
+      for (int d = 0; d < static_cast<int>(world_.drawers().size()) && d < p.count; ++d)
+        out.push_back(d);
+      if (static_cast<int>(out.size()) < p.count)
+        UnknownObject(fmt::format("'{}': the scene has {} drawers", p.words, out.size()));
+      return out;
+    }
+    for (const Mention& m : mentions_) {
+      if (m.kind != Mention::Kind::kDrawer) continue;
+      for (int d : m.location.drawers) {
+        if (std::find(out.begin(), out.end(), d) == out.end()) out.push_back(d);
+      }
+    }
+    if (out.size() < 2) {
+      out.clear();
+      for (int d = 0; d < static_cast<int>(world_.drawers().size()); ++d) out.push_back(d);
+    }
+    if (out.empty()) UnknownObject("the scene has no drawers");
+    return out;
+  }
+
   Objects ResolveObject(const EntityPhrase& phrase, VerbClass verb,
-                        const std::vector<Location>& selectors) {
-    const EntityPhrase p = WithNoun(phrase);
+                        const std::vector<Location>& selectors, bool objects_only = false) {
+    using Q = EntityPhrase::Quantity;
+    const bool drawer_verb = verb == VerbClass::kOpen || verb == VerbClass::kClose;
+    // "shut that one", "closing each one": with a drawer verb a bare "one" is a drawer.
+    EntityPhrase bare = phrase;
+    if (drawer_verb && phrase.kind == EntityPhrase::Kind::kObject && phrase.noun.empty()) {
+      bare.kind = EntityPhrase::Kind::kDrawer;
+    }
+    const EntityPhrase p = WithNoun(bare);
     Objects out;
     switch (p.kind) {
       case EntityPhrase::Kind::kDrawer: {
         out.is_drawer = true;
+        if (p.drawers.empty() && (p.quantity == Q::kAll || p.quantity == Q::kCount)) {
+          Location loc = DrawerLocation(UnnamedDrawers(p));
+          out.drawers = loc.drawers;
+          MentionLocation(loc);
+          return out;
+        }
         Location loc = p.drawers.empty() ? TheDrawer(p.words) : Location{};
         if (!p.drawers.empty()) {
           for (const std::string& name : p.drawers) loc.drawers.push_back(DrawerIndexOrFail(name));
@@ -868,8 +388,16 @@ class Grounder {
         const bool drawer_slot = verb == VerbClass::kOpen || verb == VerbClass::kClose;
         const bool either = verb == VerbClass::kPull || verb == VerbClass::kPush ||
                             verb == VerbClass::kSlide || verb == VerbClass::kLeave;
+        // "pick up each block and put it in the drawer": "it" is every one of them.
+        if (!drawer_slot) {
+          const Mention* last = LastMention({Mention::Kind::kObject});
+          if (last && last->distributive) {
+            out.terms = last->terms;
+            return out;
+          }
+        }
         const Mention* m = drawer_slot ? LastMention({Mention::Kind::kDrawer})
-                           : either
+                           : either && !objects_only
                                ? LastMention({Mention::Kind::kDrawer, Mention::Kind::kObject}, true)
                                : LastMention({Mention::Kind::kObject}, true);
         if (!m) Unparsable(fmt::format("'it' refers to nothing ({} what?)", VerbClassName(verb)));
@@ -938,7 +466,6 @@ class Grounder {
     }
     if (fitting.empty()) fitting = candidates;
 
-    using Q = EntityPhrase::Quantity;
     std::vector<ObjectTerm> terms;
     auto need = [&](int n) {
       if (static_cast<int>(candidates.size()) < n) {
@@ -1029,7 +556,10 @@ class Grounder {
     m.kind = Mention::Kind::kObject;
     m.terms = terms;
     m.noun = p.noun;
+    m.noun_class = p.noun_class;
+    m.default_destination = p.default_destination;
     m.plural = p.plural || terms.size() > 1;
+    m.distributive = p.distributive;
     mentions_.push_back(m);
     out.terms = std::move(terms);
     return out;
@@ -1050,7 +580,18 @@ class Grounder {
     return l;
   }
 
-  void Ground(const ClauseParse& c, std::vector<GoalLiteral>& literals) {
+  void Ground(const ClauseParse& clause, std::vector<GoalLiteral>& literals) {
+    // "leave both open", "close them": with a drawer verb or state, "them" are the drawers named.
+    ClauseParse c = clause;
+    if (!c.objects.empty() && c.objects[0].kind == EntityPhrase::Kind::kThem &&
+        (c.verb == VerbClass::kOpen || c.verb == VerbClass::kClose ||
+         (c.verb == VerbClass::kLeave && c.state)) &&
+        LastMention({Mention::Kind::kDrawer, Mention::Kind::kObject}) &&
+        LastMention({Mention::Kind::kDrawer, Mention::Kind::kObject})->kind ==
+            Mention::Kind::kDrawer) {
+      c.objects[0].kind = EntityPhrase::Kind::kDrawer;
+      c.objects[0].quantity = EntityPhrase::Quantity::kAll;
+    }
     // Locations are resolved before objects ("from it" refers to what came before), but are
     // mentioned after them, in the order they are written.
     // Which verb the clause really has: pull/push/slide/leave depend on what they act on.
@@ -1063,13 +604,29 @@ class Grounder {
         if (c.verb == VerbClass::kOpen || c.verb == VerbClass::kClose) {
           acts_on_drawer = true;
         } else if (c.verb == VerbClass::kPull || c.verb == VerbClass::kPush ||
-                   c.verb == VerbClass::kSlide || c.verb == VerbClass::kLeave) {
+                   c.verb == VerbClass::kSlide || c.verb == VerbClass::kLeave ||
+                   c.verb == VerbClass::kEmpty) {
           const Mention* m = LastMention({Mention::Kind::kDrawer, Mention::Kind::kObject}, true);
-          acts_on_drawer = m && m->kind == Mention::Kind::kDrawer;
+          // "leave it on the chest": a place, not a drawer state, is said of an object.
+          const bool placed = c.verb == VerbClass::kLeave && !c.state && !c.relations.empty();
+          acts_on_drawer = m && m->kind == Mention::Kind::kDrawer && !placed;
         }
+      } else if (first.kind == EntityPhrase::Kind::kObject && first.noun.empty() &&
+                 (c.verb == VerbClass::kOpen || c.verb == VerbClass::kClose)) {
+        acts_on_drawer = true;  // "shut that one"
       }
     }
     VerbClass verb = c.verb;
+    if (verb == VerbClass::kEmpty) {
+      const bool container =
+          !c.objects.empty() &&
+          (acts_on_drawer || c.objects.front().kind == EntityPhrase::Kind::kPlace);
+      if (container) {
+        GroundEmpty(c, literals);
+        return;
+      }
+      verb = VerbClass::kTake;  // "unload both blocks from the drawer"
+    }
     if (!acts_on_drawer) {
       if (verb == VerbClass::kPull) verb = VerbClass::kTake;
       if (verb == VerbClass::kPush || verb == VerbClass::kSlide) verb = VerbClass::kMove;
@@ -1099,8 +656,18 @@ class Grounder {
       }
     }
     std::vector<int> raw;
+    const EntityPhrase* named = nullptr;  // "the block ... with the one in the drawer"
     for (const EntityPhrase& p : c.objects) {
-      for (int o : RawCandidates(WithNoun(p))) raw.push_back(o);
+      EntityPhrase q = p;
+      if (q.kind == EntityPhrase::Kind::kObject && q.noun.empty() && named) {
+        q.noun = named->noun;
+        q.noun_class = named->noun_class;
+      }
+      if (q.kind == EntityPhrase::Kind::kObject && !q.noun.empty()) named = &p;
+      if (q.kind == EntityPhrase::Kind::kObject && q.noun.empty() &&
+          !LastMention({Mention::Kind::kObject}))
+        continue;
+      for (int o : RawCandidates(WithNoun(q))) raw.push_back(o);
     }
     auto holds_for_some = [&](const Location& loc) {
       for (int o : raw) {
@@ -1121,8 +688,13 @@ class Grounder {
         seen_source = true;
       } else if (role == RelationPhrase::Role::kDestination) {
         roles[i] = Role::kDestination;
-      } else if (verb == VerbClass::kExchange) {
+      } else if (verb == VerbClass::kExchange || verb == VerbClass::kReplace) {
         roles[i] = Role::kSelector;
+      } else if (verb == VerbClass::kSweep) {  // "the dirt on the table": only into the dustpan
+        const auto& places = locations[i].places;
+        roles[i] = std::find(places.begin(), places.end(), kPlaceIdDustpan) != places.end()
+                       ? Role::kDestination
+                       : Role::kSelector;
       } else if (verb == VerbClass::kTake) {
         roles[i] = (seen_source || (first_strong >= 0 && static_cast<int>(i) > first_strong))
                        ? Role::kDestination
@@ -1136,17 +708,26 @@ class Grounder {
       }
     }
 
+    // "take the block out" (after a drawer was named): out of that drawer, so a block in it.
+    std::optional<Location> implicit_source;
+    if (verb == VerbClass::kTake && c.direction_out &&
+        std::none_of(roles.begin(), roles.end(), [](Role r) { return r != Role::kSelector; })) {
+      if (const Mention* m = LastMention({Mention::Kind::kDrawer, Mention::Kind::kPlace}))
+        implicit_source = m->location;
+    }
     // Objects, each with the descriptions that apply to it.
     std::vector<Objects> objects;
     for (size_t k = 0; k < c.objects.size(); ++k) {
       std::vector<Location> selectors;
       for (size_t i = 0; i < c.relations.size(); ++i) {
         if (roles[i] == Role::kDestination) continue;
-        if (verb == VerbClass::kExchange && c.relations[i].after_object != static_cast<int>(k) + 1)
+        if ((verb == VerbClass::kExchange || verb == VerbClass::kReplace) &&
+            c.relations[i].after_object != static_cast<int>(k) + 1)
           continue;
         selectors.push_back(locations[i]);
       }
-      objects.push_back(ResolveObject(c.objects[k], verb, selectors));
+      if (implicit_source) selectors.push_back(*implicit_source);
+      objects.push_back(ResolveObject(c.objects[k], verb, selectors, /*objects_only=*/true));
       if (objects.back().is_drawer) {
         Unparsable(fmt::format("'{}': a drawer can only be opened or closed", c.text));
       }
@@ -1188,7 +769,51 @@ class Grounder {
       case VerbClass::kSweep:
       case VerbClass::kLeave: {
         if (objects.empty()) Unparsable(fmt::format("'{}': {} what?", c.text, c.verb_word));
-        if (!destination) Unparsable(fmt::format("'{}' does not say where to", c.text));
+        if (!destination) {
+          // "throw away the rubbish": where the lexicon says it goes.
+          std::string place;
+          for (const EntityPhrase& p : c.objects) {
+            const EntityPhrase q = WithNoun(p);
+            if (q.kind == EntityPhrase::Kind::kObject && !q.default_destination.empty())
+              place = q.default_destination;
+          }
+          if (const Mention* m = LastMention({Mention::Kind::kObject});
+              place.empty() && m && c.objects.size() == 1 &&
+              c.objects[0].kind == EntityPhrase::Kind::kIt) {
+            place = m->default_destination;
+          }
+          if (!place.empty()) {
+            destination = PlacesOf(place);
+          } else if (const Mention* m =
+                         LastMention({Mention::Kind::kDrawer, Mention::Kind::kPlace});
+                     m && verb != VerbClass::kLeave) {
+            destination = m->location.places;  // "open the drawer, insert the block"
+          } else {
+            Unparsable(fmt::format("'{}' does not say where to", c.text));
+          }
+        }
+        // "put one block in each of the middle and top drawers": one per drawer.
+        for (size_t i = 0; i < c.relations.size(); ++i) {
+          const Location& loc = locations[i];
+          if (roles[i] != Role::kDestination || !c.relations[i].location.distributive ||
+              loc.drawers.size() < 2 || objects.size() != 1 || objects[0].terms.size() != 1 ||
+              objects[0].terms[0].variable < 0) {
+            continue;
+          }
+          const int first = objects[0].terms[0].variable;
+          std::vector<int> distinct = {first};
+          for (size_t k = 0; k < loc.drawers.size(); ++k) {
+            ObjectTerm t = objects[0].terms[0];
+            if (k > 0) {
+              const GoalVariable& v = goal_.variables[first];
+              t.variable = NewVariable(v.noun, v.domain, distinct, v.excluded);
+              distinct.push_back(t.variable);
+              RankTerm(t);
+            }
+            literals.push_back(InLiteral(t, {world_.DrawerPlaceIndex(loc.drawers[k])}));
+          }
+          return;
+        }
         for (const Objects& o : objects) AddPlaceGoal(o, *destination, literals);
         return;
       }
@@ -1206,10 +831,19 @@ class Grounder {
           for (int p : locations[i].places) sources.push_back(p);
         }
         if (sources.empty() && !current && c.direction_out) {  // "take the block out"
-          if (const Mention* m = LastMention({Mention::Kind::kDrawer, Mention::Kind::kPlace})) {
-            sources = m->location.places;
+          if (implicit_source) {
+            sources = implicit_source->places;
           } else {
             current = true;
+          }
+        }
+        // "fetch the block in the top drawer": taking something from a container takes it out.
+        if (sources.empty() && !current) {
+          for (size_t i = 0; i < c.relations.size(); ++i) {
+            if (roles[i] != Role::kSelector) continue;
+            for (int p : locations[i].places) {
+              if (IsContainer(p)) sources.push_back(p);
+            }
           }
         }
         for (const Objects& o : objects) {
@@ -1217,7 +851,11 @@ class Grounder {
           for (const ObjectTerm& t : o.terms) {
             GoalLiteral l;
             l.term = t;
-            if (!sources.empty() || current) {
+            const bool in_container = t.object >= 0 && IsContainer(state_.places[t.object]);
+            if (sources.empty() && !current && in_container) {
+              l.kind = GoalLiteral::Kind::kObjectNotIn;  // "fetch the broom" (in the cupboard)
+              l.places = {state_.places[t.object]};
+            } else if (!sources.empty() || current) {
               l.kind = GoalLiteral::Kind::kObjectNotIn;
               l.places = sources;
               if (current) {
@@ -1249,14 +887,97 @@ class Grounder {
                                world_.objects()[t.object]));
           }
         }
+        // What is inside a container comes out first, making room (mention order breaks ties).
+        const bool second_first = IsContainer(state_.places[terms[1].object]) &&
+                                  !IsContainer(state_.places[terms[0].object]);
+        int& r0 = goal_.object_rank[terms[0].object];
+        int& r1 = goal_.object_rank[terms[1].object];
+        if (second_first != (r1 < r0)) std::swap(r0, r1);
         literals.push_back(InLiteral(terms[0], {state_.places[terms[1].object]}));
         literals.push_back(InLiteral(terms[1], {state_.places[terms[0].object]}));
+        return;
+      }
+      case VerbClass::kReplace: {
+        // "replace the sugar with the spam": the spam goes where the sugar is, the sugar out.
+        std::vector<ObjectTerm> terms;
+        for (const Objects& o : objects) {
+          for (const ObjectTerm& t : o.terms) terms.push_back(t);
+        }
+        if (terms.size() != 2 || terms[0].object < 0 || terms[1].object < 0) {
+          Unparsable(fmt::format("'{}': replace one named object with another", c.text));
+        }
+        const int place = state_.places[terms[0].object];
+        GoalLiteral out;
+        out.kind = GoalLiteral::Kind::kObjectNotIn;
+        out.term = terms[0];
+        out.places = {place};
+        literals.push_back(out);
+        literals.push_back(InLiteral(terms[1], {place}));
         return;
       }
       default:
         break;
     }
     Unparsable(fmt::format("'{}': cannot {} that", c.text, c.verb_word));
+  }
+
+  // A place things are taken out of: a drawer or the cupboard.
+  bool IsContainer(int place) const {
+    if (place == kPlaceIdCupboard) return true;
+    for (size_t d = 0; d < world_.drawers().size(); ++d) {
+      if (world_.DrawerPlaceIndex(static_cast<int>(d)) == place) return true;
+    }
+    return false;
+  }
+
+  // "empty the top drawer", "empty the cupboard": everything in it comes out.
+  void GroundEmpty(const ClauseParse& c, std::vector<GoalLiteral>& literals) {
+    std::vector<int> places;
+    for (const EntityPhrase& p : c.objects) {
+      if (p.kind == EntityPhrase::Kind::kPlace) {
+        Location loc;
+        loc.places = PlacesOf(p.place);
+        MentionLocation(loc);
+        for (int q : loc.places) places.push_back(q);
+        continue;
+      }
+      const Objects o = ResolveObject(p, VerbClass::kEmpty, {});
+      if (!o.is_drawer) Unparsable(fmt::format("'{}': empty what?", c.text));
+      for (int d : o.drawers) places.push_back(world_.DrawerPlaceIndex(d));
+    }
+    Mention m;
+    m.kind = Mention::Kind::kObject;
+    m.plural = true;
+    for (int place : places) {
+      for (size_t o = 0; o < world_.objects().size(); ++o) {
+        if (state_.places[o] != place) continue;
+        const ObjectTerm t{static_cast<int>(o), -1};
+        GoalLiteral l;
+        l.kind = GoalLiteral::Kind::kObjectNotIn;
+        l.term = t;
+        l.places = {place};
+        literals.push_back(l);
+        RankTerm(t);
+        m.terms.push_back(t);
+      }
+    }
+    if (literals.empty()) {
+      // Nothing inside: the goal holds already (an empty milestone the search skips).
+      GoalLiteral l;
+      l.kind = GoalLiteral::Kind::kObjectNotIn;
+      for (int place : places) {
+        for (size_t o = 0; o < world_.objects().size(); ++o) {
+          if (state_.places[o] != place) {
+            l.term = {static_cast<int>(o), -1};
+            l.places = {place};
+            literals.push_back(l);
+            return;
+          }
+        }
+      }
+      Unparsable(fmt::format("'{}': there is nothing to empty", c.text));
+    }
+    if (!m.terms.empty()) mentions_.push_back(m);
   }
 
   void AddPlaceGoal(const Objects& o, const std::vector<int>& destination,
@@ -1269,7 +990,10 @@ class Grounder {
       l.kind = GoalLiteral::Kind::kAllDirtInDustpan;
       literals.push_back(l);
     }
-    for (const ObjectTerm& t : o.terms) literals.push_back(InLiteral(t, destination));
+    for (const ObjectTerm& t : o.terms) {
+      literals.push_back(InLiteral(t, destination));
+      if (t.object >= 0) destination_of_[t.object] = destination;
+    }
   }
 
   void GroundDrawerClause(const ClauseParse& c, VerbClass verb,
@@ -1333,93 +1057,17 @@ class Grounder {
   Goal goal_;
   std::vector<GoalClause> clauses_;
   std::vector<Mention> mentions_;
+  std::map<int, std::vector<int>> destination_of_;  // object → where the goal puts it
   int next_rank_ = 0;
 };
 
 }  // namespace
 
-std::vector<std::string> TokenizeInstruction(const std::string& text) {
-  std::vector<std::string> tokens;
-  std::string word;
-  auto flush = [&] {
-    if (!word.empty()) tokens.push_back(word);
-    word.clear();
-  };
-  for (size_t i = 0; i < text.size(); ++i) {
-    const unsigned char c = static_cast<unsigned char>(text[i]);
-    bool apostrophe = c == '\'';
-    size_t width = 1;
-    if (c == 0xE2 && i + 2 < text.size() && static_cast<unsigned char>(text[i + 1]) == 0x80 &&
-        static_cast<unsigned char>(text[i + 2]) == 0x99) {
-      apostrophe = true;  // U+2019
-      width = 3;
-    }
-    if (std::isalnum(c)) {
-      word += static_cast<char>(std::tolower(c));
-    } else if (apostrophe) {
-      const size_t next = i + width;
-      const bool possessive =
-          !word.empty() && next < text.size() && (text[next] == 's' || text[next] == 'S') &&
-          (next + 1 >= text.size() || !std::isalnum(static_cast<unsigned char>(text[next + 1])));
-      if (possessive) {
-        flush();
-        tokens.push_back("'s");
-        i = next;  // skip the s
-        continue;
-      }
-      i += width - 1;  // "don't" → "dont"
-    } else {
-      flush();
-      if (c == ',' || c == ';' || c == ':' || c == '.') tokens.push_back(",");
-    }
-  }
-  flush();
-  return tokens;
-}
-
-const char* VerbClassName(VerbClass verb) {
-  switch (verb) {
-    case VerbClass::kMove:
-      return "move";
-    case VerbClass::kTake:
-      return "take";
-    case VerbClass::kOpen:
-      return "open";
-    case VerbClass::kClose:
-      return "close";
-    case VerbClass::kExchange:
-      return "exchange";
-    case VerbClass::kSweep:
-      return "sweep";
-    case VerbClass::kLeave:
-      return "leave";
-    case VerbClass::kPull:
-      return "pull";
-    case VerbClass::kPush:
-      return "push";
-    case VerbClass::kSlide:
-      return "slide";
-  }
-  return "?";
-}
-
-InstructionParse ParseInstruction(const std::string& text) {
-  InstructionParse out;
-  try {
-    out.clauses = Parser(TokenizeInstruction(text)).Run();
-    out.ok = true;
-  } catch (const ParseFailure& f) {
-    out.word = f.word;
-    out.error = f.message;
-  }
-  return out;
-}
-
 GroundedGoal GroundInstruction(const InstructionParse& parse, const World& world,
                                const SymbolicState& state) {
   GroundedGoal out;
   if (!parse.ok) {
-    out.status = PlanStatus::kUnparsable;
+    out.status = parse.status == PlanStatus::kOk ? PlanStatus::kUnparsable : parse.status;
     out.detail = parse.error;
     return out;
   }
