@@ -58,6 +58,11 @@ constexpr double kTableClearance = 0.15;
 // the settled arm a hair beyond it, and the executor then refuses the next Cartesian line.
 constexpr double kLimitMargin = 0.01;
 constexpr double kAutoLinear = 0.12;  // ExecutorOptions::auto_linear_distance
+// Lateral offsets (m) tried for a box in the cupboard, centre first. A slot is free when no box
+// in the cupboard is within 0.1 m laterally; the outer slots at +-0.11 m (the cupboard's spots,
+// assets/objects/cupboard.xml) take a second and a third grocery beside one at the centre, as
+// assets/objects/container_capacity.yaml counts them.
+constexpr double kCupboardSlots[] = {0.0, -0.05, 0.05, -0.09, 0.09, -0.11, 0.11};
 
 // ---- geometry -----------------------------------------------------------------------------
 
@@ -491,7 +496,7 @@ SkillResult BoxInCupboard(SkillContext& ctx) {
     DryRun dry(ctx, box.body);
     for (double turn : {0.0, 0.15, -0.15}) {
       const Vector3d out = RotZ(turn) * cup.out, lateral = RotZ(turn) * cup.lateral;
-      for (double offset : {0.0, -0.05, 0.05, -0.09, 0.09}) {
+      for (double offset : kCupboardSlots) {
         for (double sign : {1.0, -1.0}) {
           const Quaterniond hand = HandFrame(-out, sign * lateral);
           const Matrix3d rot = SnapToFrame(CarriedRotation(box, tcp, hand), {out, lateral, kUp});
