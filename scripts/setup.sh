@@ -13,6 +13,7 @@ packages=(
   libassimp-dev
   libosmesa6-dev
   libyaml-cpp-dev
+  wordnet-base  # the symbolic planner's lexicon: morphology, synonyms, hypernyms
   libgtest-dev libgmock-dev libbenchmark-dev
   libhdf5-dev
   libpng-dev zlib1g-dev

@@ -26,7 +26,7 @@ verbs:
   close: [close, shut]
   exchange: [exchange, swap, switch, interchange]
   replace: [replace, substitute]
-  sweep: [sweep, clean, brush, tidy, wipe]
+  sweep: [sweep, clean, brush, wipe]
   leave: [leave, keep]
   pull: [pull, draw]
   push: [push]
