@@ -48,6 +48,13 @@ objects:
   dirt: {class: dirt, seeds: [dirt, dust, debris, crumb, crumbs, grime, speck], plural: true,
          default_destination: dustpan}
 
+# Attributes (colours of the shipped bodies, assets/objects/*.xml rgba): "the red block" is a
+# block among `bodies`.
+attributes:
+  red: {seeds: [red, reddish], bodies: [block_a, jello, strawberry_jello]}
+  blue: {seeds: [blue, bluish], bodies: [block_b, spam]}
+  yellow: {seeds: [yellow, yellowish], bodies: [sugar]}
+
 # Words after an object noun that add nothing ("the strawberry jello box", "the spam can").
 noun_tails: [box, boxes, can, tin, bag, packet, piece, pieces, particles, cube, carton, jar,
              container, bit, bits]
@@ -68,7 +75,7 @@ drawer_names:
   bottom: [bottom, lower, lowermost, lowest, low, bottommost, nethermost]
 
 # Words between clauses.
-connectives: [and, then, also, next, finally, afterwards, afterward, lastly, first, please, now,
+connectives: [and, then, but, also, next, finally, afterwards, afterward, lastly, first, please, now,
               subsequently, thereafter, later, meanwhile, ok, okay, so]
 
 # Words inside a clause that add nothing the planner uses.

@@ -304,9 +304,11 @@ class Parser {
         if (At("like")) Advance();
         if (At("you")) Advance();
         if (At("to")) Advance();
+        wanted_ = true;
       } else if (At("make") && At("sure", 1)) {
         Advance(2);
         if (At("that")) Advance();
+        wanted_ = true;
       } else if ((At("lets")) || (At("let") && At("us", 1))) {
         Advance(At("lets") ? 1 : 2);
       } else if (At("try") && At("to", 1)) {
@@ -374,6 +376,15 @@ class Parser {
       }
     }
     if (before.empty()) {
+      // "I want the cube inside the bottom drawer": the state asked for, as with "be".
+      if (wanted_ && AtClauseEnd() && !subject.relations.empty()) {
+        clause.verb = VerbClass::kLeave;
+        clause.verb_word = "be";
+        clause.objects = std::move(subject.objects);
+        clause.relations = std::move(subject.relations);
+        clause.state = subject.state;
+        return;
+      }
       FailUnexpected("an instruction starts with a verb");
     }
     clause.verb = before.back().verb;
@@ -453,7 +464,8 @@ class Parser {
         return false;
       return true;
     }
-    return ObjectAt(at).has_value() || PlaceAt(at).has_value() || DrawerNameAt(at).has_value();
+    return ObjectAt(at).has_value() || PlaceAt(at).has_value() || DrawerNameAt(at).has_value() ||
+           (lex_.Attribute(w).has_value() && ObjectAt(at + 1).has_value());
   }
 
   // Skips "of the chest" / "of the chest of drawers" after a drawer.
@@ -556,6 +568,13 @@ class Parser {
       np.place = "its_place";
       return np;
     }
+    // Colours: "the red block".
+    while (!At("open") && lex_.Attribute(Peek()) && !ObjectAt(pos_) && !DrawerNameAt(pos_)) {
+      const std::string name = lex_.Attribute(Peek())->concept_name;
+      np.attribute = name;
+      np.attribute_bodies = lex_.BodiesWith(name);
+      Advance();
+    }
     // Adjectives that describe the current state of a drawer.
     while ((At("open") || At("opened") || At("closed") || At("empty") || At("shut")) &&
            (DrawerNameAt(pos_ + 1) || At("drawer", 1) || At("drawers", 1) || ObjectAt(pos_ + 1)))
@@ -598,6 +617,14 @@ class Parser {
         np.kind = EntityPhrase::Kind::kPlace;
         np.place = "chest_top";
         return np;
+      }
+      // "the drawer at the bottom", "the drawer in the middle", "the drawer on top"
+      if ((At("at") || At("in") || At("on")) &&
+          ((At("the", 1) && DrawerNameAt(pos_ + 2) && !At("drawer", 3) && !At("of", 3)) ||
+           (At("top", 1) && !At("of", 2)))) {
+        Advance(At("the", 1) ? 2 : 1);
+        np.drawers.push_back(*DrawerNameAt(pos_));
+        Advance();
       }
       np.kind = EntityPhrase::Kind::kDrawer;
       np.plural = plural || saw_all;
@@ -709,6 +736,14 @@ class Parser {
     r.after_object = static_cast<int>(clause.objects.size());
     if (StartsNp(pos_)) {
       r.location = ParseNp();
+      // "out of the bottom drawer and the middle drawer": one location, two drawers.
+      while (r.location.kind == EntityPhrase::Kind::kDrawer && !r.location.drawers.empty() &&
+             (At("and") || At("or")) && At("the", 1) && DrawerNameAt(pos_ + 2) &&
+             (At("drawer", 3) || At("one", 3))) {
+        r.location.drawers.push_back(*DrawerNameAt(pos_ + 2));
+        Advance(4);
+        r.location.plural = true;
+      }
     } else {
       r.location.kind = EntityPhrase::Kind::kImplicit;
     }
@@ -775,6 +810,8 @@ class Parser {
       } else if ((w == "that" || w == "which") && (At("is", 1) || At("are", 1) || At("lies", 1) ||
                                                    At("sits", 1) || At("stands", 1))) {
         Advance(2);  // "the block that is in the top drawer": a description follows
+        // "the drawer that is open": describes the drawer, not the goal
+        if (At("open") || At("opened") || At("closed") || At("shut")) Advance();
       } else if (w == "all" && At("the", 1) && At("way", 2)) {
         Advance(3);
       } else if (w == "one" && At("at", 1) && At("a", 2) && At("time", 3)) {
@@ -919,6 +956,7 @@ class Parser {
   std::vector<std::string> tokens_;
   const Lexicon& lex_;
   size_t pos_ = 0;
+  bool wanted_ = false;  // "I want ...", "make sure ...": a state may stand without a verb
 };
 
 // Decodes one UTF-8 sequence at `i`; the code point, or -1 when invalid.
@@ -1005,8 +1043,11 @@ std::vector<std::string> TokenizeInstruction(const std::string& text) {
           !word.empty() && next < text.size() && (text[next] == 's' || text[next] == 'S') &&
           (next + 1 >= text.size() || !std::isalnum(static_cast<unsigned char>(text[next + 1])));
       if (possessive) {
+        static const std::set<std::string> pronouns = {"that", "it",   "which", "there",
+                                                       "here", "what", "who",   "where"};
+        const bool is = pronouns.count(word) > 0;  // "that's in the drawer": that is
         flush();
-        tokens.push_back("'s");
+        tokens.push_back(is ? "is" : "'s");
         i = next;  // skip the s
         continue;
       }

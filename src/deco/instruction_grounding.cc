@@ -258,7 +258,11 @@ class Grounder {
     std::vector<int> out;
     if (p.kind == EntityPhrase::Kind::kObject) {
       for (size_t o = 0; o < world_.objects().size(); ++o) {
-        if (ClassMatches(p.noun_class, world_.objects()[o])) out.push_back(static_cast<int>(o));
+        const std::string& body = world_.objects()[o];
+        const bool colour = p.attribute_bodies.empty() ||
+                            std::find(p.attribute_bodies.begin(), p.attribute_bodies.end(), body) !=
+                                p.attribute_bodies.end();
+        if (ClassMatches(p.noun_class, body) && colour) out.push_back(static_cast<int>(o));
       }
     } else if (p.kind == EntityPhrase::Kind::kIt || p.kind == EntityPhrase::Kind::kThem) {
       if (const Mention* m = LastMention({Mention::Kind::kObject})) {
@@ -455,7 +459,7 @@ class Grounder {
     }
     const std::vector<int> candidates = RawCandidates(p);
     if (candidates.empty())
-      UnknownObject(Candidates(p.noun == "strawberry jello" ? "strawberry jello" : p.noun));
+      UnknownObject(Candidates((p.attribute.empty() ? "" : p.attribute + " ") + p.noun));
     // Descriptions ("the block in the top drawer") narrow the candidates; when none fits, the
     // description may be stale (the goal may hold already), so it is dropped.
     std::vector<int> fitting;

@@ -19,7 +19,7 @@ const std::set<std::string>& Particles() {
 }
 
 WordNetPos PosOf(int kind) {
-  return kind == 0 ? WordNetPos::kVerb : kind == 3 ? WordNetPos::kAdjective : WordNetPos::kNoun;
+  return kind == 0 ? WordNetPos::kVerb : kind >= 3 ? WordNetPos::kAdjective : WordNetPos::kNoun;
 }
 
 std::vector<std::string> Words(const std::filesystem::path& file, const YAML::Node& node,
@@ -118,6 +118,19 @@ Lexicon::Lexicon(const LexiconOptions& options) {
     for (const std::string& w : Words(file_, kv.second, "drawer_names." + drawer))
       add_seed(drawer_seeds_, w, drawer, kv.second);
   }
+  if (const YAML::Node attributes = root["attributes"]) {
+    for (const auto& kv : attributes) {
+      const std::string name = kv.first.as<std::string>();
+      const YAML::Node& n = kv.second;
+      if (!n["seeds"] || !n["bodies"]) {
+        throw LexiconError(fmt::format("{}:{}: attributes.{} needs 'seeds' and 'bodies'",
+                                       file_.string(), n.Mark().line + 1, name));
+      }
+      for (const std::string& w : Words(file_, n["seeds"], "attributes." + name + ".seeds"))
+        add_seed(attribute_seeds_, w, name, n);
+      attribute_bodies_[name] = Words(file_, n["bodies"], "attributes." + name + ".bodies");
+    }
+  }
   for (const std::string& w : Words(file_, need("noun_tails"), "noun_tails")) noun_tails_.insert(w);
   for (const std::string& w : Words(file_, need("connectives"), "connectives"))
     connectives_.insert(w);
@@ -162,6 +175,8 @@ const std::map<std::string, std::string>& Lexicon::Seeds(Kind kind) const {
       return place_seeds_;
     case Kind::kDrawer:
       return drawer_seeds_;
+    case Kind::kAttribute:
+      return attribute_seeds_;
   }
   return verb_seeds_;
 }
@@ -177,6 +192,14 @@ std::optional<Placement> Lexicon::Place(const std::string& word) const {
 }
 std::optional<Placement> Lexicon::DrawerName(const std::string& word) const {
   return Lookup(Kind::kDrawer, word);
+}
+
+std::optional<Placement> Lexicon::Attribute(const std::string& word) const {
+  return Lookup(Kind::kAttribute, word);
+}
+
+const std::vector<std::string>& Lexicon::BodiesWith(const std::string& attribute) const {
+  return attribute_bodies_.at(attribute);
 }
 
 const ObjectConcept& Lexicon::ObjectNamed(const std::string& name) const {
@@ -210,7 +233,7 @@ std::optional<Placement> Lexicon::LookupUncached(Kind kind, const std::string& w
 }
 
 bool Lexicon::IsListed(const std::string& word) const {
-  for (Kind kind : {Kind::kVerb, Kind::kObject, Kind::kPlace, Kind::kDrawer}) {
+  for (Kind kind : {Kind::kVerb, Kind::kObject, Kind::kPlace, Kind::kDrawer, Kind::kAttribute}) {
     const auto& seeds = Seeds(kind);
     if (seeds.count(word)) return true;
     for (const std::string& base : wordnet_->BaseForms(word, PosOf(static_cast<int>(kind)))) {
@@ -272,9 +295,10 @@ std::optional<Placement> Lexicon::ThroughWordNet(Kind kind, const std::string& w
           if (auto it = object_hypernyms_.find(offset); it != object_hypernyms_.end())
             offer(i + 2, it->second, it->second);
         }
-        const int limit = kind == Kind::kDrawer ? 1 : max_depth_;
+        const bool adjective = kind == Kind::kDrawer || kind == Kind::kAttribute;
+        const int limit = adjective ? 1 : max_depth_;
         if (depth >= limit) continue;
-        for (std::uint32_t next : kind == Kind::kDrawer ? s.similar : s.hypernyms) {
+        for (std::uint32_t next : adjective ? s.similar : s.hypernyms) {
           if (seen.insert(next).second) queue.push_back({next, depth + 1});
         }
       }
@@ -288,7 +312,7 @@ std::optional<Placement> Lexicon::ThroughWordNet(Kind kind, const std::string& w
 std::vector<std::string> Lexicon::Nearest(const std::string& word,
                                           const std::set<std::string>& extra, size_t n) const {
   std::set<std::string> vocabulary = extra;
-  for (Kind kind : {Kind::kVerb, Kind::kObject, Kind::kPlace, Kind::kDrawer}) {
+  for (Kind kind : {Kind::kVerb, Kind::kObject, Kind::kPlace, Kind::kDrawer, Kind::kAttribute}) {
     for (const auto& [w, c] : Seeds(kind)) vocabulary.insert(w);
   }
   vocabulary.insert(connectives_.begin(), connectives_.end());

@@ -198,28 +198,39 @@ SearchOutcome SearchPlan(const World& world, const SymbolicState& start, const G
     outcome.states = 1;
     return outcome;
   }
-  for (size_t head = 0; head < nodes.size(); ++head) {
-    for (const Ordered& o : order) {
-      const GroundedAction& action = actions[o.action];
-      const SkillSchema& skill = skills[action.skill];
-      if (!skill.applicable(world, nodes[head].state, action.args)) continue;
-      SymbolicState next = nodes[head].state;
-      skill.apply(world, next, action.args);
-      const int progress = Advance(bound, next, nodes[head].progress);
-      if (!visit(next, progress)) continue;
-      nodes.push_back({std::move(next), progress, static_cast<int>(head), o.action});
-      const int n = static_cast<int>(nodes.size()) - 1;
-      if (Reached(bound, nodes[n].state, progress)) {
-        outcome.states = static_cast<int>(nodes.size());
-        finish(n);
-        return outcome;
-      }
-      if (static_cast<int>(nodes.size()) >= max_states) {
-        outcome.limit_reached = true;
-        outcome.states = static_cast<int>(nodes.size());
-        return outcome;
+  // Breadth-first by layers; each layer is expanded from its most advanced nodes first, so that
+  // among shortest plans the one reaching the instruction's milestones in their order wins
+  // ("take the jello out, close the drawer, and put the jello in the cupboard").
+  std::vector<int> layer = {0};
+  while (!layer.empty()) {
+    std::vector<int> next_layer;
+    for (int head : layer) {
+      for (const Ordered& o : order) {
+        const GroundedAction& action = actions[o.action];
+        const SkillSchema& skill = skills[action.skill];
+        if (!skill.applicable(world, nodes[head].state, action.args)) continue;
+        SymbolicState next = nodes[head].state;
+        skill.apply(world, next, action.args);
+        const int progress = Advance(bound, next, nodes[head].progress);
+        if (!visit(next, progress)) continue;
+        nodes.push_back({std::move(next), progress, head, o.action});
+        const int n = static_cast<int>(nodes.size()) - 1;
+        if (Reached(bound, nodes[n].state, progress)) {
+          outcome.states = static_cast<int>(nodes.size());
+          finish(n);
+          return outcome;
+        }
+        if (static_cast<int>(nodes.size()) >= max_states) {
+          outcome.limit_reached = true;
+          outcome.states = static_cast<int>(nodes.size());
+          return outcome;
+        }
+        next_layer.push_back(n);
       }
     }
+    std::stable_sort(next_layer.begin(), next_layer.end(),
+                     [&](int a, int b) { return nodes[a].progress > nodes[b].progress; });
+    layer = std::move(next_layer);
   }
   outcome.states = static_cast<int>(nodes.size());
   return outcome;

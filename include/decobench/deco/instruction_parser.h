@@ -64,9 +64,11 @@ struct EntityPhrase {
     kCount,       // "two blocks"
   };
   Kind kind = Kind::kObject;
-  std::string noun;                 // the lexicon's object concept, e.g. "block"
-  std::string noun_class;           // its body class (lexicon.yaml `class`)
-  std::string default_destination;  // where "throw away" puts it ("" when nowhere)
+  std::string noun;                           // the lexicon's object concept, e.g. "block"
+  std::string noun_class;                     // its body class (lexicon.yaml `class`)
+  std::string default_destination;            // where "throw away" puts it ("" when nowhere)
+  std::string attribute;                      // "red" in "the red block" ("" when none)
+  std::vector<std::string> attribute_bodies;  // the bodies the attribute fits
   std::vector<std::string> drawers;
   std::string place;
   Quantity quantity = Quantity::kDefinite;

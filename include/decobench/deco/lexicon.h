@@ -62,6 +62,10 @@ class Lexicon {
   std::optional<Placement> Place(const std::string& word) const;
   // The drawer position of `word` ("top", "middle", "bottom"), or nullopt.
   std::optional<Placement> DrawerName(const std::string& word) const;
+  // The attribute (a colour) of `word`, e.g. "red" (also "crimson" through WordNet), or nullopt.
+  std::optional<Placement> Attribute(const std::string& word) const;
+  // The bodies an attribute describes (assets/objects colours, as the lexicon file lists them).
+  const std::vector<std::string>& BodiesWith(const std::string& attribute) const;
   // Data of an object concept named by Object().
   const ObjectConcept& ObjectNamed(const std::string& name) const;
 
@@ -83,7 +87,7 @@ class Lexicon {
   const std::filesystem::path& file() const { return file_; }
 
  private:
-  enum class Kind { kVerb, kObject, kPlace, kDrawer };
+  enum class Kind { kVerb, kObject, kPlace, kDrawer, kAttribute };
   std::optional<Placement> Lookup(Kind kind, const std::string& word) const;
   std::optional<Placement> LookupUncached(Kind kind, const std::string& word) const;
   std::optional<Placement> ThroughWordNet(Kind kind, const std::string& word) const;
@@ -93,7 +97,9 @@ class Lexicon {
   std::unique_ptr<WordNet> wordnet_;
   int max_senses_ = 4, max_depth_ = 3;
   std::set<std::string> blocked_;
-  std::map<std::string, std::string> verb_seeds_, object_seeds_, place_seeds_, drawer_seeds_;
+  std::map<std::string, std::string> verb_seeds_, object_seeds_, place_seeds_, drawer_seeds_,
+      attribute_seeds_;
+  std::map<std::string, std::vector<std::string>> attribute_bodies_;
   std::map<std::string, ObjectConcept> objects_;
   std::set<std::string> noun_tails_, connectives_, fillers_;
   // Hypernyms (offsets) of the object seeds' first senses: a noun naming one of them ("jelly")

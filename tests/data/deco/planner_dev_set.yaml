@@ -643,7 +643,7 @@ items:
   # ---------------------------------------------------------------- C12 cross domain
   - {category: C12_cross_domain, scene: jello_in_top,
      text: "open the top drawer, put the jello in the cupboard and close the drawer",
-     expect: [open_drawer top, box_out_of_opened_drawer top strawberry_jello, close_drawer top, box_in_cupboard strawberry_jello]}
+     expect: [open_drawer top, box_out_of_opened_drawer top strawberry_jello, box_in_cupboard strawberry_jello, close_drawer top]}
   - {category: C12_cross_domain, scene: jello_in_top,
      text: "take the jello out of the top drawer and leave it on the chest",
      expect: [open_drawer top, box_out_of_opened_drawer top strawberry_jello]}
