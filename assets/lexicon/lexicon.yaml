@@ -81,4 +81,4 @@ connectives: [and, then, but, also, next, finally, afterwards, afterward, lastly
 # Words inside a clause that add nothing the planner uses.
 fillers: [up, down, again, too, please, carefully, gently, slowly, quickly, now, just, also,
           away, there, completely, fully, all, instead, well, only, simply, kindly, safely,
-          neatly, properly, right]
+          neatly, properly, right, around, whole, entire]

@@ -16,26 +16,27 @@ namespace {
 // the lexicon cannot place is an unknown word.
 const std::set<std::string>& FunctionWords() {
   static const std::set<std::string> words = {
-      "the",       "a",      "an",      "one",       "ones",      "both",     "all",
-      "two",       "three",  "each",    "every",     "another",   "its",      "their",
-      "this",      "that",   "these",   "those",     "some",      "other",    "second",
-      "first",     "2",      "3",       "remaining", "rest",      "same",     "it",
-      "them",      "they",   "of",      "in",        "into",      "inside",   "within",
-      "onto",      "on",     "upon",    "at",        "to",        "towards",  "toward",
-      "from",      "off",    "out",     "back",      "with",      "using",    "use",
-      "as",        "which",  "is",      "are",       "be",        "lies",     "sits",
-      "stands",    "open",   "opened",  "closed",    "shut",      "empty",    "drawer",
-      "drawers",   "handle", "'s",      "pieces",    "positions", "position", "places",
-      "locations", "spots",  "between", "next",      "beside",    "besides",  "alongside",
-      "near",      "there",  "here",    "after",     "before",    "once",     "when",
-      "by",        "you",    "could",   "can",       "would",     "will",     "i",
-      "id",        "like",   "want",    "need",      "make",      "sure",     "no",
-      "dont",      "do",     "not",     "without",   "should",    "must",     "needs",
-      "has",       "have",   "for",     "me",        "way",       "time",     "stays",
-      "stay",      "remain", "remains", "left",      "done",      "finished", "strawberry",
-      "whole",     "entire", "if",      "possible",  "thanks",    "thank",    "leaving",
-      "keeping",   "top",    "lets",    "let",       "us",        "go",       "goes",
-      "belongs",   "belong", "am",      "were",      "was",       "so",       "instead"};
+      "the",        "a",       "an",      "one",       "ones",      "both",     "all",
+      "two",        "three",   "each",    "every",     "another",   "its",      "their",
+      "this",       "that",    "these",   "those",     "some",      "other",    "second",
+      "first",      "2",       "3",       "remaining", "rest",      "same",     "it",
+      "them",       "they",    "of",      "in",        "into",      "inside",   "within",
+      "onto",       "on",      "upon",    "at",        "to",        "towards",  "toward",
+      "from",       "off",     "out",     "back",      "with",      "using",    "use",
+      "as",         "which",   "is",      "are",       "be",        "lies",     "sits",
+      "stands",     "open",    "opened",  "closed",    "shut",      "empty",    "drawer",
+      "drawers",    "handle",  "'s",      "pieces",    "positions", "position", "places",
+      "locations",  "spots",   "between", "next",      "beside",    "besides",  "alongside",
+      "near",       "there",   "here",    "after",     "before",    "once",     "when",
+      "by",         "you",     "could",   "can",       "would",     "will",     "mind",
+      "i",          "id",      "like",    "want",      "need",      "make",     "sure",
+      "no",         "dont",    "do",      "not",       "without",   "should",   "must",
+      "needs",      "has",     "have",    "for",       "me",        "way",      "time",
+      "stays",      "stay",    "remain",  "remains",   "left",      "done",     "finished",
+      "strawberry", "whole",   "entire",  "if",        "possible",  "thanks",   "thank",
+      "leaving",    "keeping", "top",     "lets",      "let",       "us",       "go",
+      "goes",       "belongs", "belong",  "am",        "were",      "was",      "so",
+      "instead"};
   return words;
 }
 
@@ -295,6 +296,7 @@ class Parser {
     while (!AtEnd()) {
       if ((At("could") || At("can") || At("would") || At("will")) && At("you", 1)) {
         Advance(2);
+        if (At("mind")) Advance();  // "would you mind putting ..."
       } else if (At("please") || At("kindly") || At("just") || At("now") || At("only") ||
                  At("simply")) {
         Advance();
@@ -419,6 +421,9 @@ class Parser {
   // cupboard, then the spam"); a clause without places followed by an elided one that has them
   // takes those ("put the spam and then the sugar in the cupboard").
   static void ShareLocations(std::vector<ClauseParse>& clauses) {
+    for (size_t i = clauses.size(); i-- > 1;) {
+      if (clauses[i - 1].shares_next_objects) clauses[i - 1].objects = clauses[i].objects;
+    }
     for (size_t i = 1; i < clauses.size(); ++i) {
       ClauseParse& c = clauses[i];
       ClauseParse& prev = clauses[i - 1];
@@ -780,7 +785,14 @@ class Parser {
   }
 
   void ParseClauseBody(ClauseParse& clause) {
-    // Particles before the object: "pick up the rubbish", "pull out the drawer", "pull open".
+    // "open and close the middle drawer": the object is the next clause's.
+    if (clause.objects.empty() && At("and") && IsVerbAt(pos_ + 1)) {
+      clause.shares_next_objects = true;
+      return;
+    }
+    // Particles before the object: "pick up the rubbish", "pull out the drawer", "pull open",
+    // "dispose of the rubbish".
+    if (At("of") && StartsNp(pos_ + 1)) Advance();
     while (At("up") || At("down") || At("out") || At("back") || At("away") ||
            ((At("open") || At("shut") || At("closed")) && StartsNp(pos_ + 1))) {
       if (At("out")) clause.direction_out = true;

@@ -177,6 +177,16 @@ class Grounder {
   // "the drawer": the one last mentioned, else the only drawer that is not closed.
   Location TheDrawer(const std::string& words) const {
     if (const Mention* m = LastMention({Mention::Kind::kDrawer})) return m->location;
+    // "move the jello from the drawer": the one drawer holding what the clause names.
+    std::vector<int> holding;
+    for (size_t d = 0; d < world_.drawers().size(); ++d) {
+      for (int o : clause_objects_) {
+        if (state_.places[o] == world_.DrawerPlaceIndex(static_cast<int>(d)) &&
+            std::find(holding.begin(), holding.end(), static_cast<int>(d)) == holding.end())
+          holding.push_back(static_cast<int>(d));
+      }
+    }
+    if (holding.size() == 1) return DrawerLocation(holding);
     std::vector<int> not_closed;
     for (size_t d = 0; d < world_.drawers().size(); ++d) {
       if (state_.drawers[d] != DrawerState::kClosed) not_closed.push_back(static_cast<int>(d));
@@ -647,6 +657,12 @@ class Grounder {
       GroundDrawerClause(c, verb, locations, literals);
       return;
     }
+    clause_objects_.clear();
+    for (const EntityPhrase& p : c.objects) {
+      if (p.kind == EntityPhrase::Kind::kObject && !p.noun.empty()) {
+        for (int o : RawCandidates(p)) clause_objects_.push_back(o);
+      }
+    }
     std::vector<Location> locations;
     for (const RelationPhrase& r : c.relations) locations.push_back(ResolveLocation(r));
 
@@ -1062,6 +1078,7 @@ class Grounder {
   std::vector<GoalClause> clauses_;
   std::vector<Mention> mentions_;
   std::map<int, std::vector<int>> destination_of_;  // object → where the goal puts it
+  std::vector<int> clause_objects_;  // candidates of the clause being grounded (named objects)
   int next_rank_ = 0;
 };
 

@@ -229,6 +229,9 @@ std::optional<Placement> Lexicon::LookupUncached(Kind kind, const std::string& w
       return Placement{it->second, "inflection of " + base, kind == Kind::kObject};
     }
   }
+  // Drawer names are a closed class: WordNet's adjective synonyms lead astray ("blue" shares a
+  // synset with "low").
+  if (kind == Kind::kDrawer) return std::nullopt;
   return ThroughWordNet(kind, word);
 }
 

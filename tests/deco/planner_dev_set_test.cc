@@ -59,6 +59,21 @@ TEST(PlannerDevSetTest, AccuracyStaysAtTheMeasuredFigure) {
   EXPECT_GE(report.Accuracy(), kMinAccuracy);
 }
 
+// The second round's regression set (tests/data/deco/planner_probe_set.yaml): 79 / 79 measured.
+TEST(PlannerDevSetTest, ProbeSetStaysAtTheMeasuredFigure) {
+  const DevSet probe =
+      LoadDevSet(std::filesystem::path(DECOBENCH_TEST_DATA_DIR) / "deco/planner_probe_set.yaml",
+                 test::ShippedRegistry(), kAssetDir);
+  EXPECT_GE(probe.items.size(), 70u);
+  SymbolicPlanner planner;
+  const DevSetReport report = RunDevSet(probe, planner, test::ShippedLibrary());
+  for (const DevSetOutcome& o : report.outcomes) {
+    if (!o.correct)
+      std::cout << "[ miss ] line " << o.item->line << " \"" << o.item->text << "\"\n";
+  }
+  EXPECT_GE(report.Accuracy(), 1.0);
+}
+
 TEST(PlannerDevSetTest, MalformedFilesNameTheLine) {
   const std::filesystem::path path =
       std::filesystem::temp_directory_path() / "decobench_dev_set_bad.yaml";

@@ -104,7 +104,8 @@ struct ClauseParse {
   bool elided = false;      // "... and the other block into the top drawer": verb carried over
   bool after_next = false;  // "A after B" / "A once B": this clause (B) is reached before A
   bool one_by_one = false;  // "one after the other": each object or drawer its own milestone
-  std::string text;         // the clause's words
+  bool shares_next_objects = false;  // "open and close the drawer": the next clause's objects
+  std::string text;                  // the clause's words
 };
 
 struct InstructionParse {
