@@ -75,10 +75,10 @@ drawer_names:
   bottom: [bottom, lower, lowermost, lowest, low, bottommost, nethermost]
 
 # Words between clauses.
-connectives: [and, then, but, also, next, finally, afterwards, afterward, lastly, first, please, now,
+connectives: [and, then, but, also, hey, hi, hello, robot, next, finally, afterwards, afterward, lastly, first, please, now,
               subsequently, thereafter, later, meanwhile, ok, okay, so]
 
 # Words inside a clause that add nothing the planner uses.
 fillers: [up, down, again, too, please, carefully, gently, slowly, quickly, now, just, also,
           away, there, completely, fully, all, instead, well, only, simply, kindly, safely,
-          neatly, properly, right, around, whole, entire]
+          neatly, properly, right, around, whole, entire, over]

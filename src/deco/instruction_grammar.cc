@@ -309,7 +309,7 @@ class Parser {
         wanted_ = true;
       } else if (At("make") && At("sure", 1)) {
         Advance(2);
-        if (At("that")) Advance();
+        if (At("that") || At("to")) Advance();
         wanted_ = true;
       } else if ((At("lets")) || (At("let") && At("us", 1))) {
         Advance(At("lets") ? 1 : 2);
@@ -765,6 +765,7 @@ class Parser {
         (At("after") && !At("it", 1)) || ((At("once") || At("when")) && !At("it", 1))) {
       return true;
     }
+    if (At("without") && IsVerbAt(pos_ + 1)) return true;  // "..., without closing it"
     // "and" ends a clause unless a place follows ("... and onto the chest").
     if (At("and")) return !IsPreposition(Peek(1));
     if (At("next") && At("to", 1)) return false;
@@ -836,7 +837,7 @@ class Parser {
         Advance(2);
       } else if ((w == "once" || w == "when") && At("it", 1)) {
         return;  // "... once it is on the chest": a clause of its own
-      } else if (w == "for" && At("me", 1)) {
+      } else if ((w == "for" || w == "behind") && (At("me", 1) || At("you", 1))) {
         Advance(2);
       } else if (w == "if" && At("possible", 1)) {
         Advance(2);

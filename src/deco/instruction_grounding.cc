@@ -784,6 +784,11 @@ class Grounder {
       if (!destination) destination = PlacesOf("dustpan");
     }
 
+    // "I need the block out of the bottom drawer": a state with only a source is a take.
+    if (verb == VerbClass::kLeave && !destination &&
+        std::any_of(roles.begin(), roles.end(), [](Role r) { return r == Role::kSource; })) {
+      verb = VerbClass::kTake;
+    }
     switch (verb) {
       case VerbClass::kMove:
       case VerbClass::kSweep:

@@ -59,12 +59,12 @@ TEST(PlannerDevSetTest, AccuracyStaysAtTheMeasuredFigure) {
   EXPECT_GE(report.Accuracy(), kMinAccuracy);
 }
 
-// The second round's regression set (tests/data/deco/planner_probe_set.yaml): 79 / 79 measured.
+// The later rounds' regression set (tests/data/deco/planner_probe_set.yaml): 104 / 104 measured.
 TEST(PlannerDevSetTest, ProbeSetStaysAtTheMeasuredFigure) {
   const DevSet probe =
       LoadDevSet(std::filesystem::path(DECOBENCH_TEST_DATA_DIR) / "deco/planner_probe_set.yaml",
                  test::ShippedRegistry(), kAssetDir);
-  EXPECT_GE(probe.items.size(), 70u);
+  EXPECT_GE(probe.items.size(), 100u);
   SymbolicPlanner planner;
   const DevSetReport report = RunDevSet(probe, planner, test::ShippedLibrary());
   for (const DevSetOutcome& o : report.outcomes) {

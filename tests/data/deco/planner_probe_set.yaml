@@ -1,7 +1,8 @@
 # A second set of instructions for the symbolic planner, written after the first tuning round on
 # planner_dev_set.yaml (same format, see there) to probe wordings that set had not tried; the
 # failures it showed were fixed in the second round, so it is a regression set, not a held-out
-# one. Categories group requests by domain.
+# one. Categories group requests by domain. Round 3 (p3_, 25 items) was measured before any fix
+# for it: 19 / 25 (76 %), every miss a typed error (unknown_word 4, unparsable 2), no wrong plan.
 scenes:
   p1_chest_one_block: {from_task: put_in_without_close, variation: bottom}
   p1_chest_two_blocks: {from_task: put_two_in_same, variation: bottom}
@@ -25,6 +26,17 @@ scenes:
   p2_rub: {from_task: sweep_and_drop, variation: default}
   p2_broom: {from_task: retrieve_and_sweep, variation: default}
   p2_jtop: {from_task: transfer_box, variation: top}
+  p3_one: {from_task: put_in_without_close, variation: bottom}
+  p3_two: {from_task: put_two_in_same, variation: bottom}
+  p3_intop: {from_task: take_out_without_close, variation: top}
+  p3_inbot: {from_task: take_out_without_close, variation: bottom}
+  p3_twomid: {from_task: take_two_out_of_same, variation: middle}
+  p3_diff: {from_task: take_two_out_of_different, variation: middle_top}
+  p3_groc: {from_task: box_in_cupboard, variation: spam}
+  p3_exch: {from_task: box_exchange, variation: default}
+  p3_rub: {from_task: sweep_and_drop, variation: default}
+  p3_broom: {from_task: retrieve_and_sweep, variation: default}
+  p3_jbot: {from_task: transfer_box, variation: bottom}
 items:
   - {category: put_in, scene: p1_chest_one_block, text: "Can you place the block into the top drawer and then close the drawer?",
      expect: [open_drawer top, put_in_opened_drawer top block_a, close_drawer top]}
@@ -184,3 +196,53 @@ items:
      expect: [open_drawer middle, close_drawer middle]}
   - {category: drawers_only, scene: p2_one, text: "pull out the bottom drawer",
      expect: [open_drawer bottom]}
+  - {category: round3, scene: p3_one, text: "hey robot, put that block in the top drawer please",
+     expect: [open_drawer top, put_in_opened_drawer top block_a]}
+  - {category: round3, scene: p3_one, text: "place the block in the bottom drawer and make sure to close it",
+     expect: [open_drawer bottom, put_in_opened_drawer bottom block_a, close_drawer bottom]}
+  - {category: round3, scene: p3_one, text: "Open the top drawer, put the cube inside, and shut the drawer when finished.",
+     expect: [open_drawer top, put_in_opened_drawer top block_a, close_drawer top]}
+  - {category: round3, scene: p3_one, text: "store the block in the middle drawer without closing it",
+     expect: [open_drawer middle, put_in_opened_drawer middle block_a]}
+  - {category: round3, scene: p3_intop, text: "grab the cube out of the top drawer and leave it on top of the chest",
+     expect: [open_drawer top, take_out_of_opened_drawer top block_a]}
+  - {category: round3, scene: p3_intop, text: "take the block from the top drawer and close the drawer behind you",
+     expect: [open_drawer top, take_out_of_opened_drawer top block_a, close_drawer top]}
+  - {category: round3, scene: p3_inbot, text: "I need the block out of the bottom drawer",
+     expect: [open_drawer bottom, take_out_of_opened_drawer bottom block_a]}
+  - {category: round3, scene: p3_inbot, text: "move the block that is in the bottom drawer up to the top drawer",
+     expect: [open_drawer bottom, take_out_of_opened_drawer bottom block_a, close_drawer bottom, open_drawer top, put_in_opened_drawer top block_a]}
+  - {category: round3, scene: p3_twomid, text: "take both of the cubes out of the middle drawer and shut it",
+     expect: [open_drawer middle, take_out_of_opened_drawer middle block_a, take_out_of_opened_drawer middle block_b, close_drawer middle]}
+  - {category: round3, scene: p3_twomid, text: "take the blocks out of the middle drawer one at a time",
+     expect: [open_drawer middle, take_out_of_opened_drawer middle block_a, take_out_of_opened_drawer middle block_b]}
+  - {category: round3, scene: p3_diff, text: "empty the middle drawer, close it, then empty the top drawer",
+     expect: [open_drawer middle, take_out_of_opened_drawer middle block_a, close_drawer middle, open_drawer top, take_out_of_opened_drawer top block_b]}
+  - {category: round3, scene: p3_diff, text: "take the red block out of the middle drawer and the blue block out of the top drawer",
+     expect: [open_drawer middle, take_out_of_opened_drawer middle block_a, close_drawer middle, open_drawer top, take_out_of_opened_drawer top block_b]}
+  - {category: round3, scene: p3_two, text: "put the blue block in the top drawer and the red one in the middle drawer",
+     expect: [open_drawer top, put_in_opened_drawer top block_b, close_drawer top, open_drawer middle, put_in_opened_drawer middle block_a]}
+  - {category: round3, scene: p3_two, text: "stash both cubes in the lowest drawer and close it",
+     expect: [open_drawer bottom, put_in_opened_drawer bottom block_a, put_in_opened_drawer bottom block_b, close_drawer bottom]}
+  - {category: round3, scene: p3_groc, text: "put away all three groceries in the cupboard",
+     expect: [box_in_cupboard spam, box_in_cupboard strawberry_jello, box_in_cupboard sugar]}
+  - {category: round3, scene: p3_groc, text: "put the spam in the cabinet and then place the sugar next to the spam",
+     expect: [box_in_cupboard spam, box_in_cupboard sugar]}
+  - {category: round3, scene: p3_groc, text: "first the sugar goes into the cupboard, then the spam",
+     expect: [box_in_cupboard sugar, box_in_cupboard spam]}
+  - {category: round3, scene: p3_exch, text: "swap the box in the cupboard with the spam",
+     expect: [box_out_of_cupboard sugar, box_in_cupboard spam]}
+  - {category: round3, scene: p3_exch, text: "get the sugar out of the cupboard",
+     expect: [box_out_of_cupboard sugar]}
+  - {category: round3, scene: p3_rub, text: "drop the rubbish into the dustpan and sweep up",
+     expect: [rubbish_in_dustpan, sweep_to_dustpan]}
+  - {category: round3, scene: p3_rub, text: "sweep all the dust and the trash into the dustpan",
+     expect: [rubbish_in_dustpan, sweep_to_dustpan]}
+  - {category: round3, scene: p3_broom, text: "take out the broom and sweep",
+     expect: [broom_out_of_cupboard, sweep_to_dustpan]}
+  - {category: round3, scene: p3_broom, text: "sweep the dirt on the table into the dustpan with the broom",
+     expect: [broom_out_of_cupboard, sweep_to_dustpan]}
+  - {category: round3, scene: p3_jbot, text: "bring the jello from the bottom drawer over to the cupboard",
+     expect: [open_drawer bottom, box_out_of_opened_drawer bottom strawberry_jello, box_in_cupboard strawberry_jello]}
+  - {category: round3, scene: p3_jbot, text: "open the lowest drawer, remove the jello, put it in the cupboard, and close the drawer",
+     expect: [open_drawer bottom, box_out_of_opened_drawer bottom strawberry_jello, box_in_cupboard strawberry_jello, close_drawer bottom]}
