@@ -30,6 +30,7 @@ Needs only Debian's python3-websockets (10.x), python3-msgpack and python3-numpy
 import argparse
 import asyncio
 import http
+import inspect
 import sys
 import traceback
 
@@ -52,7 +53,8 @@ class Policy:
 
     reset_episode()        a new episode starts (the scene was reset)
     reset(instruction)     a new skill starts: condition on this instruction
-    act(observation)       the next keyframe action (a dict, see below)
+    act(observation)       the next keyframe action (a dict, see below); an `async def act`
+                           (any awaitable result) is awaited, e.g. to batch connections
 
     `observation` is a dict of numpy arrays and scalars (docs/remote_policy.md lists every key):
     per camera <name>_rgb (H, W, 3) uint8, <name>_depth (H, W) float32 metres, <name>_mask
@@ -207,6 +209,8 @@ async def _handle(ws, make_policy, faults, log):
                 if fault == "error":
                     raise RuntimeError("fault injection: error inside act")
                 reply = policy.act(request["observation"])
+                if inspect.isawaitable(reply):  # a policy may batch requests across connections
+                    reply = await reply
                 if fault == "wrong_shape":
                     reply = dict(reply, tcp_pose=np.asarray(reply["tcp_pose"], np.float64)[:6])
                 await ws.send(packb(reply))
