@@ -19,6 +19,9 @@ packages=(
   nlohmann-json3-dev libcli11-dev libfmt-dev
   libmsgpack-cxx-dev libwebsocketpp-dev libasio-dev libboost-dev libcurl4-openssl-dev
   python3 python3-numpy python3-h5py python3-msgpack python3-websockets
+  # rvt2mini (scripts/python/rvt2mini): PyTorch on OpenBLAS (Debian's torch links the generic
+  # libblas.so.3; without OpenBLAS every matrix product runs on the reference BLAS, ~14x slower)
+  python3-torch libopenblas0-pthread python3-matplotlib
 )
 
 missing=()

@@ -16,3 +16,17 @@ foreach(source ${test_sources})
   add_dependencies(${target} decobench)
   gtest_discover_tests(${target} TEST_PREFIX "${room}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endforeach()
+
+# The rvt2mini neural policy (scripts/python/rvt2mini): one ctest per unittest class of
+# tests/python/test_rvt2mini.py (python.rvt2mini_train, _checkpoint, _dataset, _server, _eval).
+foreach(case train:TrainTest checkpoint:CheckpointTest dataset:DatasetTest server:ServerTest
+        eval:EvalTest)
+  string(REPLACE ":" ";" parts ${case})
+  list(GET parts 0 name)
+  list(GET parts 1 class)
+  add_test(NAME python.rvt2mini_${name}
+           COMMAND /usr/bin/python3 -m unittest -v test_rvt2mini.${class}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.rvt2mini_${name} PROPERTIES TIMEOUT 300
+    ENVIRONMENT "DECOBENCH_CLI=$<TARGET_FILE:decobench>;OMP_NUM_THREADS=1")
+endforeach()

@@ -70,6 +70,12 @@ def write(folder: str, task: str = "pick_box", demos: int = 6, size: int = 32, s
             d.attrs["success"] = True
             d.attrs["instruction"] = instruction
             d.attrs["skill_chain"] = json.dumps([task])
+            d.attrs["skill_instructions"] = json.dumps([instruction])
+            d.attrs["task_id"] = task
+            d.attrs["variation"] = np.int32(0)
+            d.attrs["variation_name"] = "red"
+            d.attrs["seed"] = np.uint64(i)
+            d.attrs["episode_index"] = np.int32(i)
             d.attrs["num_samples"] = np.int64(3)
             rgb, depth = _images(size, box, k, e)
             n = 3

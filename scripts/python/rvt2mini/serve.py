@@ -95,6 +95,7 @@ class Engine:
         if good:
             views, words, prop = core.inputs(self.ctx, clouds, cols, texts, grips, keys)
             for i, out in zip(good, core.predict(self.model, self.ctx, views, words, prop)):
+                out["batch"] = len(good)
                 results[i] = out
         return results
 
@@ -149,7 +150,8 @@ class RVT2MiniPolicy:
                 # The demonstrator's contact moves are straight lines; the rest may be planned.
                 "motion": "linear" if out["ignore_collisions"] else "auto",
                 "goal_pose": goal,
-                "server_timing": {"act_ms": (time.perf_counter() - t0) * 1000}}
+                "server_timing": {"act_ms": (time.perf_counter() - t0) * 1000,
+                                  "batch": out["batch"]}}
 
 
 def make_factory(args):

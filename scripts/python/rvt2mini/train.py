@@ -106,6 +106,7 @@ def train(args) -> dict:
                 raise core.CheckpointError(f"{ckpt}: field '{field}': missing (not a training "
                                            "checkpoint; remove it or pick another --out)")
         step, history = int(state["step"]), list(state["history"])
+        previous_seconds = float(state.get("train_seconds", 0.0))
         print(f"rvt2mini: resuming {ckpt} at step {step}", file=sys.stderr)
     else:
         vocab = Vocabulary.build(s.instruction for s in samples)
@@ -118,7 +119,7 @@ def train(args) -> dict:
                           joint_layers=args.joint_layers)
         ctx = core.Context(vocab, centre, half, cfg)
         model = RVT2Mini(cfg)
-        state, step, history = None, 0, []
+        state, step, history, previous_seconds = None, 0, [], 0.0
     model.train()
     opt = torch.optim.AdamW(model.parameters(), lr=args.lr, weight_decay=1e-4)
     if state is not None:
@@ -132,7 +133,8 @@ def train(args) -> dict:
         core.save_checkpoint(ckpt, model, ctx, {
             "step": step, "optimizer": opt.state_dict(), "history": history,
             "args": vars(args), "num_samples": len(samples),
-            "camera_names": camera_names(args.data)})
+            "camera_names": camera_names(args.data),
+            "train_seconds": previous_seconds + time.time() - start})
         plot(history, os.path.join(args.out, "loss.png"))
         with open(os.path.join(args.out, "train_log.csv"), "w") as f:
             keys = list(history[0][1]) if history else []
@@ -167,6 +169,7 @@ def train(args) -> dict:
     elapsed = time.time() - start
     recent = [h[1]["total"] for h in history[-50:]]
     summary = {"steps": step, "seconds": elapsed, "samples": len(samples),
+               "total_seconds": previous_seconds + elapsed,
                "final_loss": float(np.mean(recent)) if recent else float("nan"),
                "first_loss": history[0][1]["total"] if history else float("nan")}
     print(f"\nrvt2mini: {step} steps ({step - first} in this run, {elapsed:.0f} s), loss "
