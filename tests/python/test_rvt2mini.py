@@ -240,6 +240,7 @@ class ServerTest(Fixture):
         finally:
             proc.terminate()
             proc.wait(timeout=30)
+            proc.stdout.close()
 
 
 class EvalTest(Fixture):
@@ -249,7 +250,7 @@ class EvalTest(Fixture):
         proc = subprocess.Popen([sys.executable, *args], env=ENV, stdout=subprocess.PIPE,
                                 stderr=subprocess.DEVNULL, text=True)
         line = proc.stdout.readline()
-        self.addCleanup(lambda: (proc.terminate(), proc.wait(timeout=30)))
+        self.addCleanup(lambda: (proc.terminate(), proc.wait(timeout=30), proc.stdout.close()))
         self.assertIn("listening on ws://", line)
         return line.split()[-1]
 
@@ -278,9 +279,9 @@ class EvalTest(Fixture):
                          "--fault", "error", "--fault-episode", "1")
         records = self.evaluate(url, 2, "fault")
         self.assertEqual(len(records), 2)
-        self.assertRegex(records[0]["failure_reason"],
-                         r"policy_error: error: .*server error: Traceback")
-        self.assertIn("fault injection: error inside act", records[0]["failure_reason"])
+        reason = records[0]["failure_reason"]
+        self.assertRegex(reason, r"^policy_error: error: .*server error: .*fault injection")
+        self.assertIn("Traceback", reason)
         self.assertFalse(records[1].get("failure_reason", "").startswith("policy_error"),
                          records[1])
         self.assertGreaterEqual(records[1]["keyframes"], 1)

@@ -22,7 +22,6 @@ V_AXIS = (1, 2, 2)      # image row
 DEPTH_AXIS = (2, 0, 1)
 NEAR_SIGN = (1.0, 1.0, 1.0)  # the camera sits at +z (top), +x (front), +y (side)
 CHANNELS = 8
-warnings.filterwarnings("ignore", message="scatter_reduce")
 
 
 def world_to_pixels(points: torch.Tensor, centre: torch.Tensor, half: float, res: int):
@@ -69,7 +68,9 @@ def render(points_list: List[torch.Tensor], colours_list: List[torch.Tensor], ce
             flat = ((b * nv + v) * res + row) * res + col
             best = torch.full((res * res,), 2.0)
             local = flat - (b * nv + v) * res * res
-            best = best.scatter_reduce(0, local, depth, reduce="amin", include_self=True)
+            with warnings.catch_warnings():  # "scatter_reduce() is in beta" (torch 1.13)
+                warnings.simplefilter("ignore")
+                best = best.scatter_reduce(0, local, depth, reduce="amin", include_self=True)
             win = depth <= best[local]
             feats = torch.cat([rgb[win], (depth[win] * 2 - 1).unsqueeze(1), n[win],
                                torch.ones(int(win.sum()), 1)], dim=1)
