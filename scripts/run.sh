@@ -9,17 +9,21 @@
 #      learned policy, each alone and with DeCo, on the 12 (+1)   results/eval_<preset>_*.{md,csv,tex}
 #      long-horizon tasks and the atomic tasks, and writes the      (+ an .svg bar chart each)
 #      paper-shaped tables
-#   5. with DECOBENCH_PRESET=paper (or ABLATIONS=1): the paper's -> results/ablation_*_long_horizon.*
+#   5. trains the neural policy (rvt2mini, PyTorch) on the      -> out/rvt2mini_<preset>/last.pt,
+#      atomic datasets, serves it over the remote protocol and     results/eval_<preset>_rvt2mini_*
+#      evaluates it alone and with DeCo (scripts/neural_policy.sh; quick: 200 training steps and
+#      the atomic tasks only, a few minutes; paper: 6000 steps, every task)
+#   6. with DECOBENCH_PRESET=paper (or ABLATIONS=1): the paper's -> results/ablation_*_long_horizon.*
 #      Fig. 5 ablations with the learned policy                    (scripts/ablations.sh)
-#   6. refreshes the performance figures                        -> results/perf*.md
+#   7. refreshes the performance figures                        -> results/perf*.md
 # DECOBENCH_PRESET=quick (default) keeps it to minutes; DECOBENCH_PRESET=paper runs the paper's
 # protocol (50 demonstrations per atomic task; 20 episodes x 3 seeds per task).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 preset=${DECOBENCH_PRESET:-quick}
 case $preset in
-  quick) demos=3 episodes=1 seeds=2 ;;
-  paper) demos=50 episodes=20 seeds=3 ;;
+  quick) demos=3 episodes=1 seeds=2 neural_steps=200 neural_tasks=atomic ;;
+  paper) demos=50 episodes=20 seeds=3 neural_steps=6000 neural_tasks=long_horizon,atomic ;;
   *) echo "run.sh: DECOBENCH_PRESET must be quick or paper, got '$preset'" >&2; exit 2 ;;
 esac
 bash scripts/setup.sh
@@ -37,6 +41,8 @@ fi
 ./build/decobench eval --policy "learned:out/model_$preset.json" --policy-name learned \
   --deco both --tasks long_horizon,atomic --episodes "$episodes" --seeds "$seeds" \
   --out "out/eval_${preset}_learned" --tables "results/eval_${preset}_learned"
+TASKS=$neural_tasks EPISODES=$episodes SEEDS=$seeds \
+  bash scripts/neural_policy.sh out/trainset/atomic "$preset" "$neural_steps"
 if [[ $preset == paper || ${ABLATIONS:-0} == 1 ]]; then
   TRAIN=out/trainset EPISODES=$episodes SEEDS=$seeds bash scripts/ablations.sh
 fi
@@ -44,5 +50,7 @@ fi
 ./build/bench/eval_bench --out results/perf_eval.md
 ./build/bench/decompose_bench --out results/perf_decompose.md
 { echo "Produced by \`build/bench/chaining_bench\` (scripts/run.sh)."; echo; ./build/bench/chaining_bench; } > results/perf_chaining.md
+PYTHONPATH=scripts/python /usr/bin/python3 -m rvt2mini.bench --checkpoint "out/rvt2mini_$preset/last.pt" \
+  --data out/trainset/atomic --out results/perf_neural.md
 ./build/bench/perf_report --out results/perf.md
 echo "run.sh: tables in results/eval_${preset}{,_learned}_{long_horizon,atomic}.{md,csv,tex,svg}, figures in results/perf.md"

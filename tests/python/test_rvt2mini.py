@@ -35,7 +35,7 @@ from rvt2mini import core, serve, train  # noqa: E402
 from rvt2mini.data import DatasetError, read_folder  # noqa: E402
 
 torch.set_num_threads(1)
-TINY = ["--batch", "6", "--resolution", "48", "--patch", "8", "--dim", "64", "--view-layers", "1",
+TINY = ["--batch", "6", "--resolution", "32", "--patch", "8", "--dim", "32", "--view-layers", "1",
         "--joint-layers", "1", "--lr", "2e-3", "--quiet"]
 ENV = dict(os.environ, PYTHONPATH=PY)
 
@@ -70,6 +70,7 @@ class Fixture(unittest.TestCase):
 
 class TrainTest(unittest.TestCase):
     def test_loss_decreases_and_resume_equals_uninterrupted(self):
+        # 24 steps in one run; the same interrupted at step 0 and 10 and resumed: same weights.
         with tempfile.TemporaryDirectory() as tmp:
             data = os.path.join(tmp, "atomic")
             synthetic_dataset.write(data)
@@ -80,13 +81,10 @@ class TrainTest(unittest.TestCase):
             self.assertLess(np.mean(losses[-4:]), 0.8 * np.mean(losses[:4]), losses)
             self.assertTrue(os.path.getsize(os.path.join(full, "loss.png")) > 1000)
             self.assertEqual(summary["steps"], 24)
-            # Interrupted after 10 steps (as --minutes would), then resumed to 24.
             split = os.path.join(tmp, "split")
             train_tiny(data, split, 24, ["--minutes", "1e-9"])  # stops before the first step
             self.assertEqual(history(split), [])
-            args = train.parse(["--data", data, "--out", split, "--steps", "24", *TINY])
-            args.steps = 10
-            train.train(args)
+            train_tiny(data, split, 24, ["--stop-at", "10"])
             self.assertEqual(len(history(split)), 10)
             train_tiny(data, split, 24)
             a = torch.load(os.path.join(full, "last.pt"))["model"]

@@ -62,6 +62,10 @@ class RVT2Mini(nn.Module):
         # RVT-2's convolutional upsampler: per-pixel layers on 3 x 96 x 96 pixels per sample
         # cost seconds per batch on this CPU.
         self.up = nn.Linear(d, self.HEATMAPS * p * p)
+        # A learned prior over each view's pixels (where targets usually are), added to the
+        # logits: it takes the bulk of the heat-map loss in the first steps, so the tokens learn
+        # the scene- and instruction-dependent part. Not in RVT-2.
+        self.heat_prior = nn.Parameter(torch.zeros(self.HEATMAPS, self.NUM_VIEWS, r, r))
         feat = self.NUM_VIEWS * d + d + d
         self.action_head = nn.Sequential(nn.Linear(feat, 256), nn.ReLU(),
                                          nn.Linear(256, 3 * cfg.rot_bins + 2 + 2))
@@ -97,6 +101,7 @@ class RVT2Mini(nn.Module):
         tokens = seq[:, lw + 1:].reshape(b, nv, g, g, -1)            # (B, V, g, g, d)
         heat = self.up(tokens).view(b, nv, g, g, self.HEATMAPS, p, p)
         heat = heat.permute(0, 4, 1, 2, 5, 3, 6).reshape(b, self.HEATMAPS, nv, r, r)
+        heat = heat + self.heat_prior
         global_feat = tokens.flatten(1, 3).max(dim=1).values
         return heat, {"tokens": tokens, "global": global_feat,
                       "text": text_feat}

@@ -62,7 +62,8 @@ def plot(history, path: str) -> None:
     os.replace(tmp, path)
 
 
-def lr_at(step: int, total: int, base: float, warmup: int = 100) -> float:
+def lr_at(step: int, total: int, base: float) -> float:
+    warmup = max(1, min(100, total // 20))
     if step < warmup:
         return base * (step + 1) / warmup
     return base * 0.5 * (1 + math.cos(math.pi * min(1.0, (step - warmup) / max(total - warmup, 1))))
@@ -74,6 +75,8 @@ def parse(argv=None):
     p.add_argument("--data", required=True, help="folder of the atomic datasets (<task>.hdf5)")
     p.add_argument("--out", required=True, help="checkpoint folder (resumed when it has last.pt)")
     p.add_argument("--steps", type=int, default=3000, help="optimiser steps in total")
+    p.add_argument("--stop-at", type=int, default=0,
+                   help="stop (and save) after this step, as an interruption would (0: --steps)")
     p.add_argument("--minutes", type=float, default=0.0,
                    help="stop (and save) after this many minutes of this run (0: no limit)")
     p.add_argument("--batch", type=int, default=16)
@@ -121,7 +124,13 @@ def train(args) -> dict:
         model = RVT2Mini(cfg)
         state, step, history, previous_seconds = None, 0, [], 0.0
     model.train()
-    opt = torch.optim.AdamW(model.parameters(), lr=args.lr, weight_decay=1e-4)
+    # The heat-map prior is a table of logits, not a weight on features: Adam moves it by about
+    # the learning rate per step, so it gets 30 x the rate to reach a few nats in a short budget.
+    prior = [p for n, p in model.named_parameters() if n == "heat_prior"]
+    rest = [p for n, p in model.named_parameters() if n != "heat_prior"]
+    opt = torch.optim.AdamW([{"params": rest, "lr_scale": 1.0},
+                             {"params": prior, "lr_scale": 30.0, "weight_decay": 0.0}],
+                            lr=args.lr, weight_decay=1e-4)
     if state is not None:
         opt.load_state_dict(state["optimizer"])
     params = sum(p.numel() for p in model.parameters())
@@ -144,7 +153,8 @@ def train(args) -> dict:
 
     start, first = time.time(), step
     shown = 0.0
-    while step < args.steps:
+    stop = min(args.stop_at or args.steps, args.steps)
+    while step < stop:
         if args.minutes and time.time() - start > args.minutes * 60:
             print(f"\nrvt2mini: --minutes {args.minutes} reached at step {step}", file=sys.stderr)
             break
@@ -152,7 +162,7 @@ def train(args) -> dict:
         idx = rng.choice(len(samples), size=min(args.batch, len(samples)), replace=False)
         batch = core.make_batch(ctx, [samples[i] for i in idx], rng, not args.no_augment)
         for g in opt.param_groups:
-            g["lr"] = lr_at(step, args.steps, args.lr)
+            g["lr"] = lr_at(step, args.steps, args.lr) * g["lr_scale"]
         out = core.losses(model, batch)
         opt.zero_grad()
         out["total"].backward()
