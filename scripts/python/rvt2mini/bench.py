@@ -91,11 +91,12 @@ def main(argv=None) -> int:
     obs_list = observations(args.data, args.acts)
     engine = serve.Engine(args.checkpoint, args.threads)
     keys = engine.observation_keys()
-    model_ms = []
+    model_ms, model_cpu_ms = [], []
     for obs in obs_list:
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.thread_time()
         engine._forward([(obs, obs["instruction"], 0, None)])
         model_ms.append((time.perf_counter() - t0) * 1000)
+        model_cpu_ms.append((time.thread_time() - c0) * 1000)
     env = dict(os.environ, PYTHONPATH=os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     proc = subprocess.Popen([sys.executable, "-m", "rvt2mini.serve", "--checkpoint",
                              args.checkpoint, "--port", "0", "--threads", str(args.threads)],
@@ -136,7 +137,8 @@ def main(argv=None) -> int:
         "",
         "| measured, per act (ms) | median | p90 | min |",
         "|---|---|---|---|",
-        f"| model side (fusion, rendering, forward, decoding), batch 1 | {stats(model_ms)} |",
+        f"| model side (fusion, rendering, forward, decoding), batch 1, wall | {stats(model_ms)} |",
+        f"| the same, CPU time of the thread (independent of the load) | {stats(model_cpu_ms)} |",
         f"| one client, round trip over loopback | {stats(one)} |",
         f"| two clients at once, round trip | {stats(two_a + two_b)} |",
         "",
