@@ -192,7 +192,7 @@ class ServerTest(Fixture):
                                         return_exceptions=True)
         a, b, c = asyncio.run(run())
         self.assertEqual(engine.batches, [3])
-        np.testing.assert_allclose(a["position"], b["position"])
+        np.testing.assert_allclose(a["position"], b["position"], atol=1e-6)  # float32 batch
         self.assertIsInstance(c, KeyError)
         self.assertIn("front_depth", str(c))
 
@@ -234,7 +234,8 @@ class ServerTest(Fixture):
                     self.assertEqual(r["goal_pose"].shape, (7,))
                     self.assertIsInstance(r["gripper_open"], bool)
             # Same observation, same step: both connections get the same action.
-            np.testing.assert_allclose(results[0][1][0]["tcp_pose"], results[1][1][0]["tcp_pose"])
+            np.testing.assert_allclose(results[0][1][0]["tcp_pose"], results[1][1][0]["tcp_pose"],
+                                       atol=1e-6)
         finally:
             proc.terminate()
             proc.wait(timeout=30)
