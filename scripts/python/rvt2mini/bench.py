@@ -62,7 +62,7 @@ def stats(ms):
     return f"{np.median(a):.1f} | {np.percentile(a, 90):.1f} | {a.min():.1f}"
 
 
-async def _client(url, obs_list, keys, timings, batches):
+async def _client(url, obs_list, keys, timings, batches, server_ms=None):
     import websockets
     async with websockets.connect(url, max_size=None, compression=None) as ws:
         await ws.recv()
@@ -77,6 +77,8 @@ async def _client(url, obs_list, keys, timings, batches):
             reply = policy_server.unpackb(await ws.recv())
             timings.append((time.perf_counter() - t0) * 1000)
             batches.append(reply["server_timing"]["batch"])
+            if server_ms is not None:
+                server_ms.append(reply["server_timing"]["act_ms"])
 
 
 def main(argv=None) -> int:
@@ -104,7 +106,8 @@ def main(argv=None) -> int:
     try:
         url = proc.stdout.readline().split()[-1]
         one: list = []
-        asyncio.run(_client(url, obs_list, keys, one, []))
+        server_ms: list = []
+        asyncio.run(_client(url, obs_list, keys, one, [], server_ms))
         two_a: list = []
         two_b: list = []
         batches: list = []
@@ -139,6 +142,7 @@ def main(argv=None) -> int:
         "|---|---|---|---|",
         f"| model side (fusion, rendering, forward, decoding), batch 1, wall | {stats(model_ms)} |",
         f"| the same, CPU time of the thread (independent of the load) | {stats(model_cpu_ms)} |",
+        f"| one client, inside the server (queue, fusion, rendering, forward) | {stats(server_ms)} |",
         f"| one client, round trip over loopback | {stats(one)} |",
         f"| two clients at once, round trip | {stats(two_a + two_b)} |",
         "",
