@@ -151,7 +151,7 @@ def train(args) -> dict:
             for s, h in history:
                 f.write(f"{s}," + ",".join(f"{h[k]:.5f}" for k in keys) + "\n")
 
-    start, first = time.time(), step
+    start, first, cpu_start = time.time(), step, time.process_time()
     shown = 0.0
     stop = min(args.stop_at or args.steps, args.steps)
     while step < stop:
@@ -177,12 +177,15 @@ def train(args) -> dict:
             save()
     save()
     elapsed = time.time() - start
+    cpu = time.process_time() - cpu_start
     recent = [h[1]["total"] for h in history[-50:]]
     summary = {"steps": step, "seconds": elapsed, "samples": len(samples),
-               "total_seconds": previous_seconds + elapsed,
+               "total_seconds": previous_seconds + elapsed, "cpu_seconds": cpu,
                "final_loss": float(np.mean(recent)) if recent else float("nan"),
                "first_loss": history[0][1]["total"] if history else float("nan")}
-    print(f"\nrvt2mini: {step} steps ({step - first} in this run, {elapsed:.0f} s), loss "
+    per_step = cpu / max(step - first, 1)
+    print(f"\nrvt2mini: {step} steps ({step - first} in this run, {elapsed:.0f} s wall, "
+          f"{per_step:.2f} s of CPU per step), loss "
           f"{summary['first_loss']:.3f} at step 1 -> {summary['final_loss']:.3f} (mean of the "
           f"last 50); checkpoint {ckpt}, curve {os.path.join(args.out, 'loss.png')}",
           file=sys.stderr)
