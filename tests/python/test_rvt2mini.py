@@ -259,7 +259,8 @@ class EvalTest(Fixture):
         r = subprocess.run([cli, "eval", "--policy", f"remote:{url}?retries=0",
                             "--policy-name", "rvt2-mini", "--tasks", "open_drawer", "--deco", "off",
                             "--episodes", str(episodes), "--seeds", "1", "--first-seed", "1000",
-                            "--workers", "1", "--skill-budget", "3", "--out", out],
+                            "--workers", "1", "--skill-budget", "3", "--out", out,
+                            "--tables", os.path.join(out, "tables")],
                            capture_output=True, text=True, timeout=300)
         self.assertEqual(r.returncode, 0, r.stderr[-2000:])
         with open(os.path.join(out, "episodes.jsonl")) as f:
