@@ -49,6 +49,21 @@ function(decobench_room name)
 endfunction()
 
 decobench_room(sim DEPS mujoco::mujoco Eigen3::Eigen fmt::fmt)
+# Provenance: content hashes (OpenSSL's SHA-256), the code version computed at build time from
+# every source file that goes into the binary, output-folder locks (docs/provenance.md).
+find_package(OpenSSL REQUIRED)
+file(GLOB_RECURSE decobench_versioned_sources CONFIGURE_DEPENDS
+  "${CMAKE_SOURCE_DIR}/src/*" "${CMAKE_SOURCE_DIR}/include/*" "${CMAKE_SOURCE_DIR}/assets/*"
+  "${CMAKE_SOURCE_DIR}/cmake/*")
+set(decobench_code_version_cc "${CMAKE_BINARY_DIR}/generated/code_version.cc")
+add_custom_command(OUTPUT "${decobench_code_version_cc}"
+  COMMAND "${CMAKE_COMMAND}" -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${decobench_code_version_cc}
+          "-DBUILD_INFO=${CMAKE_BUILD_TYPE} build, ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+          -P "${CMAKE_SOURCE_DIR}/cmake/code_version.cmake"
+  DEPENDS ${decobench_versioned_sources} "${CMAKE_SOURCE_DIR}/CMakeLists.txt"
+  COMMENT "Computing the code version (hash of the sources)")
+decobench_room(provenance DEPS OpenSSL::Crypto nlohmann_json::nlohmann_json fmt::fmt)
+target_sources(decobench_provenance PRIVATE "${decobench_code_version_cc}")
 # Forked worker processes for generation and evaluation.
 decobench_room(parallel DEPS fmt::fmt)
 decobench_room(render DEPS decobench_sim PkgConfig::OSMESA PNG::PNG)
@@ -60,7 +75,7 @@ target_link_libraries(decobench_ompl INTERFACE ${OMPL_LIBRARIES})
 decobench_room(motion DEPS decobench_robot fcl decobench_ompl)
 find_package(ZLIB REQUIRED)
 pkg_check_modules(HDF5_C REQUIRED IMPORTED_TARGET hdf5)  # Debian's serial HDF5 (C API)
-decobench_room(dataset DEPS decobench_sim PkgConfig::HDF5_C nlohmann_json::nlohmann_json ZLIB::ZLIB)
+decobench_room(dataset DEPS decobench_sim decobench_provenance PkgConfig::HDF5_C nlohmann_json::nlohmann_json ZLIB::ZLIB)
 decobench_room(demo DEPS decobench_motion decobench_render decobench_dataset decobench_task)
 # Decomposition reads datasets and validates segments on the recorded simulator state.
 decobench_room(decompose DEPS decobench_demo decobench_dataset decobench_task)
@@ -77,8 +92,8 @@ find_package(msgpack CONFIG REQUIRED)
 decobench_room(policy DEPS decobench_deco decobench_demo decobench_render decobench_task decobench_dataset msgpackc-cxx Threads::Threads)
 # The learned reference policy: segmented point clouds → object-centric keyframes.
 decobench_room(learn DEPS decobench_policy decobench_dataset decobench_render decobench_sim nlohmann_json::nlohmann_json)
-decobench_room(eval DEPS decobench_parallel decobench_learn decobench_decompose decobench_policy decobench_deco decobench_demo decobench_task nlohmann_json::nlohmann_json)
-decobench_room(cli DEPS decobench_parallel decobench_eval decobench_learn decobench_policy decobench_decompose decobench_deco decobench_demo decobench_motion decobench_render decobench_dataset decobench_task CLI11::CLI11 nlohmann_json::nlohmann_json)
+decobench_room(eval DEPS decobench_provenance decobench_parallel decobench_learn decobench_decompose decobench_policy decobench_deco decobench_demo decobench_task nlohmann_json::nlohmann_json)
+decobench_room(cli DEPS decobench_provenance decobench_parallel decobench_eval decobench_learn decobench_policy decobench_decompose decobench_deco decobench_demo decobench_motion decobench_render decobench_dataset decobench_task CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(decobench src/cli_main/main.cc)
 target_link_libraries(decobench PRIVATE decobench_cli)

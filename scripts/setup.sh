@@ -17,7 +17,7 @@ packages=(
   libhdf5-dev
   libpng-dev zlib1g-dev
   nlohmann-json3-dev libcli11-dev libfmt-dev
-  libmsgpack-cxx-dev libwebsocketpp-dev libasio-dev libboost-dev libcurl4-openssl-dev
+  libmsgpack-cxx-dev libwebsocketpp-dev libasio-dev libboost-dev libcurl4-openssl-dev libssl-dev
   python3 python3-numpy python3-h5py python3-msgpack python3-websockets
 )
 

@@ -1,3 +1,4 @@
+#include <decobench/cli/bounded_option.h>
 #include <decobench/cli/decompose_command.h>
 #include <decobench/config.h>
 #include <decobench/decompose/decomposer.h>
@@ -70,14 +71,13 @@ void AddDecomposeCommand(CLI::App& app, int& exit_code) {
       ->check(CLI::IsMember({"full", "half"}));
   sub->add_option("--tasks-dir", args->task_dir, "Task folder (default: the shipped tasks/)");
   sub->add_option("--report", args->report, "Also write the Markdown summary to this file");
-  sub->add_option("--stop-velocity", args->stop_velocity,
-                  "Keyframe rule: joint speed counted as stopped (rad/s)")
-      ->check(CLI::PositiveNumber);
-  sub->add_option("--stop-buffer", args->stop_buffer, "Keyframe rule: frames between two stop keyframes")
-      ->check(CLI::NonNegativeNumber);
-  sub->add_option("--min-gripper-run", args->min_gripper_run,
-                  "Gripper states lasting fewer frames are flicker (0 keeps every change)")
-      ->check(CLI::NonNegativeNumber);
+  AddBounded(sub, "--stop-velocity", args->stop_velocity,
+             "Keyframe rule: joint speed counted as stopped", {1e-6, 10, false, "rad/s"});
+  AddBounded(sub, "--stop-buffer", args->stop_buffer,
+             "Keyframe rule: frames between two stop keyframes", {0, 1000, true, "frames"});
+  AddBounded(sub, "--min-gripper-run", args->min_gripper_run,
+             "Gripper states lasting fewer frames are flicker (0 keeps every change)",
+             {0, 1000, true, "frames"});
   sub->add_flag("--no-render", args->no_render,
                 "Do not render images at discovered keyframes that a keyframes-only source lacks");
   sub->add_flag("--strict", args->strict, "Exit 1 when any episode or segment is left out");

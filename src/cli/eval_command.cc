@@ -1,4 +1,6 @@
+#include <decobench/cli/bounded_option.h>
 #include <decobench/cli/eval_command.h>
+#include <decobench/cli/options_config.h>
 #include <decobench/config.h>
 #include <decobench/eval/evaluator.h>
 
@@ -9,6 +11,8 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <set>
+#include <stdexcept>
 #include <vector>
 
 namespace decobench::cli {
@@ -24,8 +28,28 @@ struct EvalArgs {
   bool tables_only = false;
 };
 
-// The command line that reproduces this evaluation, stated in every table.
-std::string Reproduce(const EvalArgs& a) {
+// Options that do not change an episode's result, left out of its configuration (provenance):
+// how fast (--workers), where (--out, --tables), which episodes of the grid (--tasks,
+// --episodes, --seeds, --first-seed, --deco: every record names its own), pictures (--frames,
+// --frames-episodes), what to do (--tables-only, --retry-infrastructure); --tasks-dir and
+// --goal-library stand for the content hashes of their files, which the evaluator adds.
+const std::set<std::string> kNotResults = {
+    "--workers", "--out",         "--tables",           "--tables-only",          "--tasks",
+    "--episodes", "--seeds",      "--first-seed",       "--deco",                 "--frames",
+    "--frames-episodes",          "--retry-infrastructure", "--tasks-dir",        "--goal-library"};
+// Options that only change DeCo episodes: left out of the configuration of DeCo-off records.
+const std::vector<std::string> kDecoOnly = {"planner", "chaining-poses", "skill-budget",
+                                            "granularity", "replan"};
+// Options Reproduce() states itself (the rest of the given ones are appended as given).
+const std::set<std::string> kReproduced = {
+    "--policy", "--deco", "--tasks", "--episodes", "--seeds", "--first-seed", "--planner",
+    "--chaining-poses", "--goal-library", "--replan", "--policy-name", "--variant",
+    "--granularity", "--workers", "--out", "--tables", "--tables-only", "--frames",
+    "--frames-episodes", "--retry-infrastructure"};
+
+// The command line that reproduces this evaluation, stated in every table: the main options
+// (with their defaults), then every other option given, as given.
+std::string Reproduce(const EvalArgs& a, const CLI::App& cmd) {
   std::string tasks;
   for (const std::string& t : a.options.tasks) tasks += (tasks.empty() ? "" : ",") + t;
   return fmt::format(
@@ -37,7 +61,8 @@ std::string Reproduce(const EvalArgs& a) {
       a.options.runner.max_replans == 0 ? "" : fmt::format(" --replan {}", a.options.runner.max_replans),
       a.options.policy_label.empty() ? "" : " --policy-name " + a.options.policy_label,
       a.options.variant.empty() ? "" : " --variant " + a.options.variant,
-      a.granularity == "full" ? "" : " --granularity " + a.granularity);
+      a.granularity == "full" ? "" : " --granularity " + a.granularity) +
+         GivenCommandLine("", cmd, kReproduced).substr(std::string("decobench ").size());
 }
 
 // The commands that wrote into a log folder, one per line of <out>/commands.txt, in order.
@@ -57,18 +82,6 @@ std::string ShellLine(const std::vector<std::string>& commands) {
   return line;
 }
 
-// Records `command` as one that wrote into the log folder (once), and returns the shell line of
-// every such command.
-std::string RecordCommand(const std::filesystem::path& out_dir, const std::string& command) {
-  std::vector<std::string> commands = LogCommands(out_dir);
-  if (std::find(commands.begin(), commands.end(), command) == commands.end()) {
-    std::filesystem::create_directories(out_dir);
-    std::ofstream(out_dir / "commands.txt", std::ios::app) << command << "\n";
-    commands.push_back(command);
-  }
-  return ShellLine(commands);
-}
-
 }  // namespace
 
 void AddEvalCommand(CLI::App& app, int& exit_code) {
@@ -76,31 +89,32 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
   args->options.tables_stem = "results/eval";
   CLI::App* cmd = app.add_subcommand(
       "eval", "Evaluate a policy alone and with DeCo; resumable; writes success tables");
+  cmd->option_defaults()->always_capture_default();  // every option's value goes into provenance
   cmd->add_option("--policy", args->options.policy,
                   "Policy: oracle, learned:MODEL or remote:ws://HOST:PORT");
   cmd->add_option("--policy-name", args->options.policy_label,
                   "Name of the policy in the log and tables (default: the kind of --policy)");
   args->options.workers = 0;
-  cmd->add_option("--workers", args->options.workers,
-                  "Worker processes (default 0 = one per core); results are the same for any number")
-      ->check(CLI::NonNegativeNumber);
+  AddBounded(cmd, "--workers", args->options.workers,
+             "Worker processes (default 0 = one per core); results are the same for any number",
+             {0, 256, true, "processes"});
   cmd->add_option("--deco", args->deco, "DeCo on, off or both")
       ->check(CLI::IsMember({"on", "off", "both"}));
   cmd->add_option("--tasks", args->options.tasks,
                   "Task ids or kinds (long_horizon, atomic); default long_horizon")
       ->delimiter(',');
-  cmd->add_option("--episodes", args->options.episodes, "Episodes per task and seed")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--seeds", args->options.seeds, "Number of evaluation seeds")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--first-seed", args->options.first_seed,
-                  "First evaluation seed (demonstrations use 0)");
-  cmd->add_option("--planner", args->options.planner, "Planner backend: symbolic or vlm");
-  cmd->add_option("--chaining-poses", args->chaining_poses, "K chaining poses (0 disables)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--skill-budget", args->options.runner.skill_keyframe_budget,
-                  "Keyframes per skill before it counts as stuck")
-      ->check(CLI::PositiveNumber);
+  AddBounded(cmd, "--episodes", args->options.episodes, "Episodes per task and seed",
+             {1, 10000, true, "episodes"});
+  AddBounded(cmd, "--seeds", args->options.seeds, "Number of evaluation seeds",
+             {1, 1000, true, "seeds"});
+  AddBounded(cmd, "--first-seed", args->options.first_seed,
+             "First evaluation seed (demonstrations use 0)", {0, 1e12, true, ""});
+  cmd->add_option("--planner", args->options.planner, "Planner backend: symbolic or vlm")
+      ->check(CLI::IsMember({"symbolic", "vlm"}));
+  AddBounded(cmd, "--chaining-poses", args->chaining_poses, "K chaining poses (0 disables)",
+             {0, 32, true, "poses"});
+  AddBounded(cmd, "--skill-budget", args->options.runner.skill_keyframe_budget,
+             "Keyframes per skill before it counts as stuck", {1, 200, true, "keyframes"});
   cmd->add_option("--variant", args->options.variant, "Label of this configuration (e.g. K=0)");
   cmd->add_option("--granularity", args->granularity,
                   "DeCo's skills: full interactions (open-closed-open, default) or half (one "
@@ -110,21 +124,25 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
                   "instruction_library.json of a decomposition: goal poses for the skill monitor "
                   "when the policy predicts none")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--replan", args->options.runner.max_replans,
-                  "Re-plan from the current state after a failed skill, at most N times (default 0)")
-      ->check(CLI::NonNegativeNumber);
+  AddBounded(cmd, "--replan", args->options.runner.max_replans,
+             "Re-plan from the current state after a failed skill, at most N times (default 0)",
+             {0, 10, true, "re-plans"});
   cmd->add_option("--frames", args->options.frames_dir,
                   "Save front-camera PNGs of every keyframe (and a contact sheet) of chosen episodes "
                   "here");
-  cmd->add_option("--frames-episodes", args->options.frames_episodes,
-                  "With --frames: the first N episodes of the first seed of each task (default 1)")
-      ->check(CLI::NonNegativeNumber);
+  AddBounded(cmd, "--frames-episodes", args->options.frames_episodes,
+             "With --frames: the first N episodes of the first seed of each task (default 1)",
+             {0, 10000, true, "episodes"});
   cmd->add_option("--out", args->out_dir, "Folder of the episode log (episodes.jsonl)");
   cmd->add_option("--tables", args->options.tables_stem,
                   "Table path stem: <stem>_long_horizon.{md,csv,tex,svg}, <stem>_atomic...");
   cmd->add_flag("--tables-only", args->tables_only, "Only rebuild the tables from the log");
+  cmd->add_flag("--retry-infrastructure", args->options.retry_infrastructure,
+                fmt::format("Also retry episodes that already ended {} times without a result "
+                            "because a server could not be used",
+                            eval::kMaxInfrastructureAttempts));
   cmd->add_option("--tasks-dir", args->task_dir, "Task folder (default: the shipped tasks/)");
-  cmd->callback([args, &exit_code] {
+  cmd->callback([args, cmd, &exit_code] {
     eval::EvalOptions& o = args->options;
     o.deco = args->deco == "on" ? std::vector<bool>{true}
              : args->deco == "off" ? std::vector<bool>{false}
@@ -135,32 +153,42 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
     const task::TaskRegistry registry = task::TaskRegistry::Load(
         args->task_dir.empty() ? std::filesystem::path(kTaskDir) : args->task_dir);
     if (args->tables_only) {
-      // The tables state the commands that wrote the log, not this one.
-      o.created_by = ShellLine(LogCommands(args->out_dir));
-      if (o.created_by.empty()) {
-        o.created_by = fmt::format("decobench eval --out {} --tables-only (the log's commands "
-                                   "were not recorded)", args->out_dir.string());
+      if (!std::filesystem::exists(o.log)) {
+        throw std::runtime_error(fmt::format(
+            "--tables-only: there is no episode log {} to build tables from (run the evaluation "
+            "first, or give the --out folder of an earlier one)",
+            o.log.string()));
+      }
+      // Older logs whose records lack their command: the commands recorded beside the log.
+      std::string fallback = ShellLine(LogCommands(args->out_dir));
+      if (fallback.empty()) {
+        fallback = fmt::format("decobench eval --out {} (the log's commands were not recorded)",
+                               args->out_dir.string());
       }
       const eval::LoadedLog loaded = eval::LoadJsonl(o.log);
       for (const std::string& w : loaded.warnings) std::cerr << "warning: " << w << "\n";
+      if (loaded.records.empty()) {
+        throw std::runtime_error(fmt::format("--tables-only: {} holds no episode records",
+                                             o.log.string()));
+      }
       for (const auto& f : eval::WriteEvalTables(registry, loaded.records, o.tables_stem,
-                                                 o.created_by)) {
+                                                 fallback)) {
         std::cout << "wrote " << f.string() << "\n";
       }
       exit_code = 0;
       return;
     }
-    // Every command that wrote into this log folder (e.g. the K = 0 and K = 6 runs of an
-    // ablation) is stated in the tables.
     eval::ResolveEvalTasks(registry, o.tasks);  // a bad --tasks fails before anything is written
-    o.created_by = RecordCommand(args->out_dir, Reproduce(*args));
+    o.created_by = Reproduce(*args, *cmd);
+    o.config = OptionsConfig(*cmd, kNotResults);
+    o.deco_only_fields = kDecoOnly;
     const eval::EvalSummary summary = eval::RunEvaluation(
         registry, o, [](int done, int total, const eval::EpisodeRecord& r) {
           std::cout << fmt::format("[{:>4}/{}] {} [{}] seed {} ep {} {}: {} ({} keyframes, "
                                    "{:.1f} s sim, {:.1f} s wall){}\n",
                                    done, total, r.task, r.variation_name, r.eval_seed, r.episode,
-                                   r.deco ? "+DeCo" : "alone", r.success ? "success" : "failure",
-                                   r.keyframes, r.sim_seconds, r.wall_seconds,
+                                   r.deco ? "+DeCo" : "alone", r.status, r.keyframes,
+                                   r.sim_seconds, r.wall_seconds,
                                    r.success ? "" : " — " + r.failure_reason.substr(0, 160))
                     << std::flush;
         });
@@ -176,7 +204,25 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
                                "to run them)\n",
                                f.description, f.unfinished.size());
     }
-    exit_code = summary.worker_failures.empty() ? 0 : 1;
+    if (summary.infrastructure > 0) {
+      std::cerr << fmt::format(
+          "decobench eval: {} episode{} could not be run: the policy or planner server was "
+          "unreachable, disconnected, timed out or answered HTTP 5xx (see the lines above). They "
+          "are recorded as 'infrastructure', not as failures, and left out of the rates; once "
+          "the server works, re-run the same command to run them (up to {} attempts each)\n",
+          summary.infrastructure, summary.infrastructure == 1 ? "" : "s",
+          eval::kMaxInfrastructureAttempts);
+    }
+    if (summary.gave_up > 0) {
+      std::cerr << fmt::format(
+          "decobench eval: {} episode{} not run: each already ended {} times without a result "
+          "because a server could not be used; fix the server, then add --retry-infrastructure "
+          "to try them again\n",
+          summary.gave_up, summary.gave_up == 1 ? "" : "s", eval::kMaxInfrastructureAttempts);
+    }
+    const bool complete =
+        summary.worker_failures.empty() && summary.infrastructure == 0 && summary.gave_up == 0;
+    exit_code = complete ? 0 : 1;
   });
 }
 

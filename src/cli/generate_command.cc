@@ -1,5 +1,8 @@
+#include <decobench/cli/bounded_option.h>
 #include <decobench/cli/generate_command.h>
+#include <decobench/cli/options_config.h>
 #include <decobench/config.h>
+#include <decobench/provenance/output_lock.h>
 #include <decobench/dataset/dataset_writer.h>
 #include <decobench/demo/generator.h>
 #include <decobench/parallel/worker_pool.h>
@@ -104,7 +107,8 @@ using parallel::WorkerFailure;
 std::vector<WorkerFailure> MakeJobs(const GenerateArgs& args, const task::TaskRegistry& registry,
                                     const task::TaskSpec& spec, const dataset::DatasetInfo* info,
                                     dataset::DatasetWriter* writer, const std::vector<int>& jobs,
-                                    int workers, const std::function<void(const Result&)>& on_result) {
+                                    int workers, const std::function<void(const Result&)>& on_result,
+                                    provenance::OutputLock* lock = nullptr) {
   if (jobs.empty()) return {};
   if (workers <= 1) {
     MakeEpisodes(args, registry, spec, writer, jobs, on_result);
@@ -117,6 +121,7 @@ std::vector<WorkerFailure> MakeJobs(const GenerateArgs& args, const task::TaskRe
   if (const char* v = std::getenv("DECOBENCH_GENERATE_CRASH_AFTER")) crash_after = std::atoi(v);
   parallel::WorkerBody body;
   body.setup = [&] {
+    if (lock) lock->CloseInChild();  // the folder's lock ends with the parent, not a worker
     gen.emplace(registry, spec, Options(args));
     if (info) own_writer.emplace(args.out_dir, *info, WriterOptionsOf(args));
   };
@@ -224,12 +229,15 @@ int RunCheck(const GenerateArgs& args, const task::TaskRegistry& registry,
 
 int RunDatasets(const GenerateArgs& args, const task::TaskRegistry& registry,
                 const std::vector<std::string>& ids) {
+  // One run per output folder at a time; released when this process ends, however it ends.
+  provenance::OutputLock lock(args.out_dir, "decobench generate");
   int failed = 0;
   bool crashed = false;
   for (const std::string& id : ids) {
     const task::TaskSpec& spec = registry.Get(id);
     // The dataset is described without a renderer, so that no GL context exists before a fork.
-    const dataset::DatasetInfo info = demo::DescribeDataset(spec, Options(args), args.command_line);
+    dataset::DatasetInfo info = demo::DescribeDataset(spec, Options(args), args.command_line);
+    info.provenance = args.provenance;
     dataset::DatasetWriter writer(args.out_dir, info, WriterOptionsOf(args));
     std::vector<int> todo;
     for (int k = 0; k < args.episodes; ++k) {
@@ -248,7 +256,8 @@ int RunDatasets(const GenerateArgs& args, const task::TaskRegistry& registry,
           made + skipped, args.episodes, made, skipped, ok, workers, workers == 1 ? "" : "s",
           Since(t0) / made);
     };
-    const auto failures = MakeJobs(args, registry, spec, &info, &writer, todo, workers, on_result);
+    const auto failures =
+        MakeJobs(args, registry, spec, &info, &writer, todo, workers, on_result, &lock);
     std::cerr << "\n";
     ReportFailures(failures);
     crashed = crashed || !failures.empty();
@@ -310,37 +319,38 @@ int RunGenerate(const GenerateArgs& args) {
 void AddGenerateCommands(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<GenerateArgs>();
   CLI::App* gen = app.add_subcommand("generate", "Generate scripted demonstrations (HDF5), resumable");
+  gen->option_defaults()->always_capture_default();  // every option's value goes into provenance
   gen->add_option("--task", args->tasks, "Task ids or kinds (atomic, source, long_horizon, all)")
       ->required()->delimiter(',');
-  gen->add_option("--episodes", args->episodes, "Episodes per task (per variation with --check)")
-      ->check(CLI::PositiveNumber);
-  gen->add_option("--seed", args->seed, "Seed: episode k of a seed is always the same");
+  AddBounded(gen, "--episodes", args->episodes, "Episodes per task (per variation with --check)",
+             {1, 100000, true, "episodes"});
+  AddBounded(gen, "--seed", args->seed, "Seed: episode k of a seed is always the same",
+             {0, 1e12, true, ""});
   gen->add_option("--out", args->out_dir, "Output directory for <task>.hdf5");
-  gen->add_option("--images", args->images, "Images to record: all, keyframes or none");
-  gen->add_option("--width", args->width, "Image width")->check(CLI::PositiveNumber);
-  gen->add_option("--height", args->height, "Image height")->check(CLI::PositiveNumber);
-  gen->add_option("--rate", args->rate_hz, "Recording rate in Hz")->check(CLI::PositiveNumber);
-  gen->add_option("--compression", args->compression_level, "Deflate level of image chunks (0-9)")
-      ->check(CLI::Range(0, 9));
-  gen->add_option("--workers", args->workers,
-                  "Worker processes (default 1; 0 = one per core); episodes are the same for any number")
-      ->check(CLI::NonNegativeNumber);
+  gen->add_option("--images", args->images, "Images to record: all, keyframes or none")
+      ->check(CLI::IsMember({"all", "keyframes", "none"}));
+  AddBounded(gen, "--width", args->width, "Image width", {16, 2048, true, "pixels"});
+  AddBounded(gen, "--height", args->height, "Image height", {16, 2048, true, "pixels"});
+  AddBounded(gen, "--rate", args->rate_hz, "Recording rate",
+             {0.1, 500, false, "Hz (the physics steps every 2 ms)"});
+  AddBounded(gen, "--compression", args->compression_level, "Deflate level of image chunks",
+             {0, 9, true, ""});
+  AddBounded(gen, "--workers", args->workers,
+             "Worker processes (default 1; 0 = one per core); episodes are the same for any number",
+             {0, 256, true, "processes"});
   gen->add_flag("--check", args->check, "Only run and judge; print a success-rate table");
   gen->add_option("--report", args->report, "With --check: write the table to this file");
   gen->add_option("--tasks-dir", args->task_dir, "Task folder (default: the shipped tasks/)");
-  gen->callback([args, &exit_code, &app] {
-    args->command_line = "decobench generate";
-    for (const auto& o : app.get_subcommand("generate")->get_options()) {
-      // --workers changes how fast, not what: it is left out so that datasets are identical.
-      if (o->count() > 0 && o->get_name() != "--help" && o->get_name() != "--workers") {
-        args->command_line += " " + o->get_name();
-        if (o->get_expected_max() > 0) {
-          std::string joined;
-          for (const auto& r : o->results()) joined += (joined.empty() ? "" : ",") + r;
-          args->command_line += " " + joined;
-        }
-      }
-    }
+  gen->callback([args, &exit_code, gen] {
+    // --workers changes how fast, not what: it is left out so that datasets are identical.
+    args->command_line = GivenCommandLine("generate", *gen, {"--workers"});
+    // Provenance: what changes the episodes (not how many, which task, where, how fast); the
+    // task folder stands for its files' content hashes.
+    provenance::Config config = OptionsConfig(
+        *gen, {"--workers", "--out", "--episodes", "--task", "--check", "--report", "--tasks-dir"});
+    AddTaskFileHashes(config, LoadRegistry(*args));
+    AddCodeVersion(config);
+    args->provenance = config.dump();
     exit_code = RunGenerate(*args);
   });
 

@@ -1,3 +1,4 @@
+#include <decobench/cli/bounded_option.h>
 #include <decobench/cli/render_command.h>
 #include <decobench/config.h>
 #include <decobench/demo/generator.h>
@@ -96,19 +97,22 @@ void AddRenderCommand(CLI::App& app, int& exit_code) {
   auto* scene = cmd->add_option("--scene", args->scene, "Scene name under assets/scenes/ or an MJCF path");
   auto* task = cmd->add_option("--task", args->task, "Task id: render its seeded initial state");
   scene->excludes(task);
-  cmd->add_option("--variation", args->variation, "With --task: the variation index")->needs(task);
-  cmd->add_option("--seed", args->seed, "With --task: the initial-state seed")->needs(task);
-  cmd->add_option("--episode", args->episode,
-                  "With --task: episode K of --seed as `generate` makes it (sets the variation)")
-      ->needs(task)
-      ->check(CLI::NonNegativeNumber);
+  AddBounded(cmd, "--variation", args->variation, "With --task: the variation index",
+             {0, 10000, true, "(and below the task's number of variations)"})
+      ->needs(task);
+  AddBounded(cmd, "--seed", args->seed, "With --task: the initial-state seed", {0, 1e12, true, ""})
+      ->needs(task);
+  AddBounded(cmd, "--episode", args->episode,
+             "With --task: episode K of --seed as `generate` makes it (sets the variation)",
+             {0, 100000, true, ""})
+      ->needs(task);
   cmd->add_option("--tasks-dir", args->task_dir, "With --task: task folder (default: tasks/)")->needs(task);
   cmd->add_option("--out", args->out_dir, "Output directory")->required();
   cmd->add_option("--cameras", args->cameras, "Cameras to render")->delimiter(',');
-  cmd->add_option("--width", args->width, "Image width")->check(CLI::PositiveNumber);
-  cmd->add_option("--height", args->height, "Image height")->check(CLI::PositiveNumber);
-  cmd->add_option("--settle-steps", args->settle_steps, "Physics steps before rendering")
-      ->check(CLI::NonNegativeNumber);
+  AddBounded(cmd, "--width", args->width, "Image width", {16, 4096, true, "pixels"});
+  AddBounded(cmd, "--height", args->height, "Image height", {16, 4096, true, "pixels"});
+  AddBounded(cmd, "--settle-steps", args->settle_steps, "Physics steps before rendering",
+             {0, 100000, true, "steps of 2 ms"});
   cmd->callback([args, &exit_code] {
     auto written = RunRender(*args);
     for (const auto& p : written) std::cout << p.string() << "\n";

@@ -1,3 +1,4 @@
+#include <decobench/cli/bounded_option.h>
 #include <decobench/cli/replay_command.h>
 #include <decobench/config.h>
 #include <decobench/decompose/replay.h>
@@ -38,8 +39,8 @@ void AddReplayCommand(CLI::App& app, int& exit_code) {
       "replay", "Re-execute atomic episodes from their recorded start states; success per atomic task");
   sub->add_option("--in", args->in_dir, "Folder of atomic datasets (the output of decompose)")->required();
   sub->add_option("--task", args->task, "Only this atomic dataset (file stem)");
-  sub->add_option("--episodes", args->episodes, "At most this many episodes per dataset")
-      ->check(CLI::PositiveNumber);
+  AddBounded(sub, "--episodes", args->episodes, "At most this many episodes per dataset",
+             {1, 100000, true, "episodes"});
   sub->add_option("--report", args->report, "Also write the Markdown table to this file");
   sub->add_option("--tasks-dir", args->task_dir, "Task folder (default: the shipped tasks/)");
   sub->callback([args, sub, &exit_code] {

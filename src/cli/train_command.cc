@@ -1,3 +1,4 @@
+#include <decobench/cli/bounded_option.h>
 #include <decobench/cli/train_command.h>
 #include <decobench/learn/trainer.h>
 
@@ -43,8 +44,8 @@ void AddTrainCommand(CLI::App& app, int& exit_code) {
   sub->add_option("--out", args->out, "Model file to write (JSON)")->required();
   sub->add_option("--tasks", args->tasks, "Datasets to train on (default: every one)")
       ->delimiter(',');
-  sub->add_option("--max-episodes", args->max_episodes, "Episodes per dataset (0: all)")
-      ->check(CLI::NonNegativeNumber);
+  AddBounded(sub, "--max-episodes", args->max_episodes, "Episodes per dataset (0: all)",
+             {0, 100000, true, "episodes"});
   sub->callback([args, sub, &exit_code] {
     std::string line = "decobench train";
     for (const auto& o : sub->get_options()) {

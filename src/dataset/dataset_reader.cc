@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -49,6 +50,8 @@ DatasetInfo ReadInfo(const Loc& root) {
   info.control_rate_hz = h5::ReadDoubleAttr(root, "control_rate_hz");
   info.images_at_keyframes_only = h5::ReadBoolAttr(root, "images_at_keyframes_only");
   info.created_by = h5::ReadStringAttr(root, "created_by");
+  // Absent in files written before provenance was recorded.
+  if (h5::HasAttr(root, "provenance")) info.provenance = h5::ReadStringAttr(root, "provenance");
   const std::vector<std::string> names = h5::ReadStringArrayAttr(root, "camera_names");
   if (names.empty()) return info;
   Handle cameras = h5::OpenGroup(root, "cameras");
@@ -114,6 +117,59 @@ void Scatter(const std::vector<double>& flat, std::vector<Frame>& frames,
              std::array<double, N> Frame::*member) {
   for (size_t t = 0; t < frames.size(); ++t) {
     std::copy(flat.begin() + t * N, flat.begin() + (t + 1) * N, (frames[t].*member).begin());
+  }
+}
+
+// Every number a learner or a replay reads is finite and consistent: states, poses, joints,
+// keyframe actions (unit quaternions, gripper 0 or 1) and the per-frame `actions` that
+// robomimic-style readers use instead of the keyframes (docs/dataset.md, "Checks on read").
+void CheckNumbers(const Loc& d, const Loc& o, const Episode& ep) {
+  auto finite = [&](const Loc& loc, const std::string& name, size_t row, const double* v,
+                    size_t size) {
+    for (size_t i = 0; i < size; ++i) {
+      if (!std::isfinite(v[i])) {
+        throw h5::Error(d.file, loc.Child(name),
+                        fmt::format("row {} entry {} is {}: every value must be finite", row, i,
+                                    v[i]));
+      }
+    }
+  };
+  for (size_t t = 0; t < ep.frames.size(); ++t) {
+    const Frame& f = ep.frames[t];
+    finite(o, "time", t, &f.time, 1);
+    finite(o, "gripper_open_amount", t, &f.gripper_open_amount, 1);
+    finite(o, "tcp_pose", t, f.tcp_pose.data(), f.tcp_pose.size());
+    finite(o, "joint_positions", t, f.joint_positions.data(), f.joint_positions.size());
+    finite(o, "joint_velocities", t, f.joint_velocities.data(), f.joint_velocities.size());
+    finite(o, "finger_positions", t, f.finger_positions.data(), f.finger_positions.size());
+    finite(d, "states", t, f.sim_state.data(), f.sim_state.size());
+  }
+  const Loc kl{d.id, d.file, d.Child("keyframes")};
+  for (size_t k = 0; k < ep.keyframes.size(); ++k) {
+    const KeyframeAction& kf = ep.keyframes[k];
+    finite(kl, "action", k, kf.tcp_pose.data(), kf.tcp_pose.size());
+    const double norm = std::sqrt(kf.tcp_pose[3] * kf.tcp_pose[3] + kf.tcp_pose[4] * kf.tcp_pose[4] +
+                                  kf.tcp_pose[5] * kf.tcp_pose[5] + kf.tcp_pose[6] * kf.tcp_pose[6]);
+    if (std::abs(norm - 1.0) > 1e-3) {
+      throw h5::Error(d.file, kl.Child("action"),
+                      fmt::format("row {}: the quaternion (entries 3-6) has norm {}, not 1", k,
+                                  norm));
+    }
+  }
+  if (!h5::Exists(d, "actions")) return;  // optional: derived from the keyframes
+  const auto expected = PerFrameActions(ep);
+  const std::vector<double> actions =
+      ReadDoubles(d, "actions", {static_cast<hsize_t>(expected.size()), 8});
+  for (size_t t = 0; t < expected.size(); ++t) {
+    finite(d, "actions", t, actions.data() + 8 * t, 8);
+    for (size_t i = 0; i < 8; ++i) {
+      if (std::abs(actions[8 * t + i] - expected[t][i]) > 1e-9) {
+        throw h5::Error(d.file, d.Child("actions"),
+                        fmt::format("row {} entry {} is {}, but the keyframes give {} (frame t "
+                                    "holds the action of the next keyframe)",
+                                    t, i, actions[8 * t + i], expected[t][i]));
+      }
+    }
   }
 }
 
@@ -189,7 +245,12 @@ Episode ReadEpisodeGroup(const Loc& data, const DatasetInfo& info, int index, bo
       KeyframeAction kf;
       kf.frame_index = frame_index[i];
       std::copy(action.begin() + i * 8, action.begin() + i * 8 + 7, kf.tcp_pose.begin());
-      kf.gripper_open = static_cast<int>(action[i * 8 + 7]);
+      const double gripper = action[i * 8 + 7];
+      if (gripper != 0.0 && gripper != 1.0) {
+        throw h5::Error(d.file, kl.Child("action"),
+                        fmt::format("row {}: gripper (entry 7) is {}, not 0 or 1", i, gripper));
+      }
+      kf.gripper_open = static_cast<int>(gripper);
       kf.ignore_collisions = ignore[i];
       kf.skill_index = skill[i];
       if (kf.frame_index < 0 || static_cast<hsize_t>(kf.frame_index) >= n) {
@@ -200,6 +261,7 @@ Episode ReadEpisodeGroup(const Loc& data, const DatasetInfo& info, int index, bo
     }
   }
   ep.subtask_end_frames = ReadIntVector(d, "subtask_end_frames");
+  CheckNumbers(d, o, ep);
 
   if (!with_images || info.cameras.empty()) return ep;
   // Image rows: one per frame, or one per listed frame when image_frame_index is present.

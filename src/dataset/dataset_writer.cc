@@ -92,6 +92,7 @@ void WriteFileHeader(const Loc& root, const DatasetInfo& info) {
                        &info.control_rate_hz);
   h5::WriteBoolAttr(root, "images_at_keyframes_only", info.images_at_keyframes_only);
   h5::WriteAttr(root, "created_by", info.created_by);
+  if (!info.provenance.empty()) h5::WriteAttr(root, "provenance", info.provenance);
   std::vector<std::string> names;
   for (const auto& cam : info.cameras) names.push_back(cam.name);
   h5::WriteAttr(root, "camera_names", names);
@@ -400,8 +401,8 @@ void DatasetWriter::Scan(bool exclusive) {
     DatasetReader merged(final_path_);
     if (std::string diff = LayoutDifference(info_, merged.info()); !diff.empty()) {
       throw std::runtime_error(
-          fmt::format("{}: was written with a different layout ({}); use another output folder or "
-                      "delete it",
+          fmt::format("{}: was written with a different layout or configuration ({}); use another "
+                      "output folder or delete it",
                       final_path_.string(), diff));
     }
     merged_.insert(merged.EpisodeIndices().begin(), merged.EpisodeIndices().end());
@@ -425,8 +426,8 @@ void DatasetWriter::Scan(bool exclusive) {
     }
     if (std::string diff = LayoutDifference(info_, reader->info()); !diff.empty()) {
       throw std::runtime_error(
-          fmt::format("{}: was written with a different layout ({}); use another output folder or "
-                      "delete {}",
+          fmt::format("{}: was written with a different layout or configuration ({}); use another "
+                      "output folder or delete {}",
                       entry.path().string(), diff, staging_dir_.string()));
     }
     if (reader->NumEpisodes() == 1 && reader->HasEpisode(*index)) staged.insert(*index);

@@ -1,4 +1,5 @@
 #include <decobench/dataset/episode.h>
+#include <decobench/provenance/provenance.h>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -225,6 +226,23 @@ std::string LayoutDifference(const DatasetInfo& a, const DatasetInfo& b) {
       return fmt::format("camera {} ('{}' vs '{}') differs", c, a.cameras[c].name,
                          b.cameras[c].name);
     }
+  }
+  if (a.provenance != b.provenance) {
+    if (b.provenance.empty()) {
+      return "the existing episodes were written without provenance (an older dataset), so "
+             "their configuration cannot be checked";
+    }
+    if (a.provenance.empty()) return "the existing episodes carry a provenance, this writer none";
+    try {
+      const auto existing = provenance::Config::parse(b.provenance);
+      const auto current = provenance::Config::parse(a.provenance);
+      if (auto d = provenance::FirstDifference(existing, current)) {
+        return "configuration " + provenance::DescribeDifference(*d);
+      }
+    } catch (const std::exception&) {
+      return "the existing episodes' provenance attribute is not valid JSON";
+    }
+    return "configuration differs";
   }
   return "";
 }

@@ -22,6 +22,17 @@ double Since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+// A remote policy that could not be used (unreachable, connection lost, no answer in time): the
+// episode says nothing about the policy (docs/evaluation.md, "Infrastructure failures").
+bool IsInfrastructure(policy::PolicyStatus status) {
+  return status == policy::PolicyStatus::kTimeout || status == policy::PolicyStatus::kDisconnected;
+}
+
+// A planner server that could not be used: unreachable, I/O error, HTTP error, no answer in time.
+bool IsInfrastructure(deco::PlanStatus status) {
+  return status == deco::PlanStatus::kTimeout || status == deco::PlanStatus::kTransportError;
+}
+
 // The library's goal statistics for an atomic task with `fields`: the variation labelled with
 // the same fields, else the task's statistics over every variation; null when it has none.
 const decompose::PoseStats* LibraryGoal(const decompose::InstructionLibraryFile& library,
@@ -77,6 +88,7 @@ struct EpisodeRunner::Impl {
   deco::SkillChainer chainer;
   std::unique_ptr<decompose::AtomicChecks> goal_frames;  // made when a library goal is needed
   std::filesystem::path frames_dir;                     // "" = no pictures
+  bool infrastructure = false;  // the episode ended because a server could not be used
   std::vector<std::vector<std::uint8_t>> frames;        // front camera at each keyframe
   int frame_width = 0, frame_height = 0;
 
@@ -221,6 +233,7 @@ struct EpisodeRunner::Impl {
         if (!reply.ok()) {
           why = fmt::format("policy_error: {}: {}", policy::PolicyStatusName(reply.status),
                             reply.detail);
+          infrastructure = infrastructure || IsInfrastructure(reply.status);
           break;
         }
         // Spatially-aware chaining: from the previous skill's goal pose to this skill's first
@@ -281,6 +294,7 @@ struct EpisodeRunner::Impl {
       if (!reply.ok()) {
         why = fmt::format("policy_error: {}: {}", policy::PolicyStatusName(reply.status),
                           reply.detail);
+        infrastructure = infrastructure || IsInfrastructure(reply.status);
         break;
       }
       ++outcome.keyframes;
@@ -297,6 +311,7 @@ struct EpisodeRunner::Impl {
 
   EpisodeRecord Run(int variation, std::uint64_t init_seed, const std::string& instruction) {
     const auto t0 = Clock::now();
+    infrastructure = false;
     EpisodeRecord record;
     record.task = spec.id;
     record.kind = task::TaskKindName(spec.kind);
@@ -343,6 +358,7 @@ struct EpisodeRunner::Impl {
           break;
         }
         if (!plan.ok()) {
+          infrastructure = infrastructure || IsInfrastructure(plan.status);
           record.failure_reason =
               fmt::format("plan_failed: {}: {} (scene: {})", deco::PlanStatusName(plan.status),
                           plan.detail, deco::DescribeFacts(observation.facts));
@@ -364,6 +380,9 @@ struct EpisodeRunner::Impl {
     } else if (record.failure_reason.empty()) {
       record.failure_reason = "predicate_false: " + bound.ExplainSuccess(sim, variation);
     }
+    record.status = record.success   ? kStatusSuccess
+                    : infrastructure ? kStatusInfrastructure
+                                     : kStatusFailure;
     record.sim_seconds = sim.time() - sim_start;
     record.wall_seconds = Since(t0);
     return record;

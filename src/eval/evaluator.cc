@@ -7,12 +7,17 @@
 #include <decobench/policy/oracle_policy.h>
 #include <decobench/policy/remote_policy.h>
 
+#include <decobench/provenance/output_lock.h>
+#include <decobench/provenance/provenance.h>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cstring>
 #include <map>
 #include <stdexcept>
+
+extern char** environ;
 
 namespace decobench::eval {
 
@@ -85,16 +90,20 @@ std::vector<std::filesystem::path> WriteEvalTables(const task::TaskRegistry& reg
   for (const auto& [kind, title] : tables) {
     TableOptions options;
     options.title = title;
-    options.created_by = created_by;
+    std::set<std::string> present;
+    for (const EpisodeRecord& r : records) present.insert(r.task);
     for (const task::TaskSpec& spec : registry.tasks()) {
-      if (spec.kind != kind) continue;
-      const bool present = std::any_of(records.begin(), records.end(),
-                                       [&](const EpisodeRecord& r) { return r.task == spec.id; });
-      if (!present) continue;
+      if (spec.kind != kind || !present.count(spec.id)) continue;
       options.tasks.push_back(spec.id);
       if (!spec.paper_task) options.non_paper_tasks.insert(spec.id);
     }
     if (options.tasks.empty()) continue;
+    // The table's own records, in log order: it states their commands only.
+    const std::set<std::string> rows(options.tasks.begin(), options.tasks.end());
+    std::vector<EpisodeRecord> shown;
+    std::copy_if(records.begin(), records.end(), std::back_inserter(shown),
+                 [&](const EpisodeRecord& r) { return rows.count(r.task) > 0; });
+    options.created_by = ProducedBy(shown, created_by);
     std::filesystem::path file = stem;
     file += std::string("_") + task::TaskKindName(kind);
     WriteTables(aggregation, options, file);
@@ -104,6 +113,58 @@ std::vector<std::filesystem::path> WriteEvalTables(const task::TaskRegistry& reg
 }
 
 std::string PolicyLabel(const std::string& policy) { return policy.substr(0, policy.find(':')); }
+
+nlohmann::ordered_json RecordConfig(const task::TaskRegistry& registry,
+                                    const EvalOptions& options, bool deco) {
+  nlohmann::ordered_json c = nlohmann::ordered_json::object();
+  if (options.config.is_object() && !options.config.empty()) {
+    for (auto it = options.config.begin(); it != options.config.end(); ++it) {
+      const auto& skip = options.deco_only_fields;
+      if (deco || std::find(skip.begin(), skip.end(), it.key()) == skip.end()) {
+        c[it.key()] = it.value();
+      }
+    }
+  } else {  // a caller without a command line: the options the evaluator knows change results
+    c["policy"] = options.policy;
+    c["policy-name"] = options.policy_label;
+    c["variant"] = options.variant;
+    c["oracle-in-step"] = options.oracle_in_step;
+    if (deco) {
+      c["planner"] = options.planner;
+      c["chaining-poses"] = options.runner.chaining.num_poses;
+      c["skill-budget"] = options.runner.skill_keyframe_budget;
+      c["replan"] = options.runner.max_replans;
+      c["granularity"] = options.runner.half_interactions ? "half" : "full";
+    }
+  }
+  if (options.policy.rfind("learned:", 0) == 0) {
+    c["policy-model"] = provenance::FileSha256(options.policy.substr(8));
+  }
+  if (deco) {
+    c["goal-library"] =
+        options.goal_library.empty() ? "" : provenance::FileSha256(options.goal_library);
+    if (options.planner == "vlm") {
+      // The VLM backend is configured from the environment; the API key is no result's cause.
+      std::map<std::string, std::string> settings;
+      for (char** e = environ; e && *e; ++e) {
+        const std::string entry = *e;
+        const size_t eq = entry.find('=');
+        const std::string name = entry.substr(0, eq);
+        if (name.rfind("DECOBENCH_VLM_", 0) == 0 && name != "DECOBENCH_VLM_API_KEY") {
+          settings[name] = eq == std::string::npos ? "" : entry.substr(eq + 1);
+        }
+      }
+      c["vlm"] = settings;
+    }
+  }
+  nlohmann::ordered_json files = nlohmann::ordered_json::object();
+  for (const task::TaskSpec& spec : registry.tasks()) {
+    files[spec.id] = provenance::FileSha256(spec.file);
+  }
+  c["task-files"] = files;
+  c["code"] = provenance::CodeVersion();
+  return c;
+}
 
 namespace {
 
@@ -117,11 +178,50 @@ struct EvalJob {
 
 }  // namespace
 
+namespace {
+
+// Why a record of the grid cannot be resumed by this configuration.
+std::string ConflictMessage(const EvalOptions& options, const ConfigStore& store,
+                            const EpisodeRecord& r, const nlohmann::ordered_json& current) {
+  const std::string episode = fmt::format(
+      "{}: episode {} of task {}, seed {}, policy '{}'{}, DeCo {}", options.log.string(),
+      r.episode, r.task, r.eval_seed, r.policy,
+      r.variant.empty() ? "" : fmt::format(", variant '{}'", r.variant), r.deco ? "on" : "off");
+  const std::string advice =
+      "An evaluation resumes only its own configuration: write this one into another --out "
+      "folder, or give it its own --variant label to keep both in this log";
+  if (r.config.empty()) {
+    return fmt::format(
+        "{} was recorded without provenance (an older log, record version 1), so its "
+        "configuration cannot be checked. {} (--tables-only still rebuilds the old log's tables)",
+        episode, advice);
+  }
+  auto it = store.configs.find(r.config);
+  if (it == store.configs.end()) {
+    return fmt::format("{} was recorded under configuration {}, which {} does not hold. {}",
+                       episode, r.config, store.path.string(), advice);
+  }
+  const std::optional<provenance::Difference> d = provenance::FirstDifference(it->second, current);
+  return fmt::format("{} is already recorded under another configuration: {}. {}", episode,
+                     d ? provenance::DescribeDifference(*d) : "(same fields, other id)", advice);
+}
+
+}  // namespace
+
 EvalSummary RunEvaluation(const task::TaskRegistry& registry, const EvalOptions& options,
                           const EvalProgress& progress) {
   if (options.episodes <= 0 || options.seeds <= 0) {
     throw std::invalid_argument("--episodes and --seeds must be positive");
   }
+  if (options.planner != "symbolic" && options.planner != "vlm") {
+    // Checked with DeCo off too: a misspelt planner is never silently ignored.
+    throw std::invalid_argument(
+        fmt::format("--planner '{}': unknown planner; known: symbolic, vlm", options.planner));
+  }
+  // One run per log folder at a time; released when this process ends, however it ends.
+  const std::filesystem::path folder =
+      options.log.has_parent_path() ? options.log.parent_path() : std::filesystem::path(".");
+  provenance::OutputLock lock(folder, "decobench eval");
   const std::vector<std::string> tasks = ResolveEvalTasks(registry, options.tasks);
   const deco::InstructionLibrary library = deco::LibraryFromRegistry(registry);
   policy::OracleOptions oracle;
@@ -138,20 +238,54 @@ EvalSummary RunEvaluation(const task::TaskRegistry& registry, const EvalOptions&
 
   EvalSummary summary;
   LoadedLog loaded = LoadJsonl(options.log);
-  const std::set<std::string> done = CompletedKeys(loaded.records);
+  ConfigStore store = LoadConfigs(folder);
+  std::map<bool, nlohmann::ordered_json> config;
+  std::map<bool, std::string> config_id;
+  for (bool deco : options.deco) {
+    config[deco] = RecordConfig(registry, options, deco);
+    config_id[deco] = provenance::ConfigId(config[deco]);
+  }
+  std::map<std::string, std::vector<size_t>> by_key;  // episode key -> its records
+  for (size_t i = 0; i < loaded.records.size(); ++i) {
+    by_key[EpisodeKey(loaded.records[i])].push_back(i);
+  }
   std::vector<EvalJob> grid;
   for (size_t t = 0; t < tasks.size(); ++t) {
     for (bool deco : options.deco) {
       for (int s = 0; s < options.seeds; ++s) {
         for (int k = 0; k < options.episodes; ++k) {
           const EvalJob job{static_cast<int>(t), deco, options.first_seed + s, k};
-          if (done.count(EpisodeKey(label, options.variant, deco, tasks[t], job.seed, k))) {
+          bool result = false;
+          int infrastructure = 0;
+          auto it = by_key.find(EpisodeKey(label, options.variant, deco, tasks[t], job.seed, k));
+          if (it != by_key.end()) {
+            for (size_t i : it->second) {
+              const EpisodeRecord& r = loaded.records[i];
+              if (r.config != config_id[deco]) {
+                throw std::runtime_error(ConflictMessage(options, store, r, config[deco]));
+              }
+              if (r.infrastructure()) {
+                ++infrastructure;
+              } else {
+                result = true;
+              }
+            }
+          }
+          if (result) {
             ++summary.skipped;
+          } else if (infrastructure >= kMaxInfrastructureAttempts &&
+                     !options.retry_infrastructure) {
+            ++summary.gave_up;
           } else {
             grid.push_back(job);
           }
         }
       }
+    }
+  }
+  if (!grid.empty()) {
+    for (bool deco : options.deco) {
+      SaveConfig(store, config_id[deco], config[deco], provenance::GitDescribe());
     }
   }
 
@@ -190,6 +324,8 @@ EvalSummary RunEvaluation(const task::TaskRegistry& registry, const EvalOptions&
     record.eval_seed = job.seed;
     record.episode = job.episode;
     record.variant = options.variant;
+    record.config = config_id.at(job.deco);
+    record.command = options.created_by;
     return record;
   };
 
@@ -199,6 +335,7 @@ EvalSummary RunEvaluation(const task::TaskRegistry& registry, const EvalOptions&
     log.Append(record);  // durable before the next episode is reported
     loaded.records.push_back(record);
     ++summary.ran;
+    if (record.infrastructure()) ++summary.infrastructure;
     if (progress) progress(summary.skipped + summary.ran, total, loaded.records.back());
   };
   std::vector<int> jobs(grid.size());
@@ -208,6 +345,7 @@ EvalSummary RunEvaluation(const task::TaskRegistry& registry, const EvalOptions&
     for (int j : jobs) keep(run_job(j));
   } else {
     parallel::WorkerBody body;
+    body.setup = [&] { lock.CloseInChild(); };  // the lock ends with this process, not a worker
     body.run = [&](int j) { return nlohmann::json(run_job(j)).dump(); };
     summary.worker_failures = parallel::RunInWorkers(
         jobs, workers, body, [&](int, const std::string& text) {

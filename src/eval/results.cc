@@ -116,15 +116,19 @@ void to_json(json& j, const EpisodeRecord& r) {
            {"keyframes", r.keyframes},
            {"replans", r.replans},
            {"sim_seconds", r.sim_seconds},
-           {"wall_seconds", r.wall_seconds}};
+           {"wall_seconds", r.wall_seconds},
+           {"status", r.status.empty() ? (r.success ? kStatusSuccess : kStatusFailure) : r.status},
+           {"config", r.config},
+           {"command", r.command}};
 }
 
 void from_json(const json& j, EpisodeRecord& r) {
   int version = 0;
   Field(j, "version", version);
-  if (version != kRecordVersion) {
+  if (version != 1 && version != kRecordVersion) {
     throw std::invalid_argument(fmt::format(
-        "field 'version': {} is not the supported record version {}", version, kRecordVersion));
+        "field 'version': {} is not a supported record version (1 or {})", version,
+        kRecordVersion));
   }
   Field(j, "task", r.task);
   Field(j, "kind", r.kind);
@@ -157,6 +161,25 @@ void from_json(const json& j, EpisodeRecord& r) {
   Field(j, "keyframes", r.keyframes);
   Field(j, "sim_seconds", r.sim_seconds);
   Field(j, "wall_seconds", r.wall_seconds);
+  r.status.clear();
+  r.config.clear();
+  r.command.clear();
+  if (version >= 2) {
+    Field(j, "status", r.status);
+    Field(j, "config", r.config);
+    Field(j, "command", r.command);
+    if (r.status != kStatusSuccess && r.status != kStatusFailure &&
+        r.status != kStatusInfrastructure) {
+      throw std::invalid_argument(fmt::format(
+          "field 'status': '{}' is not one of success, failure, infrastructure", r.status));
+    }
+    if ((r.status == kStatusSuccess) != r.success) {
+      throw std::invalid_argument(
+          fmt::format("field 'status': '{}' contradicts 'success': {}", r.status, r.success));
+    }
+  } else {
+    r.status = r.success ? kStatusSuccess : kStatusFailure;
+  }
 }
 
 std::string EpisodeKey(const std::string& policy, const std::string& variant, bool deco,
@@ -294,8 +317,73 @@ LoadedLog LoadJsonl(const std::filesystem::path& path) {
 
 std::set<std::string> CompletedKeys(const std::vector<EpisodeRecord>& records) {
   std::set<std::string> keys;
-  for (const EpisodeRecord& r : records) keys.insert(EpisodeKey(r));
+  for (const EpisodeRecord& r : records) {
+    if (!r.infrastructure()) keys.insert(EpisodeKey(r));
+  }
   return keys;
+}
+
+std::string ProducedBy(const std::vector<EpisodeRecord>& records, const std::string& fallback) {
+  std::vector<std::string> commands;
+  bool unrecorded = false;
+  for (const EpisodeRecord& r : records) {
+    if (r.command.empty()) {
+      unrecorded = true;
+    } else if (std::find(commands.begin(), commands.end(), r.command) == commands.end()) {
+      commands.push_back(r.command);
+    }
+  }
+  if (unrecorded && !fallback.empty() &&
+      std::find(commands.begin(), commands.end(), fallback) == commands.end()) {
+    commands.push_back(fallback);
+  }
+  std::string line;
+  for (const std::string& c : commands) line += (line.empty() ? "" : " && ") + c;
+  return line;
+}
+
+// ---- configurations --------------------------------------------------------------------------
+
+ConfigStore LoadConfigs(const std::filesystem::path& folder) {
+  ConfigStore store;
+  store.path = folder / "configs.jsonl";
+  if (!std::filesystem::exists(store.path)) return store;
+  std::ifstream in(store.path, std::ios::binary);
+  if (!in) throw std::runtime_error(SystemError("cannot open", store.path));
+  int number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++number;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    try {
+      const nlohmann::ordered_json j = nlohmann::ordered_json::parse(line);
+      store.configs[j.at("id").get<std::string>()] = j.at("config");
+    } catch (const std::exception& e) {
+      if (in.peek() == EOF && !line.empty()) continue;  // an interrupted last append
+      throw std::runtime_error(fmt::format("{}:{}: not a configuration line: {}",
+                                           store.path.string(), number, e.what()));
+    }
+  }
+  return store;
+}
+
+void SaveConfig(ConfigStore& store, const std::string& id, const nlohmann::ordered_json& config,
+                const std::string& git) {
+  if (store.configs.count(id)) return;
+  if (store.path.has_parent_path()) std::filesystem::create_directories(store.path.parent_path());
+  const int fd = ::open(store.path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error(SystemError("cannot open", store.path));
+  const nlohmann::ordered_json line = {{"id", id}, {"config", config}, {"git", git}};
+  try {
+    // A crash may have left an unterminated line: start on a line of our own.
+    WriteAll(fd, "\n" + line.dump(-1, ' ', false, json::error_handler_t::replace) + "\n",
+             store.path);
+    if (::fsync(fd) != 0) throw std::runtime_error(SystemError("cannot sync", store.path));
+  } catch (...) {
+    ::close(fd);
+    throw;
+  }
+  ::close(fd);
+  store.configs[id] = config;
 }
 
 // ---- aggregation -----------------------------------------------------------------------------
@@ -336,7 +424,7 @@ Average AverageOver(const ConfigSummary& config, const std::vector<std::string>&
   std::vector<const TaskSummary*> present;
   for (const std::string& task : rows) {
     auto it = config.tasks.find(task);
-    if (it == config.tasks.end()) continue;
+    if (it == config.tasks.end() || it->second.episodes == 0) continue;  // no result at all
     means.push_back(it->second.mean);
     present.push_back(&it->second);
   }
@@ -359,8 +447,14 @@ Average AverageOver(const ConfigSummary& config, const std::vector<std::string>&
 }  // namespace
 
 Aggregation Aggregate(const std::vector<EpisodeRecord>& records) {
-  std::map<std::string, size_t> last;  // episode key -> index of its last record
-  for (size_t i = 0; i < records.size(); ++i) last[EpisodeKey(records[i])] = i;
+  // Episode key -> index of its last result, or of its last record when it has no result.
+  std::map<std::string, size_t> last;
+  for (size_t i = 0; i < records.size(); ++i) {
+    auto [it, added] = last.emplace(EpisodeKey(records[i]), i);
+    if (!added && (!records[i].infrastructure() || records[it->second].infrastructure())) {
+      it->second = i;
+    }
+  }
   std::map<std::tuple<std::string, std::string, bool>, ConfigSummary> configs;
   for (const auto& [key, index] : last) {
     const EpisodeRecord& r = records[index];
@@ -371,6 +465,10 @@ Aggregation Aggregate(const std::vector<EpisodeRecord>& records) {
     TaskSummary& t = c.tasks[r.task];
     t.task = r.task;
     t.kind = r.kind;
+    if (r.infrastructure()) {
+      ++t.infrastructure;
+      continue;
+    }
     SeedRate& s = t.seeds[r.eval_seed];
     ++s.episodes;
     s.successes += r.success ? 1 : 0;
@@ -418,9 +516,20 @@ std::string OneLine(std::string text) {
   return text;
 }
 
+// The task's summary when it has results (a task with only infrastructure failures has none).
 const TaskSummary* Find(const ConfigSummary& c, const std::string& task) {
   auto it = c.tasks.find(task);
-  return it == c.tasks.end() ? nullptr : &it->second;
+  return it == c.tasks.end() || it->second.episodes == 0 ? nullptr : &it->second;
+}
+
+// Episodes of `rows` without a result (infrastructure failures).
+int Infrastructure(const ConfigSummary& c, const std::vector<std::string>& rows) {
+  int n = 0;
+  for (const std::string& task : rows) {
+    auto it = c.tasks.find(task);
+    if (it != c.tasks.end()) n += it->second.infrastructure;
+  }
+  return n;
 }
 
 std::string Number(double x) { return fmt::format("{:.2f}", x); }
@@ -437,7 +546,12 @@ std::string EpisodeNote(const ConfigSummary& c, const std::vector<std::string>& 
   }
   std::string list;
   for (std::uint64_t s : seeds) list += (list.empty() ? "" : ", ") + std::to_string(s);
-  return fmt::format("{} episodes (seeds {})", episodes, list.empty() ? "none" : list);
+  const int infrastructure = Infrastructure(c, rows);
+  return fmt::format("{} episodes (seeds {}){}", episodes, list.empty() ? "none" : list,
+                     infrastructure == 0
+                         ? ""
+                         : fmt::format(", {} without a result (infrastructure failures)",
+                                       infrastructure));
 }
 
 std::string AverageSuffix(const Average& a, size_t rows) {
@@ -575,6 +689,15 @@ std::string MarkdownTable(const Aggregation& aggregation, const TableOptions& op
     out.back() = '.';
     out += "\n";
   }
+  int infrastructure = 0;
+  for (const ConfigSummary& c : aggregation.configs) infrastructure += Infrastructure(c, rows);
+  if (infrastructure > 0) {
+    out += fmt::format(
+        "\n**{} episode{} without a result**: the policy or planner server could not be used "
+        "(unreachable, disconnected, timed out or HTTP 5xx). They are excluded from the rates; "
+        "re-run the command to retry them.\n",
+        infrastructure, infrastructure == 1 ? "" : "s");
+  }
   return out;
 }
 
@@ -582,6 +705,12 @@ std::string CsvTable(const Aggregation& aggregation, const TableOptions& options
   const std::vector<std::string> rows = Rows(aggregation, options);
   std::string out = fmt::format("# produced by: {}\n", OneLine(options.created_by));
   if (!options.title.empty()) out += fmt::format("# {}\n", OneLine(options.title));
+  for (const ConfigSummary& c : aggregation.configs) {
+    if (const int n = Infrastructure(c, rows); n > 0) {
+      out += fmt::format("# {}: {} episodes without a result (infrastructure failures, not in "
+                         "the rates)\n", OneLine(c.Label()), n);
+    }
+  }
   out += "task";
   for (const ConfigSummary& c : aggregation.configs) {
     for (const char* column : {"mean", "std", "episodes"}) {

@@ -67,6 +67,13 @@ json TargetJson(const PoseTarget& t) {
                                   : json(nullptr)}};
 }
 
+// Positions, offsets and errors of a model are within this many metres of the robot: the
+// workspace is about a metre across.
+constexpr double kMaxOffset = 5.0;
+constexpr double kTwoPi = 2 * M_PI;
+// No number of a model is practically larger (features are normalised, lengths in metres).
+constexpr double kMaxMagnitude = 1e6;
+
 // Reads fields of a JSON object, naming the file and the path of every missing or wrong field.
 class Reader {
  public:
@@ -87,12 +94,19 @@ class Reader {
   std::string Sub(const std::string& field) const {
     return path_.empty() ? field : path_ + "." + field;
   }
-  double Number(const std::string& field) const {
+  // A finite number in [lo, hi] (docs/learned_policy.md, "Model file ranges").
+  double Number(const std::string& field, double lo = -kMaxMagnitude,
+                double hi = kMaxMagnitude, const char* unit = "") const {
     const json& v = Get(field);
     if (!v.is_number()) Fail(field, "expected a number");
     const double d = v.get<double>();
     if (!std::isfinite(d)) Fail(field, "not finite");
+    if (d < lo || d > hi) Fail(field, OutOfRange(d, lo, hi, unit));
     return d;
+  }
+  static std::string OutOfRange(double d, double lo, double hi, const char* unit) {
+    return fmt::format("{} is outside the allowed range {} to {}{}{}", d, lo, hi,
+                       *unit ? " " : "", unit);
   }
   int Int(const std::string& field) const {
     const json& v = Get(field);
@@ -109,7 +123,8 @@ class Reader {
     if (!v.is_string()) Fail(field, "expected a string");
     return v.get<std::string>();
   }
-  Eigen::VectorXd Vector(const std::string& field, int n) const {
+  Eigen::VectorXd Vector(const std::string& field, int n, double lo = -kMaxMagnitude,
+                         double hi = kMaxMagnitude, const char* unit = "") const {
     const json& v = Get(field);
     if (!v.is_array() || static_cast<int>(v.size()) != n) {
       Fail(field, fmt::format("expected an array of {} numbers", n));
@@ -120,9 +135,13 @@ class Reader {
         Fail(field, fmt::format("entry {} is not a finite number", i));
       }
       out[i] = v[i].get<double>();
+      if (out[i] < lo || out[i] > hi) {
+        Fail(field, fmt::format("entry {}: {}", i, OutOfRange(out[i], lo, hi, unit)));
+      }
     }
     return out;
   }
+
   Eigen::Quaterniond Quaternion(const std::string& field) const {
     const Eigen::VectorXd v = Vector(field, 4);
     Eigen::Quaterniond q(v[3], v[0], v[1], v[2]);
@@ -150,8 +169,8 @@ std::optional<SegmentMatcher> ReadMatcher(const Reader& r, const std::string& fi
     if (out.stddev[i] <= 0) m.Fail("stddev", fmt::format("entry {} is not positive", i));
   }
   out.training_geom = m.Int("training_geom");
-  out.hit_rate = m.Number("hit_rate");
-  out.max_distance = m.Number("max_distance");
+  out.hit_rate = m.Number("hit_rate", 0, 1);
+  out.max_distance = m.Number("max_distance", 0, kMaxMagnitude);
   return out;
 }
 
@@ -178,7 +197,7 @@ PoseTarget ReadTarget(const Reader& r) {
   PoseTarget t;
   const Reader p = r.Child("position");
   t.position_mode = ParsePositionMode(p);
-  t.offset = p.Vector("offset", 3);
+  t.offset = p.Vector("offset", 3, -kMaxOffset, kMaxOffset, "m");
   t.position_reference = ReadMatcher(p, "reference");
   const bool needs_p =
       t.position_mode == PositionMode::kSegment || t.position_mode == PositionMode::kSegmentYaw;
@@ -186,9 +205,9 @@ PoseTarget ReadTarget(const Reader& r) {
     p.Fail("reference",
            needs_p ? "missing: a segment mode needs a reference" : "must be null for this mode");
   }
-  t.position_yaw_center = p.Number("yaw_center");
-  t.position_error = p.Number("error_m");
-  if (!p.IsNull("fixed_height")) t.fixed_height = p.Number("fixed_height");
+  t.position_yaw_center = p.Number("yaw_center", -kTwoPi, kTwoPi, "rad");
+  t.position_error = p.Number("error_m", 0, kMaxOffset, "m");
+  if (!p.IsNull("fixed_height")) t.fixed_height = p.Number("fixed_height", -kMaxOffset, kMaxOffset, "m");
   const Reader q = r.Child("rotation");
   t.rotation_mode = ParseRotationMode(q);
   t.rotation = q.Quaternion("quaternion_xyzw");
@@ -198,9 +217,9 @@ PoseTarget ReadTarget(const Reader& r) {
     q.Fail("reference",
            needs_q ? "missing: a segment mode needs a reference" : "must be null for this mode");
   }
-  t.rotation_yaw_center = q.Number("yaw_center");
+  t.rotation_yaw_center = q.Number("yaw_center", -kTwoPi, kTwoPi, "rad");
   t.world_mean = q.Quaternion("world_mean_xyzw");
-  t.rotation_error = q.Number("error_rad");
+  t.rotation_error = q.Number("error_rad", 0, kTwoPi, "rad");
   const std::string predictor = r.String("predictor");
   bool known = false;
   for (Predictor p : {Predictor::kSingle, Predictor::kNearest, Predictor::kLinear}) {
@@ -216,12 +235,13 @@ PoseTarget ReadTarget(const Reader& r) {
     const json& row = rows[i];
     bool ok = row.is_array() && row.size() == 10;
     for (size_t k = 0; ok && k < 10; ++k) {
-      ok = row[k].is_number() && std::isfinite(row[k].get<double>());
+      ok = row[k].is_number() && std::isfinite(row[k].get<double>()) &&
+           std::abs(row[k].get<double>()) <= kMaxOffset;
     }
     if (!ok) {
       r.Fail("exemplars", fmt::format("row {}: expected 10 finite numbers (key x y z, offset x y "
-                                      "z, rotation x y z w)",
-                                      i));
+                                      "z, rotation x y z w), each within ±{} m",
+                                      i, kMaxOffset));
     }
     Exemplar e;
     e.key = Eigen::Vector3d(row[0].get<double>(), row[1].get<double>(), row[2].get<double>());
@@ -234,7 +254,7 @@ PoseTarget ReadTarget(const Reader& r) {
     e.rotation.normalize();
     t.exemplars.push_back(e);
   }
-  t.key_mean = r.Vector("key_mean", 3);
+  t.key_mean = r.Vector("key_mean", 3, -kMaxOffset, kMaxOffset, "m");
   if (!r.IsNull("linear")) {
     const Eigen::VectorXd c = r.Vector("linear", 24);  // row-major 6 x 4
     for (int i = 0; i < 6; ++i) {
@@ -550,8 +570,8 @@ LearnedModel ParseModel(const std::string& text, const std::string& label) {
       StepModel step;
       step.gripper_open = st.Bool("gripper_open");
       step.ignore_collisions = st.Bool("ignore_collisions");
-      step.gripper_open_vote = st.Number("gripper_open_vote");
-      step.ignore_collisions_vote = st.Number("ignore_collisions_vote");
+      step.gripper_open_vote = st.Number("gripper_open_vote", 0, 1);
+      step.ignore_collisions_vote = st.Number("ignore_collisions_vote", 0, 1);
       step.action = ReadTarget(st.Child("action"));
       step.goal = ReadTarget(st.Child("goal"));
       skill.steps.push_back(std::move(step));

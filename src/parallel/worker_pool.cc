@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <poll.h>
 #include <sys/wait.h>
+#include <sys/prctl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -151,6 +152,7 @@ std::vector<WorkerFailure> RunInWorkers(
   std::cerr.flush();
   std::fflush(nullptr);  // a child must not inherit (and later repeat) buffered output
 
+  const pid_t parent = ::getpid();
   for (int i = 0; i < n; ++i) {
     int fds[2];
     if (::pipe(fds) != 0) {
@@ -167,6 +169,10 @@ std::vector<WorkerFailure> RunInWorkers(
       throw std::system_error(err, std::generic_category(), "cannot fork a worker process");
     }
     if (pid == 0) {  // the worker: report through fds[1] only, then leave without cleanup
+      // A worker dies with its parent (e.g. kill -9 of the run): no orphan keeps computing
+      // episodes that nobody will record.
+      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+      if (::getppid() != parent) ::_exit(1);  // the parent died before prctl
       ::close(fds[0]);
       for (int j = 0; j < i; ++j) ::close(workers[j].fd);
       ::_exit(WorkerMain(workers[i].jobs, body, fds[1]));

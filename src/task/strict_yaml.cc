@@ -1,6 +1,8 @@
 #include <decobench/task/strict_yaml.h>
 
 #include <fmt/format.h>
+#include <yaml-cpp/anchor.h>
+#include <yaml-cpp/eventhandler.h>
 
 #include <algorithm>
 #include <cmath>
@@ -100,6 +102,21 @@ LocatedString YamlReader::String(const YAML::Node& node, const std::string& path
 }
 
 double YamlReader::Number(const YAML::Node& node, const std::string& path) const {
+  return Number(node, path, NumberBounds{});
+}
+
+double YamlReader::Number(const YAML::Node& node, const std::string& path,
+                          const NumberBounds& bounds) const {
+  const double value = FiniteNumber(node, path);
+  if (value < bounds.min || value > bounds.max) {
+    Fail(node, path,
+         fmt::format("{} is outside the allowed range {} to {} ({})", node.Scalar(), bounds.min,
+                     bounds.max, bounds.what));
+  }
+  return value;
+}
+
+double YamlReader::FiniteNumber(const YAML::Node& node, const std::string& path) const {
   if (!node.IsDefined() || node.IsNull()) Fail(node, path, "missing value; write a number");
   if (!node.IsScalar()) Fail(node, path, fmt::format("expected a number, got {}", TypeName(node)));
   if (node.Tag() == "!") {
@@ -125,13 +142,18 @@ bool YamlReader::Bool(const YAML::Node& node, const std::string& path) const {
 }
 
 RangeSpec YamlReader::Range(const YAML::Node& node, const std::string& path) const {
+  return Range(node, path, NumberBounds{});
+}
+
+RangeSpec YamlReader::Range(const YAML::Node& node, const std::string& path,
+                            const NumberBounds& bounds) const {
   if (node.IsDefined() && node.IsSequence()) {
     if (node.size() != 2) {
       Fail(node, path,
            fmt::format("a range is two numbers [min, max], got a list of {}", node.size()));
     }
-    double lo = Number(node[0], path + "[0]");
-    double hi = Number(node[1], path + "[1]");
+    double lo = Number(node[0], path + "[0]", bounds);
+    double hi = Number(node[1], path + "[1]", bounds);
     if (lo > hi) {
       Fail(node, path,
            fmt::format("range [{}, {}] has min > max; write it as [{}, {}]", lo, hi, hi, lo));
@@ -139,7 +161,7 @@ RangeSpec YamlReader::Range(const YAML::Node& node, const std::string& path) con
     return {lo, hi, MarkOf(node), path};
   }
   if (node.IsDefined() && node.IsScalar()) {
-    double value = Number(node, path);
+    double value = Number(node, path, bounds);
     return {value, value, MarkOf(node), path};
   }
   Fail(node, path,
@@ -218,7 +240,81 @@ SourceMark YamlMap::KeyMark(const std::string& key) const {
   return it == entries_.end() ? mark_ : MarkOf(it->second.first);
 }
 
+namespace {
+
+// A first pass over the parser's events, before any node is built: refuses aliases (they can
+// make a small file expand without bound), nesting deeper than kMaxTaskNesting and more than
+// kMaxTaskNodes nodes. Linear in the text.
+class LimitChecker : public YAML::EventHandler {
+ public:
+  explicit LimitChecker(const std::filesystem::path& label) : label_(label) {}
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { Node(mark, anchor); }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
+    Fail(mark, "aliases (*name) are not allowed in task files; write the value out");
+  }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                const std::string&) override {
+    Node(mark, anchor);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                       YAML::EmitterStyle::value) override {
+    Open(mark, anchor);
+  }
+  void OnSequenceEnd() override { --depth_; }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                  YAML::EmitterStyle::value) override {
+    Open(mark, anchor);
+  }
+  void OnMapEnd() override { --depth_; }
+
+ private:
+  [[noreturn]] void Fail(const YAML::Mark& mark, const std::string& problem) const {
+    throw TaskSpecError(label_, mark.line + 1, mark.column + 1, "yaml", problem);
+  }
+  void Node(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    if (anchor != YAML::NullAnchor) {
+      Fail(mark, "anchors (&name) are not allowed in task files; write the value out");
+    }
+    if (++nodes_ > kMaxTaskNodes) {
+      Fail(mark, fmt::format("more than {} values: a task file is at most that large",
+                             kMaxTaskNodes));
+    }
+  }
+  void Open(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    Node(mark, anchor);
+    if (++depth_ > kMaxTaskNesting) {
+      Fail(mark, fmt::format("maps and lists nested more than {} deep; a task file needs at "
+                             "most that",
+                             kMaxTaskNesting));
+    }
+  }
+
+  const std::filesystem::path& label_;
+  int depth_ = 0;
+  std::size_t nodes_ = 0;
+};
+
+}  // namespace
+
 YAML::Node ParseYamlText(const std::string& text, const std::filesystem::path& label) {
+  if (text.size() > kMaxTaskFileBytes) {
+    throw TaskSpecError(label, 0, 0, "",
+                        fmt::format("the file has {} bytes; a task file is at most {} bytes "
+                                    "(1 MiB)",
+                                    text.size(), kMaxTaskFileBytes));
+  }
+  try {
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    LimitChecker limits(label);
+    while (parser.HandleNextDocument(limits)) {
+    }
+  } catch (const YAML::ParserException& e) {
+    throw TaskSpecError(label, e.mark.line + 1, e.mark.column + 1, "yaml",
+                        fmt::format("YAML syntax error: {}", e.msg));
+  }
   try {
     return YAML::Load(text);
   } catch (const YAML::ParserException& e) {
@@ -228,6 +324,14 @@ YAML::Node ParseYamlText(const std::string& text, const std::filesystem::path& l
 }
 
 YAML::Node ParseYamlFile(const std::filesystem::path& file) {
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(file, ec);
+  if (!ec && size > kMaxTaskFileBytes) {  // refused before reading it
+    throw TaskSpecError(file, 0, 0, "",
+                        fmt::format("the file has {} bytes; a task file is at most {} bytes "
+                                    "(1 MiB)",
+                                    size, kMaxTaskFileBytes));
+  }
   std::ifstream in(file);
   if (!in) throw TaskSpecError(file, 0, 0, "", "cannot open the task file");
   std::stringstream buffer;

@@ -11,6 +11,13 @@
 namespace decobench::task {
 namespace {
 
+// Ranges of the numbers of initial_state (docs/tasks.md, "Limits"): the workspace is a table
+// about a metre across in front of the robot.
+constexpr NumberBounds kPlacement{-2.0, 2.0, "metres from the world origin: the workspace"};
+constexpr NumberBounds kYaw{-2 * std::numbers::pi, 2 * std::numbers::pi, "radians"};
+constexpr NumberBounds kJointValue{-10.0, 10.0, "radians or metres of a joint"};
+constexpr NumberBounds kDistance{0.0, 1.0, "metres"};
+
 const std::vector<std::string> kTopKeys = {"id",     "kind",       "domain",        "scene",
                                            "description", "skill",  "params",        "variations",
                                            "instructions", "half_instructions", "chain",
@@ -307,9 +314,9 @@ class TaskParser {
                   {"body", "x", "y", "yaw"});
         InitialStateSpec::Fixture fixture;
         fixture.body = TemplateString(f, "body");
-        if (auto x = f.Find("x")) fixture.x = reader_.Range(*x, f.Path("x"));
-        if (auto y = f.Find("y")) fixture.y = reader_.Range(*y, f.Path("y"));
-        if (auto yaw = f.Find("yaw")) fixture.yaw = reader_.Range(*yaw, f.Path("yaw"));
+        if (auto x = f.Find("x")) fixture.x = reader_.Range(*x, f.Path("x"), kPlacement);
+        if (auto y = f.Find("y")) fixture.y = reader_.Range(*y, f.Path("y"), kPlacement);
+        if (auto yaw = f.Find("yaw")) fixture.yaw = reader_.Range(*yaw, f.Path("yaw"), kYaw);
         init.fixtures.push_back(std::move(fixture));
       }
     }
@@ -320,7 +327,7 @@ class TaskParser {
                   {"joint", "value"});
         InitialStateSpec::Joint joint;
         joint.joint = TemplateString(j, "joint");
-        joint.value = reader_.Range(j.Required("value"), j.Path("value"));
+        joint.value = reader_.Range(j.Required("value"), j.Path("value"), kJointValue);
         init.joints.push_back(std::move(joint));
       }
     }
@@ -335,19 +342,19 @@ class TaskParser {
         object.body = TemplateString(o, "body");
         object.region = TemplateString(o, "region");
         if (auto margin = o.Find("margin")) {
-          object.margin = reader_.Number(*margin, o.Path("margin"));
+          object.margin = reader_.Number(*margin, o.Path("margin"), kDistance);
           if (object.margin < 0) {
             reader_.Fail(*margin, o.Path("margin"), "margin must be >= 0 (metres)");
           }
         }
         if (auto distance = o.Find("min_distance")) {
-          object.min_distance = reader_.Number(*distance, o.Path("min_distance"));
+          object.min_distance = reader_.Number(*distance, o.Path("min_distance"), kDistance);
           if (*object.min_distance < 0) {
             reader_.Fail(*distance, o.Path("min_distance"), "min_distance must be >= 0 (metres)");
           }
         }
         if (auto yaw = o.Find("yaw")) {
-          object.yaw = reader_.Range(*yaw, o.Path("yaw"));
+          object.yaw = reader_.Range(*yaw, o.Path("yaw"), kYaw);
         } else {
           object.yaw = {-std::numbers::pi, std::numbers::pi, o.mark(), o.Path("yaw")};
         }
@@ -355,7 +362,8 @@ class TaskParser {
       }
     }
     if (auto min_distance = map.Find("min_distance")) {
-      init.min_distance = reader_.Number(*min_distance, "initial_state.min_distance");
+      init.min_distance =
+          reader_.Number(*min_distance, "initial_state.min_distance", kDistance);
       if (init.min_distance < 0) {
         reader_.Fail(*min_distance, "initial_state.min_distance",
                      "min_distance must be >= 0 (metres)");

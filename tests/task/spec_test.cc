@@ -173,7 +173,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"inconsistent_variations.yaml", 9, "variations[1]", "the same fields"},
         BadCase{"region_not_box.yaml", 16, "initial_state.objects[0].region", "not a box"},
         BadCase{"unquoted_template.yaml", 17, "success[0].joint", "must be quoted"},
-        BadCase{"negative_margin.yaml", 16, "initial_state.objects[0].margin", "must be >= 0"},
+        BadCase{"negative_margin.yaml", 16, "initial_state.objects[0].margin", "outside the allowed range 0 to 1"},
         BadCase{"empty_success.yaml", 16, "success", "at least one success predicate"},
         BadCase{"bad_paper_task.yaml", 4, "paper_task", "expected true or false, got 'maybe'"}),
     [](const testing::TestParamInfo<BadCase>& info) {

@@ -30,6 +30,9 @@ struct GenerateArgs {
   // The command line recorded in the datasets (created_by), without --workers: how many
   // processes made a dataset does not change its content.
   std::string command_line;
+  // The configuration recorded in (and checked against) the datasets: a JSON object
+  // (docs/provenance.md); "" records none.
+  std::string provenance;
 };
 
 // Expands task ids and kind names into registry task ids; throws std::invalid_argument for an

@@ -110,6 +110,10 @@ struct DatasetInfo {
   double control_rate_hz = 0.0;
   bool images_at_keyframes_only = false;
   std::string created_by;  // command line that produced the dataset
+  // The configuration that produced the episodes (docs/provenance.md): a JSON object of every
+  // option that changes them, the task files' hashes and the code version; "" when the writer
+  // records none (older files, synthetic data). Resuming requires the same configuration.
+  std::string provenance;
   int format_version = kFormatVersion;
 
   bool operator==(const DatasetInfo& other) const = default;
@@ -132,8 +136,9 @@ void ValidateEpisode(const DatasetInfo& info, const Episode& episode);
 // Throws std::invalid_argument naming the offending field when `info` is unusable.
 void ValidateInfo(const DatasetInfo& info);
 
-// Empty when `a` and `b` describe the same dataset layout (everything but created_by is equal),
-// else a short description of the first difference.
+// Empty when `a` and `b` describe the same dataset layout and configuration (everything but
+// created_by is equal), else a short description of the first difference; for a provenance
+// difference the first differing field and both values (`b` is taken as the existing data).
 std::string LayoutDifference(const DatasetInfo& a, const DatasetInfo& b);
 
 // Attribute names of an episode group that extra_attributes may not use.

@@ -8,6 +8,8 @@
 #include <decobench/parallel/worker_pool.h>
 #include <decobench/policy/oracle_policy.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -42,6 +44,18 @@ struct EvalOptions {
   // every keyframe simulated twice; the benchmarks' baseline). Same records either way.
   bool oracle_in_step = true;
   RunnerOptions runner;
+  // Provenance (docs/provenance.md). `config`: the options that change an episode's result, as
+  // the command set them (the CLI serialises every option of `eval` but those documented as not
+  // changing results); empty: the evaluator lists the ones it knows. The evaluator adds the
+  // content hashes of the learned model, the goal library and every task file, the VLM
+  // planner's settings and the code version; fields named in `deco_only_fields` are left out of
+  // the configuration of DeCo-off records. Every record carries its configuration's id and
+  // `created_by`; resume refuses an episode recorded under another configuration, naming the
+  // first differing field.
+  nlohmann::ordered_json config;
+  std::vector<std::string> deco_only_fields;
+  // Also re-run episodes that already ended kMaxInfrastructureAttempts times on infrastructure.
+  bool retry_infrastructure = false;
 };
 
 // Progress of a running evaluation: called after every episode with (done, total, record).
@@ -50,6 +64,10 @@ using EvalProgress = std::function<void(int done, int total, const EpisodeRecord
 struct EvalSummary {
   int ran = 0;      // episodes run now
   int skipped = 0;  // episodes already in the log (resumed)
+  int infrastructure = 0;  // episodes run now that ended without a result (infrastructure)
+  // Episodes not run because they already ended kMaxInfrastructureAttempts times on
+  // infrastructure (--retry-infrastructure runs them again).
+  int gave_up = 0;
   Aggregation aggregation;  // of the whole log
   // Workers that crashed; their unfinished episodes are not in the log (a re-run makes them).
   std::vector<parallel::WorkerFailure> worker_failures;
@@ -73,11 +91,20 @@ PolicyFactory MakePolicyFactory(const std::string& name, const task::TaskRegistr
 // Makes a planner by name ("symbolic", "vlm" — configured from the environment).
 std::unique_ptr<deco::Planner> MakePlanner(const std::string& name);
 
-// Runs the evaluation (skipping episodes already in the log) and writes the tables.
+// The configuration of the records of one DeCo setting (see EvalOptions::config), with the
+// content hashes and the code version; throws std::runtime_error for an unreadable model file.
+nlohmann::ordered_json RecordConfig(const task::TaskRegistry& registry,
+                                    const EvalOptions& options, bool deco);
+
+// Runs the evaluation (skipping episodes already in the log with a result of the same
+// configuration, retrying infrastructure failures) and writes the tables. Holds the lock of the
+// log's folder (provenance::OutputLock) while it runs; throws std::runtime_error when another
+// run holds it or when the log holds an episode of this grid from another configuration.
 EvalSummary RunEvaluation(const task::TaskRegistry& registry, const EvalOptions& options,
                           const EvalProgress& progress = nullptr);
 
-// Rebuilds the tables from a log alone (no simulation).
+// Rebuilds the tables from a log alone (no simulation). Each table states the commands of its
+// own records (ProducedBy); `created_by` stands for records that have none (older logs).
 std::vector<std::filesystem::path> WriteEvalTables(const task::TaskRegistry& registry,
                                                    const std::vector<EpisodeRecord>& records,
                                                    const std::filesystem::path& stem,

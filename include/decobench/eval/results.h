@@ -16,8 +16,20 @@
 
 namespace decobench::eval {
 
-// Version of the record layout written to every JSONL line ("version").
-inline constexpr int kRecordVersion = 1;
+// Version of the record layout written to every JSONL line ("version"). Version 2 added
+// "status", "config" and "command" (docs/evaluation.md); version 1 lines are still read (they
+// have no provenance: an evaluation does not resume onto them).
+inline constexpr int kRecordVersion = 2;
+
+// How an episode ended: a result ("success", "failure") or no result because the policy or
+// planner server could not be used ("infrastructure": unreachable, disconnected, timed out or
+// HTTP 5xx). Infrastructure episodes are excluded from success rates and retried on resume.
+inline constexpr const char* kStatusSuccess = "success";
+inline constexpr const char* kStatusFailure = "failure";
+inline constexpr const char* kStatusInfrastructure = "infrastructure";
+// Times an episode is tried while it keeps ending on infrastructure before a resume stops
+// retrying it (eval --retry-infrastructure tries again).
+inline constexpr int kMaxInfrastructureAttempts = 3;
 
 // How one skill of an episode went.
 struct SkillOutcome {
@@ -56,6 +68,16 @@ struct EpisodeRecord {
   int keyframes = 0;           // keyframes executed in the whole episode
   double sim_seconds = 0.0;
   double wall_seconds = 0.0;
+  // kStatusSuccess, kStatusFailure or kStatusInfrastructure (derived from `success` when a
+  // version-1 line lacks it).
+  std::string status;
+  // The id of the configuration that produced the record (provenance::ConfigId; the
+  // configuration itself is in configs.jsonl next to the log); "" in version-1 lines.
+  std::string config;
+  // The command that produced the record (what the tables state); "" in version-1 lines.
+  std::string command;
+  // True when the episode has no result because of infrastructure.
+  bool infrastructure() const { return status == kStatusInfrastructure; }
   bool operator==(const EpisodeRecord& other) const = default;
 };
 
@@ -106,8 +128,25 @@ struct LoadedLog {
 // file:line and the problem. A missing file yields no records.
 LoadedLog LoadJsonl(const std::filesystem::path& path);
 
-// Keys (EpisodeKey) of the records: the episodes an interrupted evaluation need not run again.
+// Keys (EpisodeKey) of the records with a result (success or failure): the episodes an
+// interrupted evaluation need not run again.
 std::set<std::string> CompletedKeys(const std::vector<EpisodeRecord>& records);
+
+// "Produced by" of a table: the distinct commands of `records` in the order they first appear,
+// joined by " && "; records without a command (version 1) add `fallback` once.
+std::string ProducedBy(const std::vector<EpisodeRecord>& records, const std::string& fallback);
+
+// The configurations of a log folder (<folder>/configs.jsonl): one JSON line per configuration
+// {"id", "config", "git"}, appended before the first record that uses it.
+struct ConfigStore {
+  std::filesystem::path path;
+  std::map<std::string, nlohmann::ordered_json> configs;  // id -> configuration
+};
+// Reads <folder>/configs.jsonl (none: empty); throws std::runtime_error naming file:line.
+ConfigStore LoadConfigs(const std::filesystem::path& folder);
+// Appends `config` under `id` durably unless the store has it already.
+void SaveConfig(ConfigStore& store, const std::string& id, const nlohmann::ordered_json& config,
+                const std::string& git);
 
 // Success of one (configuration, task) for one seed.
 struct SeedRate {
@@ -123,7 +162,8 @@ struct TaskSummary {
   std::map<std::uint64_t, SeedRate> seeds;
   double mean = 0.0;  // mean over seeds of the per-seed success %
   double std = 0.0;   // population standard deviation (divide by the number of seeds)
-  int episodes = 0;
+  int episodes = 0;   // episodes with a result
+  int infrastructure = 0;  // episodes without a result (infrastructure failures), not in `seeds`
 };
 
 // A configuration: policy, variant label and DeCo on/off.
@@ -145,7 +185,8 @@ struct Aggregation {
 };
 
 // Groups records by (policy, variant, deco, task) and by eval seed. A duplicate episode key
-// counts once (the last record wins).
+// counts once: its last result wins; an episode with only infrastructure records counts in
+// TaskSummary::infrastructure and not in the rates.
 Aggregation Aggregate(const std::vector<EpisodeRecord>& records);
 
 struct TableOptions {

@@ -46,6 +46,20 @@ std::string ClosestMatch(const std::string& word, const std::vector<std::string>
 // Joins names with ", " (at most `limit` of them, then "...").
 std::string JoinNames(const std::vector<std::string>& names, size_t limit = 40);
 
+// The allowed values of a number in a task file, with what it measures.
+struct NumberBounds {
+  double min = -10.0;
+  double max = 10.0;
+  const char* what = "the practical bound of any number in a task file: lengths in metres, "
+                     "angles in radians, speeds in m/s";
+};
+
+// Limits of a task file (docs/tasks.md, "Limits"): larger or deeper files are refused before
+// they are parsed, so that loading stays fast and linear in the file's size.
+inline constexpr std::size_t kMaxTaskFileBytes = 1 << 20;  // 1 MiB
+inline constexpr int kMaxTaskNesting = 8;                   // maps and lists inside each other
+inline constexpr std::size_t kMaxTaskNodes = 100000;        // scalars, maps and lists
+
 // Reads values out of one parsed file; every failure throws TaskSpecError located in `file`.
 class YamlReader {
  public:
@@ -64,16 +78,23 @@ class YamlReader {
   LocatedString String(const YAML::Node& node, const std::string& path) const;
   // A finite number; quoted strings and non-numbers are rejected.
   double Number(const YAML::Node& node, const std::string& path) const;
+  // A finite number within `bounds`; outside it is refused naming the range.
+  double Number(const YAML::Node& node, const std::string& path, const NumberBounds& bounds) const;
   // true or false (unquoted); anything else is rejected.
   bool Bool(const YAML::Node& node, const std::string& path) const;
   // A number (exact value) or a [min, max] pair with min <= max.
   RangeSpec Range(const YAML::Node& node, const std::string& path) const;
+  // A range whose ends are within `bounds`.
+  RangeSpec Range(const YAML::Node& node, const std::string& path, const NumberBounds& bounds) const;
   // A sequence (possibly empty); anything else is rejected.
   const YAML::Node& Sequence(const YAML::Node& node, const std::string& path) const;
   // A sequence of scalars as strings.
   std::vector<LocatedString> StringList(const YAML::Node& node, const std::string& path) const;
 
  private:
+  // A finite number (no range check).
+  double FiniteNumber(const YAML::Node& node, const std::string& path) const;
+
   std::filesystem::path file_;
 };
 
