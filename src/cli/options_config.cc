@@ -1,6 +1,7 @@
 #include <decobench/cli/options_config.h>
 
 #include <charconv>
+#include <cmath>
 #include <cstdlib>
 
 namespace decobench::cli {
@@ -13,7 +14,11 @@ nlohmann::ordered_json Value(const std::string& text) {
   if (auto [p, ec] = std::from_chars(text.data(), end, i); ec == std::errc() && p == end) return i;
   char* stop = nullptr;
   const double d = std::strtod(text.c_str(), &stop);
-  if (!text.empty() && *stop == '\0' && text.find_first_of("nNiI") == std::string::npos) return d;
+  if (!text.empty() && *stop == '\0' && text.find_first_of("nNiI") == std::string::npos) {
+    // "20" and "20.000000" (CLI11's text of a default double) are the same value and id.
+    if (d == std::floor(d) && std::abs(d) < 9e15) return static_cast<long long>(d);
+    return d;
+  }
   return text;
 }
 

@@ -206,6 +206,14 @@ std::string ConflictMessage(const EvalOptions& options, const ConfigStore& store
                      d ? provenance::DescribeDifference(*d) : "(same fields, other id)", advice);
 }
 
+// True when configuration `id` of the store has the same fields and values as `current` (an id
+// can differ for equal values written differently, e.g. 20 and 20.0).
+bool SameConfig(const ConfigStore& store, const std::string& id,
+                const nlohmann::ordered_json& current) {
+  auto it = store.configs.find(id);
+  return it != store.configs.end() && !provenance::FirstDifference(it->second, current);
+}
+
 }  // namespace
 
 EvalSummary RunEvaluation(const task::TaskRegistry& registry, const EvalOptions& options,
@@ -261,7 +269,7 @@ EvalSummary RunEvaluation(const task::TaskRegistry& registry, const EvalOptions&
           if (it != by_key.end()) {
             for (size_t i : it->second) {
               const EpisodeRecord& r = loaded.records[i];
-              if (r.config != config_id[deco]) {
+              if (r.config != config_id[deco] && !SameConfig(store, r.config, config[deco])) {
                 throw std::runtime_error(ConflictMessage(options, store, r, config[deco]));
               }
               if (r.infrastructure()) {

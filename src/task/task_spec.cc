@@ -193,6 +193,7 @@ class TaskParser {
     }
     std::set<std::string> first_keys;
     std::map<Fields, std::string> seen_fields;
+    std::set<std::string> seen_names;
     for (size_t i = 0; i < list.size(); ++i) {
       std::string path = fmt::format("variations[{}]", i);
       YamlMap map(reader_, list[i], path, {});
@@ -204,12 +205,11 @@ class TaskParser {
                                  "digits and '_'",
                                  name.value));
       }
-      for (const Variation& other : spec_.variations) {
-        if (other.name == name.value) {
-          reader_.Fail(name.mark, name.path,
-                       fmt::format("duplicate variation name '{}'; names must be unique",
-                                   name.value));
-        }
+      // A set, not a scan of the earlier variations: loading stays linear in the file's size.
+      if (!seen_names.insert(name.value).second) {
+        reader_.Fail(name.mark, name.path,
+                     fmt::format("duplicate variation name '{}'; names must be unique",
+                                 name.value));
       }
       variation.name = name.value;
       std::set<std::string> keys;

@@ -50,8 +50,9 @@ TEST(BoundedOptionsTest, EveryBadNumberOfEverySubcommandIsAClearError) {
   const fs::path dir = fs::temp_directory_path() / "decobench_bounded_options";
   fs::remove_all(dir);
   const std::string out = " --out " + (dir / "out").string();
-  const std::string eval =
-      "eval --tasks open_drawer --episodes 1 --seeds 1 --tables " + (dir / "t").string() + out;
+  const std::string eval1 =
+      "eval --tasks open_drawer --episodes 1 --tables " + (dir / "t").string() + out;
+  const std::string eval = eval1 + " --seeds 1";
   struct Case {
     std::string args;
     std::string option;
@@ -60,10 +61,10 @@ TEST(BoundedOptionsTest, EveryBadNumberOfEverySubcommandIsAClearError) {
   const Case cases[] = {
       {eval + " --chaining-poses 1000000000", "--chaining-poses", "from 0 to 32"},
       {eval + " --replan 1000000", "--replan", "from 0 to 10"},
-      {eval + " --first-seed 18446744073709551615 --seeds 2", "--first-seed", "from 0 to"},
+      {eval1 + " --first-seed 18446744073709551615 --seeds 2", "--first-seed", "from 0 to"},
       {eval + " --first-seed -1", "--first-seed", "from 0 to"},
       {eval + " --episodes 0", "--episodes", "from 1 to 10000"},
-      {eval + " --seeds 100000", "--seeds", "from 1 to 1000"},
+      {eval1 + " --seeds 100000", "--seeds", "from 1 to 1000"},
       {eval + " --skill-budget 0", "--skill-budget", "from 1 to 200"},
       {eval + " --workers -2", "--workers", "from 0 to 256"},
       {eval + " --frames-episodes nan", "--frames-episodes", "an integer"},

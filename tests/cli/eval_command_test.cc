@@ -1,5 +1,5 @@
-// The `decobench eval` command end to end, run as a separate process: the log folder remembers
-// every command that wrote into it, and the tables and figure state them all.
+// The `decobench eval` command end to end, run as a separate process: every record remembers the
+// command that wrote it, and the tables and figure state those commands.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -27,9 +27,10 @@ std::string Read(const fs::path& path) {
 TEST(EvalCommandTest, TablesStateEveryCommandThatWroteTheLog) {
   const fs::path dir = fs::path(testing::TempDir()) / "eval_cli_commands";
   fs::remove_all(dir);
-  const std::string common = "eval --policy oracle --deco on --tasks open_drawer --episodes 1 "
-                             "--seeds 1 --workers 1 --out " + dir.string() +
-                             " --tables " + (dir / "t").string();
+  const std::string common =
+      "eval --policy oracle --deco on --tasks open_drawer --episodes 1 "
+      "--seeds 1 --workers 1 --out " +
+      dir.string() + " --tables " + (dir / "t").string();
   const CliRun k0 = Decobench(common + " --chaining-poses 0 --variant K=0");
   ASSERT_EQ(k0.exit_code, 0) << k0.output;
   const CliRun k6 = Decobench(common + " --chaining-poses 6 --variant K=6");
@@ -37,9 +38,10 @@ TEST(EvalCommandTest, TablesStateEveryCommandThatWroteTheLog) {
   // Running a command again (a resume) does not list it twice.
   ASSERT_EQ(Decobench(common + " --chaining-poses 0 --variant K=0").exit_code, 0);
 
-  const std::string commands = Read(dir / "commands.txt");
-  EXPECT_EQ(std::count(commands.begin(), commands.end(), '\n'), 2) << commands;
+  // The tables state the commands of their records, each once.
   const std::string md = Read(dir / "t_atomic.md");
+  const std::string produced = md.substr(0, md.find("`. "));
+  EXPECT_EQ(produced.find("--variant K=0"), produced.rfind("--variant K=0")) << produced;
   EXPECT_THAT(md, HasSubstr("--variant K=0 && decobench eval"));
   EXPECT_THAT(md, HasSubstr("--variant K=6`"));
   EXPECT_THAT(md, HasSubstr("oracle + DeCo (K=0)"));
@@ -68,7 +70,8 @@ TEST(EvalCommandTest, AnUnknownTaskIsAClearErrorAndWritesNothing) {
   EXPECT_THAT(r.output, HasSubstr("open_the_pod_bay_doors"));
   EXPECT_THAT(r.output, HasSubstr("decobench tasks"));
   EXPECT_FALSE(fs::exists(dir / "episodes.jsonl"));
-  EXPECT_FALSE(fs::exists(dir / "commands.txt")) << "a failed command is not one that wrote the log";
+  EXPECT_FALSE(fs::exists(dir / "commands.txt"))
+      << "a failed command is not one that wrote the log";
 }
 
 }  // namespace

@@ -52,10 +52,10 @@ int Lines(const fs::path& file) {
 TEST(EvalProvenanceTest, ResumeContinuesOnlyTheSameConfiguration) {
   const fs::path dir = FreshDir("resume");
   const fs::path log = dir / "episodes.jsonl";
-  const std::string base =
-      "eval --policy oracle --tasks open_drawer --episodes 1 --seeds 1 "
-      "--workers 1 --out " +
-      dir.string() + " --tables " + (dir / "t").string();
+  const std::string base0 =
+      "eval --policy oracle --tasks open_drawer --episodes 1 --seeds 1 --out " + dir.string() +
+      " --tables " + (dir / "t").string();
+  const std::string base = base0 + " --workers 1";
   const CliRun first = Decobench(base + " --deco on --chaining-poses 6");
   ASSERT_EQ(first.exit_code, 0) << first.output;
   ASSERT_EQ(Lines(log), 1);
@@ -80,7 +80,7 @@ TEST(EvalProvenanceTest, ResumeContinuesOnlyTheSameConfiguration) {
   }
 
   // The same configuration resumes; how many workers is not part of it.
-  const CliRun same = Decobench(base + " --deco on --chaining-poses 6 --workers 2");
+  const CliRun same = Decobench(base0 + " --deco on --chaining-poses 6 --workers 2");
   EXPECT_EQ(same.exit_code, 0) << same.output;
   EXPECT_THAT(same.output, HasSubstr("ran 0 episodes, 1 already"));
 

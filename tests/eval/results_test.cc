@@ -33,6 +33,7 @@ EpisodeRecord Make(const std::string& policy, bool deco, const std::string& task
   r.deco = deco;
   r.planner = deco ? "symbolic" : "";
   r.success = success;
+  r.status = success ? kStatusSuccess : kStatusFailure;
   r.failure_reason = success ? "" : "predicates false";
   return r;
 }

@@ -313,15 +313,16 @@ TEST_P(RemoteFaultTest, EndsOnlyThatEpisodeAndKeepsTheLog) {
   options.episodes = 3;
   eval::EvalSummary second;
   ASSERT_NO_THROW(second = eval::RunEvaluation(Registry(), options));
-  EXPECT_EQ(second.ran, 2);
-  EXPECT_EQ(second.skipped, 1);
+  // Without a server, episode 0 has no result (infrastructure) and the resume retries it.
+  EXPECT_EQ(second.ran, c.fault.empty() ? 3 : 2);
+  EXPECT_EQ(second.skipped, c.fault.empty() ? 0 : 1);
   if (closed_fd >= 0) ::close(closed_fd);
 
   const std::string after = Slurp(options.log);
   EXPECT_THAT(after, StartsWith(written)) << "the records already written are untouched";
   const eval::LoadedLog log = eval::LoadJsonl(options.log);
   EXPECT_TRUE(log.warnings.empty());
-  ASSERT_EQ(log.records.size(), 3u);
+  ASSERT_EQ(log.records.size(), c.fault.empty() ? 4u : 3u);
   for (const eval::EpisodeRecord& r : log.records) {
     SCOPED_TRACE(fmt::format("episode {}", r.episode));
     EXPECT_EQ(r.policy, "remote") << "the log names the kind of the --policy spec";
@@ -333,6 +334,9 @@ TEST_P(RemoteFaultTest, EndsOnlyThatEpisodeAndKeepsTheLog) {
       EXPECT_EQ(r.skills[0].keyframes, 0);
       EXPECT_THAT(r.failure_reason, StartsWith("policy_error: " + c.status + ": "));
       EXPECT_THAT(r.failure_reason, HasSubstr(c.expect));
+      // A server that cannot be used gives no result; a policy's own answer is a failure.
+      const bool infrastructure = c.status == "disconnected" || c.status == "timeout";
+      EXPECT_EQ(r.status, infrastructure ? eval::kStatusInfrastructure : eval::kStatusFailure);
     } else {
       // The server answered: one keyframe executed, the episode ended on its budget.
       EXPECT_EQ(r.skills[0].status, "ended") << r.failure_reason;
