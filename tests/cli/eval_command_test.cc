@@ -27,10 +27,9 @@ std::string Read(const fs::path& path) {
 TEST(EvalCommandTest, TablesStateEveryCommandThatWroteTheLog) {
   const fs::path dir = fs::path(testing::TempDir()) / "eval_cli_commands";
   fs::remove_all(dir);
-  const std::string common =
-      "eval --policy oracle --deco on --tasks open_drawer --episodes 1 "
-      "--seeds 1 --workers 1 --out " +
-      dir.string() + " --tables " + (dir / "t").string();
+  const std::string common = "eval --policy oracle --deco on --tasks open_drawer --episodes 1 "
+                             "--seeds 1 --workers 1 --out " + dir.string() +
+                             " --tables " + (dir / "t").string();
   const CliRun k0 = Decobench(common + " --chaining-poses 0 --variant K=0");
   ASSERT_EQ(k0.exit_code, 0) << k0.output;
   const CliRun k6 = Decobench(common + " --chaining-poses 6 --variant K=6");
@@ -70,8 +69,7 @@ TEST(EvalCommandTest, AnUnknownTaskIsAClearErrorAndWritesNothing) {
   EXPECT_THAT(r.output, HasSubstr("open_the_pod_bay_doors"));
   EXPECT_THAT(r.output, HasSubstr("decobench tasks"));
   EXPECT_FALSE(fs::exists(dir / "episodes.jsonl"));
-  EXPECT_FALSE(fs::exists(dir / "commands.txt"))
-      << "a failed command is not one that wrote the log";
+  EXPECT_FALSE(fs::exists(dir / "commands.txt")) << "a failed command is not one that wrote the log";
 }
 
 }  // namespace

@@ -8,6 +8,8 @@
 #include <decobench/demo/generator.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "cli_run.h"
 #include <unistd.h>
 
 #include <array>
@@ -16,8 +18,6 @@
 #include <fstream>
 #include <iterator>
 #include <string>
-
-#include "cli_run.h"
 
 namespace decobench::cli {
 namespace {
