@@ -218,6 +218,28 @@ TEST(EvalProvenanceTest, AnUnreachablePolicyServerIsAnInfrastructureFailureNotAR
   EXPECT_EQ(Lines(log), 4);
 }
 
+TEST(EvalProvenanceTest, AnUnreachablePlannerServerIsAnInfrastructureFailureNotAResult) {
+  const fs::path dir = FreshDir("planner_down");
+  const std::string env = "DECOBENCH_VLM_BASE_URL=http://127.0.0.1:" + std::to_string(FreePort()) +
+                          "/v1 DECOBENCH_VLM_MODEL=test-model DECOBENCH_VLM_MAX_ATTEMPTS=1 "
+                          "DECOBENCH_VLM_API_KEY=";
+  const CliRun r = Decobench(
+      "eval --policy oracle --deco on --planner vlm --tasks put_in_and_close --episodes 1 "
+      "--seeds 1 --workers 1 --out " +
+          dir.string() + " --tables " + (dir / "t").string(),
+      env);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("1 episode could not be run"));
+  const decobench::eval::LoadedLog loaded = decobench::eval::LoadJsonl(dir / "episodes.jsonl");
+  ASSERT_EQ(loaded.records.size(), 1u);
+  EXPECT_EQ(loaded.records[0].status, decobench::eval::kStatusInfrastructure);
+  EXPECT_THAT(loaded.records[0].failure_reason, HasSubstr("plan_failed: transport_error"));
+  // The planner's settings are part of the configuration (the API key is not).
+  const auto store = decobench::eval::LoadConfigs(dir);
+  const auto& config = store.configs.at(loaded.records[0].config);
+  EXPECT_EQ(config.at("vlm").at("DECOBENCH_VLM_MODEL"), "test-model");
+}
+
 TEST(EvalProvenanceTest, ASecondRunIntoTheSameFolderIsRefused) {
   const fs::path dir = FreshDir("lock");
   decobench::provenance::OutputLock held(dir, "decobench eval");
