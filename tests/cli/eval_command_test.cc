@@ -1,5 +1,5 @@
-// The `decobench eval` command end to end, run as a separate process: the log folder remembers
-// every command that wrote into it, and the tables and figure state them all.
+// The `decobench eval` command end to end, run as a separate process: every record remembers the
+// command that wrote it, and the tables and figure state those commands.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -37,9 +37,10 @@ TEST(EvalCommandTest, TablesStateEveryCommandThatWroteTheLog) {
   // Running a command again (a resume) does not list it twice.
   ASSERT_EQ(Decobench(common + " --chaining-poses 0 --variant K=0").exit_code, 0);
 
-  const std::string commands = Read(dir / "commands.txt");
-  EXPECT_EQ(std::count(commands.begin(), commands.end(), '\n'), 2) << commands;
+  // The tables state the commands of their records, each once.
   const std::string md = Read(dir / "t_atomic.md");
+  const std::string produced = md.substr(0, md.find("`. "));
+  EXPECT_EQ(produced.find("--variant K=0"), produced.rfind("--variant K=0")) << produced;
   EXPECT_THAT(md, HasSubstr("--variant K=0 && decobench eval"));
   EXPECT_THAT(md, HasSubstr("--variant K=6`"));
   EXPECT_THAT(md, HasSubstr("oracle + DeCo (K=0)"));
