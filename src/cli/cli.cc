@@ -2,6 +2,7 @@
 #include <decobench/cli/decompose_command.h>
 #include <decobench/cli/eval_command.h>
 #include <decobench/cli/generate_command.h>
+#include <decobench/cli/plan_command.h>
 #include <decobench/cli/render_command.h>
 #include <decobench/cli/replay_command.h>
 #include <decobench/cli/train_command.h>
@@ -24,6 +25,7 @@ int Run(int argc, char** argv) {
   AddReplayCommand(app, exit_code);
   AddEvalCommand(app, exit_code);
   AddTrainCommand(app, exit_code);
+  AddPlanCommand(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

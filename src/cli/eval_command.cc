@@ -19,6 +19,7 @@ struct EvalArgs {
   std::string deco = "both";
   int chaining_poses = 6;
   std::string granularity = "full";
+  std::string facts = "perceived";
   std::filesystem::path out_dir = "out/eval";
   std::filesystem::path task_dir;
   bool tables_only = false;
@@ -30,14 +31,15 @@ std::string Reproduce(const EvalArgs& a) {
   for (const std::string& t : a.options.tasks) tasks += (tasks.empty() ? "" : ",") + t;
   return fmt::format(
       "decobench eval --policy {} --deco {} --tasks {} --episodes {} --seeds {} --first-seed {} "
-      "--planner {} --chaining-poses {}{}{}{}{}{}",
+      "--planner {} --chaining-poses {}{}{}{}{}{}{}",
       a.options.policy, a.deco, tasks, a.options.episodes, a.options.seeds, a.options.first_seed,
       a.options.planner, a.chaining_poses,
       a.options.goal_library.empty() ? "" : " --goal-library " + a.options.goal_library.string(),
       a.options.runner.max_replans == 0 ? "" : fmt::format(" --replan {}", a.options.runner.max_replans),
       a.options.policy_label.empty() ? "" : " --policy-name " + a.options.policy_label,
       a.options.variant.empty() ? "" : " --variant " + a.options.variant,
-      a.granularity == "full" ? "" : " --granularity " + a.granularity);
+      a.granularity == "full" ? "" : " --granularity " + a.granularity,
+      a.facts == "perceived" ? "" : " --facts " + a.facts);
 }
 
 // The commands that wrote into a log folder, one per line of <out>/commands.txt, in order.
@@ -106,6 +108,10 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
                   "DeCo's skills: full interactions (open-closed-open, default) or half (one "
                   "gripper change each: the planned steps' half instructions)")
       ->check(CLI::IsMember({"full", "half"}));
+  cmd->add_option("--facts", args->facts,
+                  "DeCo's scene facts: perceived from the observation (default) or ground-truth "
+                  "read from the simulator (privileged)")
+      ->check(CLI::IsMember({"perceived", "ground-truth"}));
   cmd->add_option("--goal-library", args->options.goal_library,
                   "instruction_library.json of a decomposition: goal poses for the skill monitor "
                   "when the policy predicts none")
@@ -131,6 +137,7 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
                                    : std::vector<bool>{false, true};
     o.runner.chaining.num_poses = args->chaining_poses;
     o.runner.half_interactions = args->granularity == "half";
+    o.runner.facts = *eval::ParseFactsMode(args->facts);  // checked by IsMember
     o.log = args->out_dir / "episodes.jsonl";
     const task::TaskRegistry registry = task::TaskRegistry::Load(
         args->task_dir.empty() ? std::filesystem::path(kTaskDir) : args->task_dir);

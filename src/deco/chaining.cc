@@ -612,9 +612,16 @@ ChainingPlan SkillChainer::PlanWith(const ChainingOptions& options,
 ChainingResult SkillChainer::Chain(motion::KeyframeExecutor& executor,
                                    const std::vector<render::CameraFrame>& frames, const Pose& from,
                                    const Pose& to, const robot::StepObserver& observer) {
-  const mjModel* model = executor.collision_world().model().get();
   const std::vector<int> held =
       executor.GripperOpen() ? std::vector<int>{} : executor.GraspedBodies();
+  return ChainHolding(executor, frames, held, from, to, observer);
+}
+
+ChainingResult SkillChainer::ChainHolding(motion::KeyframeExecutor& executor,
+                                          const std::vector<render::CameraFrame>& frames,
+                                          const std::vector<int>& held, const Pose& from,
+                                          const Pose& to, const robot::StepObserver& observer) {
+  const mjModel* model = executor.collision_world().model().get();
   ChainingOptions options = options_;
   options.reach.shoulder = executor.kinematics().ShoulderPosition();
   ChainingPlan plan = PlanWith(options, frames, RobotAndHeldGeoms(model, held), from, to);

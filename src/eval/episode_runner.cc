@@ -1,5 +1,6 @@
 #include <decobench/config.h>
 #include <decobench/deco/scene_facts.h>
+#include <decobench/deco/scene_perception.h>
 #include <decobench/decompose/atomic_checks.h>
 #include <decobench/eval/episode_runner.h>
 #include <decobench/policy/observation.h>
@@ -61,6 +62,16 @@ std::vector<std::uint8_t> ContactSheet(const std::vector<std::vector<std::uint8_
 
 }  // namespace
 
+const char* FactsModeName(FactsMode mode) {
+  return mode == FactsMode::kGroundTruth ? "ground-truth" : "perceived";
+}
+
+std::optional<FactsMode> ParseFactsMode(const std::string& name) {
+  if (name == "perceived") return FactsMode::kPerceived;
+  if (name == "ground-truth") return FactsMode::kGroundTruth;
+  return std::nullopt;
+}
+
 struct EpisodeRunner::Impl {
   const task::TaskRegistry& registry;
   const task::TaskSpec& spec;
@@ -75,10 +86,12 @@ struct EpisodeRunner::Impl {
   policy::ObservationSource source;
   std::unique_ptr<policy::Policy> policy;
   deco::SkillChainer chainer;
+  deco::ScenePerception perception;  // the episode's perceived facts (FactsMode::kPerceived)
   std::unique_ptr<decompose::AtomicChecks> goal_frames;  // made when a library goal is needed
   std::filesystem::path frames_dir;                     // "" = no pictures
   std::vector<std::vector<std::uint8_t>> frames;        // front camera at each keyframe
   int frame_width = 0, frame_height = 0;
+  bool perceiving = false;  // this episode's DeCo reads perceived facts
 
   Impl(const task::TaskRegistry& registry_in, const task::TaskSpec& spec_in,
        const deco::InstructionLibrary& library_in, const PolicyFactory& make_policy,
@@ -99,7 +112,8 @@ struct EpisodeRunner::Impl {
                  for (auto& c : cameras) c.width = c.height = options.image_size;
                  return cameras;
                }()),
-        chainer({}, options.chaining) {
+        chainer({}, options.chaining),
+        perception(deco::SegmentationLabels::FromModel(model_in->get())) {
     policy = make_policy(sim);
     if (!policy) throw std::invalid_argument("EpisodeRunner: the policy factory returned null");
     if (options.deco && planner == nullptr) {
@@ -113,6 +127,7 @@ struct EpisodeRunner::Impl {
   policy::Observation Capture(bool cameras_needed = false) {
     const bool cameras = cameras_needed || policy->UsesImages() || !frames_dir.empty();
     policy::Observation obs = source.Capture(cameras);
+    if (perceiving && cameras) perception.Update(obs);
     if (!frames_dir.empty() && !obs.cameras.empty() && !obs.cameras[0].rgb.empty()) {
       frames.push_back(obs.cameras[0].rgb);
       frame_width = obs.cameras[0].width;
@@ -201,6 +216,16 @@ struct EpisodeRunner::Impl {
     return "";
   }
 
+  std::string deco_facts_name() const { return FactsModeName(options.facts); }
+
+  // The body the perception last saw in the gripper, for chaining's cost map.
+  std::vector<int> PerceivedHeldBodies() const {
+    const std::string& held = perception.facts().held_object;
+    if (held.empty()) return {};
+    const int body = mj_name2id(model->get(), mjOBJ_BODY, held.c_str());
+    return body >= 0 ? std::vector<int>{body} : std::vector<int>{};
+  }
+
   // DeCo's scheduler: every planned skill in order, each until the monitor says it is complete.
   void RunPlan(const std::vector<deco::PlannedStep>& steps, EpisodeRecord& record) {
     for (size_t i = 0; i < steps.size(); ++i) {
@@ -227,7 +252,10 @@ struct EpisodeRunner::Impl {
         // keyframe (its start pose), through K collision-free poses of the cost map's path.
         if (chaining) {
           const deco::ChainingResult chained =
-              chainer.Chain(executor, obs.cameras, executor.TcpPose(), reply.action.tcp_pose);
+              perceiving ? chainer.ChainHolding(executor, obs.cameras, PerceivedHeldBodies(),
+                                                executor.TcpPose(), reply.action.tcp_pose)
+                         : chainer.Chain(executor, obs.cameras, executor.TcpPose(),
+                                         reply.action.tcp_pose);
           if (!chained.ok()) {
             why = fmt::format("chaining_failed: {}", chained.message);
             break;
@@ -306,6 +334,9 @@ struct EpisodeRunner::Impl {
     record.instruction = instruction;
     record.policy = policy->Name();
     record.deco = options.deco;
+    record.facts = options.deco ? deco_facts_name() : "";
+    perceiving = options.deco && options.facts == FactsMode::kPerceived;
+    perception.Reset(instruction);
 
     bound.ApplyInitialState(sim, variation, init_seed);
     executor.ResetToSimulation();
@@ -319,8 +350,9 @@ struct EpisodeRunner::Impl {
       record.planner = planner->Name();
       for (int attempt = 0; attempt <= options.max_replans; ++attempt) {
         deco::PlannerObservation observation;
-        observation.facts = deco::SceneFactsFromSimulation(sim);
-        const policy::Observation obs = Capture(/*cameras_needed=*/true);
+        const policy::Observation obs = Capture(/*cameras_needed=*/true);  // perceives it
+        observation.facts =
+            perceiving ? perception.facts() : deco::SceneFactsFromSimulation(sim);
         for (const render::CameraFrame& frame : obs.cameras) {
           observation.images.push_back({frame.name, frame.width, frame.height, frame.rgb});
         }

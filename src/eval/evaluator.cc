@@ -145,7 +145,8 @@ EvalSummary RunEvaluation(const task::TaskRegistry& registry, const EvalOptions&
       for (int s = 0; s < options.seeds; ++s) {
         for (int k = 0; k < options.episodes; ++k) {
           const EvalJob job{static_cast<int>(t), deco, options.first_seed + s, k};
-          if (done.count(EpisodeKey(label, options.variant, deco, tasks[t], job.seed, k))) {
+          if (done.count(EpisodeKey(label, options.variant, deco, tasks[t], job.seed, k,
+                                    FactsModeName(options.runner.facts)))) {
             ++summary.skipped;
           } else {
             grid.push_back(job);

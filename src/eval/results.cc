@@ -109,6 +109,7 @@ void to_json(json& j, const EpisodeRecord& r) {
            {"variant", r.variant},
            {"deco", r.deco},
            {"planner", r.planner},
+           {"facts", r.facts},
            {"plan", r.plan},
            {"skills", r.skills},
            {"success", r.success},
@@ -139,6 +140,8 @@ void from_json(const json& j, EpisodeRecord& r) {
   Field(j, "deco", r.deco);
   Field(j, "planner", r.planner);
   Field(j, "plan", r.plan);
+  r.facts = r.deco ? "ground-truth" : "";  // what logs without the field used
+  OptionalField(j, "facts", r.facts);
   OptionalField(j, "replans", r.replans);
   auto skills = j.find("skills");
   if (skills == j.end() || !skills->is_array()) {
@@ -160,13 +163,16 @@ void from_json(const json& j, EpisodeRecord& r) {
 }
 
 std::string EpisodeKey(const std::string& policy, const std::string& variant, bool deco,
-                       const std::string& task, std::uint64_t eval_seed, int episode) {
+                       const std::string& task, std::uint64_t eval_seed, int episode,
+                       const std::string& facts) {
   // JSON-quoting the strings keeps the key unambiguous whatever characters they hold.
-  return Dump(json::array({policy, variant, deco, task, eval_seed, episode}));
+  json key = json::array({policy, variant, deco, task, eval_seed, episode});
+  if (deco) key.push_back(facts);
+  return Dump(key);
 }
 
 std::string EpisodeKey(const EpisodeRecord& r) {
-  return EpisodeKey(r.policy, r.variant, r.deco, r.task, r.eval_seed, r.episode);
+  return EpisodeKey(r.policy, r.variant, r.deco, r.task, r.eval_seed, r.episode, r.facts);
 }
 
 // ---- JsonlLog --------------------------------------------------------------------------------
@@ -303,6 +309,7 @@ std::set<std::string> CompletedKeys(const std::vector<EpisodeRecord>& records) {
 std::string ConfigSummary::Label() const {
   std::string label = deco ? policy + " + DeCo" : policy;
   if (!variant.empty()) label += fmt::format(" ({})", variant);
+  if (deco && facts == "ground-truth") label += " [ground-truth facts]";
   return label;
 }
 
@@ -361,13 +368,15 @@ Average AverageOver(const ConfigSummary& config, const std::vector<std::string>&
 Aggregation Aggregate(const std::vector<EpisodeRecord>& records) {
   std::map<std::string, size_t> last;  // episode key -> index of its last record
   for (size_t i = 0; i < records.size(); ++i) last[EpisodeKey(records[i])] = i;
-  std::map<std::tuple<std::string, std::string, bool>, ConfigSummary> configs;
+  std::map<std::tuple<std::string, std::string, bool, std::string>, ConfigSummary> configs;
   for (const auto& [key, index] : last) {
     const EpisodeRecord& r = records[index];
-    ConfigSummary& c = configs[{r.policy, r.variant, r.deco}];
+    const std::string facts = r.deco ? r.facts : "";
+    ConfigSummary& c = configs[{r.policy, r.variant, r.deco, facts}];
     c.policy = r.policy;
     c.variant = r.variant;
     c.deco = r.deco;
+    c.facts = facts;
     TaskSummary& t = c.tasks[r.task];
     t.task = r.task;
     t.kind = r.kind;
@@ -530,11 +539,34 @@ std::string PaperAverageLabel(const std::vector<std::string>& paper_rows) {
                      paper_rows.size() == 1 ? "" : "s");
 }
 
+namespace {
+
+// Which scene facts DeCo's columns planned from, e.g. "DeCo's scene facts: perceived from the
+// observation"; "" when no column has DeCo.
+std::string FactsNote(const Aggregation& aggregation) {
+  std::set<std::string> modes;
+  for (const ConfigSummary& c : aggregation.configs) {
+    if (c.deco) modes.insert(c.facts);
+  }
+  std::string note;
+  for (const std::string& m : modes) {
+    note += note.empty() ? "DeCo's scene facts: " : "; ";
+    note += m == "perceived" ? "perceived from the observation (cameras and proprioception)"
+            : m == "ground-truth"
+                ? "ground truth read from the simulator (privileged; columns marked so)"
+                : m;
+  }
+  return note;
+}
+
+}  // namespace
+
 std::string MarkdownTable(const Aggregation& aggregation, const TableOptions& options) {
   const std::vector<std::string> rows = Rows(aggregation, options);
   const std::vector<std::string> paper_rows = PaperRows(rows, options);
   std::string out;
   if (!options.title.empty()) out += fmt::format("# {}\n\n", OneLine(options.title));
+  if (const std::string note = FactsNote(aggregation); !note.empty()) out += note + ".\n\n";
   out += fmt::format("Produced by `{}`. ", OneLine(options.created_by));
   out +=
       "Success rate in %: mean ± standard deviation over evaluation seeds (population std, as "
@@ -582,6 +614,7 @@ std::string CsvTable(const Aggregation& aggregation, const TableOptions& options
   const std::vector<std::string> rows = Rows(aggregation, options);
   std::string out = fmt::format("# produced by: {}\n", OneLine(options.created_by));
   if (!options.title.empty()) out += fmt::format("# {}\n", OneLine(options.title));
+  if (const std::string note = FactsNote(aggregation); !note.empty()) out += "# " + note + "\n";
   out += "task";
   for (const ConfigSummary& c : aggregation.configs) {
     for (const char* column : {"mean", "std", "episodes"}) {
@@ -620,6 +653,7 @@ std::string LatexTable(const Aggregation& aggregation, const TableOptions& optio
   const std::vector<std::string> rows = Rows(aggregation, options);
   std::string out = fmt::format("% Produced by: {}\n", OneLine(options.created_by));
   if (!options.title.empty()) out += fmt::format("% {}\n", OneLine(options.title));
+  if (const std::string note = FactsNote(aggregation); !note.empty()) out += "% " + note + "\n";
   out += "% Success rate in %: mean and population std over evaluation seeds.\n";
   out += fmt::format("\\begin{{tabular}}{{l{}}}\n\\toprule\n",
                      std::string(aggregation.configs.size(), 'c'));

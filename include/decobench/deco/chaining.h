@@ -207,6 +207,12 @@ class SkillChainer {
   ChainingResult Chain(motion::KeyframeExecutor& executor,
                        const std::vector<render::CameraFrame>& frames, const Pose& from,
                        const Pose& to, const robot::StepObserver& observer = nullptr);
+  // Chain() with the held bodies given (e.g. perceived from the observation) instead of read
+  // from the executor's finger contacts.
+  ChainingResult ChainHolding(motion::KeyframeExecutor& executor,
+                              const std::vector<render::CameraFrame>& frames,
+                              const std::vector<int>& held_bodies, const Pose& from,
+                              const Pose& to, const robot::StepObserver& observer = nullptr);
 
   // The cost map of the last Plan() (for inspection and plots).
   CostMap& cost_map() { return map_; }

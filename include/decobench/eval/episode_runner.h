@@ -17,12 +17,25 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace decobench::eval {
 
+// Where DeCo's planner and chaining get the scene facts from.
+enum class FactsMode {
+  kPerceived,    // from the observation (deco::ScenePerception): the default
+  kGroundTruth,  // from the simulator's state (deco::SceneFactsFromSimulation): privileged
+};
+// "perceived" or "ground-truth" (the --facts values and the records' "facts" field).
+const char* FactsModeName(FactsMode mode);
+// The mode named `name`, or nullopt for any other word.
+std::optional<FactsMode> ParseFactsMode(const std::string& name);
+
 struct RunnerOptions {
   bool deco = true;
+  // DeCo's scene facts for planning and for chaining's held-object exclusion.
+  FactsMode facts = FactsMode::kPerceived;
   // DeCo: keyframes a skill may take before it is declared stuck (budget_exhausted).
   int skill_keyframe_budget = 20;
   // Policy alone: keyframes per step of the task's reference chain (the policy is not told the

@@ -48,6 +48,9 @@ struct EpisodeRecord {
   std::string variant;            // free label of the configuration (e.g. "K=0"); "" by default
   bool deco = false;              // DeCo on (planner + scheduler + chaining) or off
   std::string planner;            // planner backend name ("" when DeCo is off)
+  // DeCo's scene facts: "perceived" or "ground-truth" ("" when DeCo is off; logs written before
+  // the field existed read as "ground-truth", which they used).
+  std::string facts = "perceived";
   std::vector<std::string> plan;  // the planned atomic instructions (empty when DeCo is off)
   int replans = 0;                // times DeCo re-planned after a failed skill (off by default)
   std::vector<SkillOutcome> skills;
@@ -66,10 +69,12 @@ void to_json(nlohmann::json& j, const EpisodeRecord& r);
 // std::invalid_argument naming the field.
 void from_json(const nlohmann::json& j, EpisodeRecord& r);
 
-// The identity of an episode in an evaluation: policy, variant, deco, task, eval seed, episode.
+// The identity of an episode in an evaluation: policy, variant, deco, task, eval seed, episode
+// and, with DeCo, its scene facts.
 std::string EpisodeKey(const EpisodeRecord& record);
 std::string EpisodeKey(const std::string& policy, const std::string& variant, bool deco,
-                       const std::string& task, std::uint64_t eval_seed, int episode);
+                       const std::string& task, std::uint64_t eval_seed, int episode,
+                       const std::string& facts = "perceived");
 
 // Appends records to a JSON-lines file, one line per record, each written with a single write()
 // and made durable with fsync before Append returns. At open, an unterminated last line left by
@@ -131,12 +136,13 @@ struct ConfigSummary {
   std::string policy;
   std::string variant;
   bool deco = false;
+  std::string facts;  // DeCo's scene facts ("" when DeCo is off)
   std::map<std::string, TaskSummary> tasks;  // by task id
   double average = 0.0;  // mean over its tasks of their mean (the paper's "Avg.")
   // Population std over seeds of the per-seed average over tasks; seeds that some task lacks
   // are left out (0 when no seed is shared by every task).
   double average_std = 0.0;
-  // "oracle", "oracle + DeCo", "oracle + DeCo (K=0)".
+  // "oracle", "oracle + DeCo", "oracle + DeCo (K=0)", "oracle + DeCo [ground-truth facts]".
   std::string Label() const;
 };
 

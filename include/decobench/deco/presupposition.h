@@ -1,0 +1,22 @@
+// What an instruction presupposes about objects a camera cannot see: "take the block out of the
+// top drawer" presupposes a block in the top drawer. Scene perception uses it for objects the
+// first observation of an episode does not show (a block in a closed drawer).
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace decobench::deco {
+
+// Where the instruction presupposes objects to be. An object phrase refers first to the `seen`
+// objects of its noun ("the block" with a block in view is that block; "the block" again is the
+// same one); what it needs beyond them comes from `unseen` (in order) and is placed at the
+// phrase's source ("out of the top drawer", "from it", "the block in the top drawer" with a
+// destination), else at the drawer mentioned last ("open the top drawer, take the block out").
+// Returns object → place; empty when the instruction does not parse.
+std::map<std::string, std::string> PresupposedPlaces(const std::string& instruction,
+                                                     const std::vector<std::string>& seen,
+                                                     const std::vector<std::string>& unseen);
+
+}  // namespace decobench::deco

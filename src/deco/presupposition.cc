@@ -1,0 +1,130 @@
+#include <decobench/deco/instruction_parser.h>
+#include <decobench/deco/presupposition.h>
+#include <decobench/deco/scene_facts.h>
+#include <decobench/deco/skill_model.h>
+
+#include <algorithm>
+#include <set>
+
+namespace decobench::deco {
+namespace {
+
+// Whether body `body` is one of the things `noun` (a parser noun) names.
+bool NounFits(const std::string& noun, const std::string& body) {
+  if (noun == "block") return IsBlock(body);
+  if (noun == "strawberry jello") return IsJelloBox(body);
+  if (noun == "box") return IsJelloBox(body) || IsGrocery(body);
+  if (noun == "broom") return IsBroom(body);
+  if (noun == "rubbish") return IsRubbish(body);
+  return noun == body;  // spam, sugar
+}
+
+// The places a location phrase names; "it" is the drawer mentioned last.
+std::vector<std::string> PlacesOf(const EntityPhrase& location, const std::string& last_drawer) {
+  std::vector<std::string> places;
+  switch (location.kind) {
+    case EntityPhrase::Kind::kDrawer:
+      for (const std::string& drawer : location.drawers) places.push_back(DrawerPlace(drawer));
+      break;
+    case EntityPhrase::Kind::kPlace:
+      places.push_back(location.place == "chest" ? kPlaceChestTop : location.place);
+      break;
+    case EntityPhrase::Kind::kIt:
+      if (!last_drawer.empty()) places.push_back(last_drawer);
+      break;
+    default:
+      break;
+  }
+  return places;
+}
+
+// How many objects a phrase asks for; 0 means every candidate.
+int CountOf(const EntityPhrase& phrase) {
+  using Q = EntityPhrase::Quantity;
+  if (phrase.quantity == Q::kCount) return phrase.count;
+  if (phrase.quantity == Q::kAll) return phrase.count;
+  return phrase.plural ? 0 : 1;
+}
+
+}  // namespace
+
+std::map<std::string, std::string> PresupposedPlaces(const std::string& instruction,
+                                                     const std::vector<std::string>& seen,
+                                                     const std::vector<std::string>& unseen) {
+  std::map<std::string, std::string> result;
+  const InstructionParse parse = ParseInstruction(instruction);
+  if (!parse.ok) return result;
+  std::vector<std::string> remaining = unseen;
+  std::vector<std::string> visible = seen;  // seen objects not referred to yet
+  std::set<std::string> mentioned;          // nouns named so far
+  std::string last_drawer;                  // place of the drawer mentioned last
+  for (const ClauseParse& clause : parse.clauses) {
+    const bool has_destination = std::any_of(
+        clause.relations.begin(), clause.relations.end(),
+        [](const RelationPhrase& r) { return r.role == RelationPhrase::Role::kDestination; });
+    const bool taking = clause.verb == VerbClass::kTake || clause.verb == VerbClass::kPull;
+    // Source relations of the clause, each with the number of objects before it.
+    std::vector<std::pair<int, std::vector<std::string>>> sources;
+    for (const RelationPhrase& relation : clause.relations) {
+      const bool source = relation.role == RelationPhrase::Role::kSource ||
+                          (relation.role == RelationPhrase::Role::kAmbiguous &&
+                           relation.after_object > 0 && (has_destination || taking));
+      if (!source) continue;
+      std::vector<std::string> places = PlacesOf(relation.location, last_drawer);
+      if (!places.empty()) sources.push_back({relation.after_object, std::move(places)});
+    }
+    for (size_t i = 0; i < clause.objects.size(); ++i) {
+      const EntityPhrase& phrase = clause.objects[i];
+      if (phrase.kind != EntityPhrase::Kind::kObject) continue;
+      // The source right after this object, else the clause's first, else the last drawer.
+      std::vector<std::string> where;
+      for (const auto& [after, places] : sources) {
+        if (after == static_cast<int>(i) + 1) where = places;
+      }
+      // "the block" again is the block named before, unless it comes from somewhere of its own
+      // ("the block out of the top drawer and the block out of the bottom drawer").
+      const bool again = phrase.quantity == EntityPhrase::Quantity::kDefinite && !phrase.plural &&
+                         mentioned.count(phrase.noun) && where.empty();
+      mentioned.insert(phrase.noun);
+      if (again) continue;
+      // Visible objects of the noun are what the phrase refers to first.
+      int count = CountOf(phrase);
+      for (auto it = visible.begin(); it != visible.end() && count != 0 && (count > 0 || true);) {
+        if (!NounFits(phrase.noun, *it)) {
+          ++it;
+          continue;
+        }
+        it = visible.erase(it);
+        if (count > 0 && --count == 0) break;
+      }
+      if (CountOf(phrase) > 0 && count == 0) continue;
+      if (where.empty() && !sources.empty()) where = sources.front().second;
+      if (where.empty() && !last_drawer.empty()) where = {last_drawer};
+      if (where.empty()) continue;
+      int assigned = 0;
+      for (auto it = remaining.begin();
+           it != remaining.end() && (count == 0 || assigned < count);) {
+        if (!NounFits(phrase.noun, *it)) {
+          ++it;
+          continue;
+        }
+        result[*it] = where[std::min<size_t>(assigned, where.size() - 1)];
+        ++assigned;
+        it = remaining.erase(it);
+      }
+    }
+    // Drawers this clause mentions become "the drawer" / "it" of the next ones.
+    for (const EntityPhrase& phrase : clause.objects) {
+      if (phrase.kind == EntityPhrase::Kind::kDrawer && phrase.drawers.size() == 1)
+        last_drawer = DrawerPlace(phrase.drawers.front());
+    }
+    for (const RelationPhrase& relation : clause.relations) {
+      if (relation.location.kind == EntityPhrase::Kind::kDrawer &&
+          relation.location.drawers.size() == 1)
+        last_drawer = DrawerPlace(relation.location.drawers.front());
+    }
+  }
+  return result;
+}
+
+}  // namespace decobench::deco

@@ -1,0 +1,191 @@
+// Scene facts from the observation: for every task variation of the registry, the perceived facts
+// of the seeded initial state equal the simulator's; an object seen in an open drawer stays known
+// inside it after the drawer is closed; a scripted grasp is perceived as held; the map matches the
+// assets; the instruction's presupposition places hidden objects.
+#include <decobench/config.h>
+#include <decobench/deco/facts_agreement.h>
+#include <decobench/deco/instruction_parser.h>
+#include <decobench/deco/scene_facts.h>
+#include <decobench/deco/scene_perception.h>
+#include <decobench/deco/skill_model.h>
+#include <decobench/demo/primitives.h>
+#include <decobench/motion/keyframe_executor.h>
+#include <decobench/policy/observation.h>
+#include <decobench/render/renderer.h>
+#include <decobench/task/task_spec.h>
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "../support/shipped.h"
+
+namespace decobench::deco {
+namespace {
+
+const task::TaskRegistry& Registry() { return test::ShippedRegistry(); }
+
+// A task's scene with a renderer and an observation source at the evaluator's 128 x 128.
+struct Scene {
+  explicit Scene(const task::TaskSpec& spec)
+      : bound(spec, task::LoadSceneModel(spec, kAssetDir)),
+        sim(bound.model()),
+        renderer(bound.model()),
+        source(sim, &renderer, render::RlbenchCameras(128, 128)),
+        perception(SegmentationLabels::FromModel(bound.model()->get())) {}
+  policy::Observation Observe() {
+    sim.Forward();
+    return source.Capture(true);
+  }
+  task::BoundTask bound;
+  sim::Simulation sim;
+  render::Renderer renderer;
+  policy::ObservationSource source;
+  ScenePerception perception;
+};
+
+std::string Describe(const FactsComparison& c) {
+  std::string out;
+  for (const FactDisagreement& d : c.disagreements) out += "\n  " + d.detail;
+  return out;
+}
+
+TEST(ScenePerceptionTest, InitialStateOfEveryTaskVariationIsPerceivedAsTheSimulatorHasIt) {
+  int states = 0, facts = 0, hidden_unparsed = 0;
+  for (const task::TaskSpec& spec : Registry().tasks()) {
+    Scene scene(spec);
+    for (int v = 0; v < spec.num_variations(); ++v) {
+      for (std::uint64_t seed : {1000u, 1001u}) {
+        SCOPED_TRACE(fmt::format("{}/{} seed {}", spec.id, spec.variations[v].name, seed));
+        scene.bound.ApplyInitialState(scene.sim, v, seed);
+        const policy::Observation obs = scene.Observe();
+        scene.perception.Reset(spec.Instructions(v).front());
+        const SceneFacts perceived = scene.perception.Update(obs);
+        const SceneFacts truth = SceneFactsFromSimulation(scene.sim);
+        FactsComparison c = CompareFacts(perceived, truth);
+        // The one documented exception: a block hidden in a closed drawer that the instruction
+        // cannot presuppose because the planner's parser does not understand it (the source
+        // task's "take the item out of ..."): perception reports it not seen.
+        if (!ParseInstruction(spec.Instructions(v).front()).ok) {
+          hidden_unparsed += std::erase_if(c.disagreements, [&](const FactDisagreement& d) {
+            return d.category.rfind("place drawer:", 0) == 0 &&
+                   d.category.find("-> not perceived") != std::string::npos;
+          });
+        }
+        EXPECT_TRUE(c.disagreements.empty())
+            << "perceived: " << DescribeFacts(perceived) << "\ntruth:     " << DescribeFacts(truth)
+            << Describe(c);
+        ++states;
+        facts += c.facts;
+      }
+    }
+  }
+  EXPECT_GT(states, 50);
+  EXPECT_GT(facts, 300);
+  EXPECT_LE(hidden_unparsed, 12);  // take_item_out_of_drawer's six variations x two seeds
+}
+
+// A block seen in an open drawer stays known inside it when the drawer is then closed (the
+// cameras no longer see it); without the earlier view it would not be known at all.
+TEST(ScenePerceptionTest, BlockSeenInAnOpenDrawerIsRememberedAfterTheDrawerCloses) {
+  const task::TaskSpec& spec = Registry().Get("take_out_of_opened_drawer");
+  Scene scene(spec);
+  const int v = spec.VariationIndex("top");
+  scene.bound.ApplyInitialState(scene.sim, v, 1000);
+  scene.perception.Reset();  // no instruction: nothing presupposed
+  SceneFacts facts = scene.perception.Update(scene.Observe());
+  ASSERT_EQ(facts.object_place.at("block_a"), "drawer:top") << DescribeFacts(facts);
+  EXPECT_EQ(scene.perception.sources().at("block_a"), FactSource::kSeen);
+  EXPECT_EQ(DrawerStateOf(facts.drawer_opening.at("top")), DrawerState::kOpen);
+
+  // Close the drawer (the block rides in it) and look again.
+  const sim::Model& model = scene.sim.model();
+  scene.sim.d()->qpos[scene.sim.m()->jnt_qposadr[model.FindId(mjOBJ_JOINT, "drawer_top_joint")]] =
+      0.0;
+  const int block_joint = scene.sim.m()->body_jntadr[model.FindId(mjOBJ_BODY, "block_a")];
+  // The block's world x moves with the drawer: along the chest's +x axis by -0.24.
+  const Pose chest = demo::BodyPose(scene.sim, "chest");
+  const Eigen::Vector3d back = chest.orientation * Eigen::Vector3d(-0.24, 0, 0);
+  double* block_qpos = scene.sim.d()->qpos + scene.sim.m()->jnt_qposadr[block_joint];
+  for (int k = 0; k < 3; ++k) block_qpos[k] += back[k];
+  const policy::Observation closed = scene.Observe();
+  ASSERT_EQ(SceneFactsFromSimulation(scene.sim).object_place.at("block_a"), "drawer:top");
+  // The closed drawer hides the block from every camera.
+  EXPECT_FALSE(
+      SceneFactsFromObservation(closed, scene.perception.labels()).object_place.count("block_a"));
+  facts = scene.perception.Update(closed);
+  EXPECT_EQ(DrawerStateOf(facts.drawer_opening.at("top")), DrawerState::kClosed);
+  EXPECT_EQ(facts.object_place.at("block_a"), "drawer:top") << DescribeFacts(facts);
+  EXPECT_EQ(scene.perception.sources().at("block_a"), FactSource::kRemembered);
+  // A new episode forgets it.
+  scene.perception.Reset();
+  EXPECT_FALSE(scene.perception.Update(closed).object_place.count("block_a"));
+}
+
+// A block hidden in a closed drawer from the start is placed by the instruction's presupposition
+// and by nothing else.
+TEST(ScenePerceptionTest, HiddenBlockIsPlacedByTheInstructionsPresupposition) {
+  const task::TaskSpec& spec = Registry().Get("take_out_and_close");
+  Scene scene(spec);
+  const int v = spec.VariationIndex("middle");
+  scene.bound.ApplyInitialState(scene.sim, v, 1003);
+  const policy::Observation obs = scene.Observe();
+  scene.perception.Reset();
+  EXPECT_FALSE(scene.perception.Update(obs).object_place.count("block_a"));
+  scene.perception.Reset("get the block out of the middle drawer, put it on top of the chest");
+  const SceneFacts facts = scene.perception.Update(obs);
+  EXPECT_EQ(facts.object_place.at("block_a"), "drawer:middle");
+  EXPECT_EQ(scene.perception.sources().at("block_a"), FactSource::kPresupposed);
+  EXPECT_FALSE(facts.object_place.count("block_b"));  // parked and not presupposed
+}
+
+TEST(PresupposedPlacesTest, ObjectPhrasesReferToSeenObjectsFirstThenToHiddenOnes) {
+  const std::vector<std::string> none;
+  const std::vector<std::string> blocks = {"block_a", "block_b"};
+  EXPECT_EQ(
+      PresupposedPlaces("take two blocks out of the top drawer", none, blocks),
+      (std::map<std::string, std::string>{{"block_a", "drawer:top"}, {"block_b", "drawer:top"}}));
+  EXPECT_EQ(PresupposedPlaces("move the blocks from the middle and the bottom drawers onto the "
+                              "top of the chest",
+                              none, blocks),
+            (std::map<std::string, std::string>{{"block_a", "drawer:middle"},
+                                                {"block_b", "drawer:bottom"}}));
+  EXPECT_EQ(PresupposedPlaces("open the top drawer, take the block out and place the block on "
+                              "the drawer's surface",
+                              none, blocks),
+            (std::map<std::string, std::string>{{"block_a", "drawer:top"}}));
+  // A block in view is "the block": nothing is presupposed.
+  EXPECT_TRUE(
+      PresupposedPlaces("open the top drawer and put the block in it", {"block_a"}, {"block_b"})
+          .empty());
+  EXPECT_TRUE(PresupposedPlaces("xyzzy the block", none, blocks).empty());
+}
+
+// After a scripted top-down grasp and lift, the rubbish between the closed fingers is held; with
+// the gripper open again it is not.
+TEST(ScenePerceptionTest, ScriptedGraspIsPerceivedAsHeld) {
+  const task::TaskSpec& spec = Registry().Get("rubbish_in_dustpan");
+  Scene scene(spec);
+  scene.bound.ApplyInitialState(scene.sim, 0, 1000);
+  motion::KeyframeExecutor executor(scene.sim);
+  executor.ResetToSimulation();
+  executor.Idle(150);
+  const Pose block = demo::BodyPose(scene.sim, "rubbish");
+  const Eigen::Quaterniond down = demo::TopDown(demo::Yaw(block));
+  const Eigen::Vector3d above = block.position + Eigen::Vector3d(0, 0, 0.10);
+  const motion::ExecutionResult approach = executor.Execute({Pose{above, down}, true});
+  ASSERT_TRUE(approach.ok()) << approach.message;
+  ASSERT_TRUE(executor.Execute({Pose{block.position, down}, true, true}).ok());
+  executor.Execute({Pose{block.position, down}, false, true});
+  ASSERT_TRUE(executor.Execute({Pose{above, down}, false, true}).ok());
+  ASSERT_EQ(SceneFactsFromSimulation(scene.sim).held_object, "rubbish");
+  scene.perception.Reset();
+  const policy::Observation holding = scene.source.Capture(true);
+  EXPECT_EQ(scene.perception.Update(holding).held_object, "rubbish")
+      << "opening " << holding.gripper_open_amount;
+  executor.Execute({Pose{above, down}, true, true});
+  EXPECT_EQ(scene.perception.Update(scene.source.Capture(true)).held_object, "");
+}
+
+}  // namespace
+}  // namespace decobench::deco
