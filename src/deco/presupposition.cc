@@ -50,7 +50,8 @@ int CountOf(const EntityPhrase& phrase) {
 
 std::map<std::string, std::string> PresupposedPlaces(const std::string& instruction,
                                                      const std::vector<std::string>& seen,
-                                                     const std::vector<std::string>& unseen) {
+                                                     const std::vector<std::string>& unseen,
+                                                     const std::vector<std::string>& hiding) {
   std::map<std::string, std::string> result;
   const InstructionParse parse = ParseInstruction(instruction);
   if (!parse.ok) return result;
@@ -87,19 +88,24 @@ std::map<std::string, std::string> PresupposedPlaces(const std::string& instruct
                          mentioned.count(phrase.noun) && where.empty();
       mentioned.insert(phrase.noun);
       if (again) continue;
-      // Visible objects of the noun are what the phrase refers to first.
-      int count = CountOf(phrase);
-      for (auto it = visible.begin(); it != visible.end() && count != 0 && (count > 0 || true);) {
+      // Visible objects of the noun are what the phrase refers to first ("the blocks" with
+      // blocks in view are those).
+      const int wanted = CountOf(phrase);
+      int count = wanted;
+      bool any_visible = false;
+      for (auto it = visible.begin(); it != visible.end();) {
         if (!NounFits(phrase.noun, *it)) {
           ++it;
           continue;
         }
+        any_visible = true;
         it = visible.erase(it);
-        if (count > 0 && --count == 0) break;
+        if (wanted > 0 && --count == 0) break;
       }
-      if (CountOf(phrase) > 0 && count == 0) continue;
+      if (wanted > 0 ? count == 0 : any_visible) continue;
       if (where.empty() && !sources.empty()) where = sources.front().second;
       if (where.empty() && !last_drawer.empty()) where = {last_drawer};
+      if (where.empty() && hiding.size() == 1) where = hiding;
       if (where.empty()) continue;
       int assigned = 0;
       for (auto it = remaining.begin();
@@ -111,6 +117,17 @@ std::map<std::string, std::string> PresupposedPlaces(const std::string& instruct
         result[*it] = where[std::min<size_t>(assigned, where.size() - 1)];
         ++assigned;
         it = remaining.erase(it);
+      }
+    }
+    // Sweeping needs a broom: one nobody sees is in the one place that could hide it.
+    if (clause.verb == VerbClass::kSweep && hiding.size() == 1 &&
+        std::none_of(seen.begin(), seen.end(), IsBroom) &&
+        std::none_of(result.begin(), result.end(),
+                     [](const auto& r) { return IsBroom(r.first); })) {
+      auto broom = std::find_if(remaining.begin(), remaining.end(), IsBroom);
+      if (broom != remaining.end()) {
+        result[*broom] = hiding.front();
+        remaining.erase(broom);
       }
     }
     // Drawers this clause mentions become "the drawer" / "it" of the next ones.

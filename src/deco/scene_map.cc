@@ -121,6 +121,16 @@ SceneMap SceneMap::Load(const std::filesystem::path& path) {
     map.fixtures[name] = std::move(fixture);
   }
   map.world_regions = Regions(Field(root, "world_regions", file), file + ": world_regions");
+  if (root.contains("occluded_places")) {
+    const json& occluded = root.at("occluded_places");
+    if (!occluded.is_array())
+      throw std::invalid_argument(file + ": occluded_places: expected an array");
+    for (const json& place : occluded) {
+      if (!place.is_string())
+        throw std::invalid_argument(file + ": occluded_places: expected strings");
+      map.occluded_places.push_back(place.get<std::string>());
+    }
+  }
   const json& order = Field(root, "place_order", file);
   if (!order.is_array()) throw std::invalid_argument(file + ": place_order: expected an array");
   for (const json& place : order) {

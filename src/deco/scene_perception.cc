@@ -1,5 +1,6 @@
 #include <decobench/deco/scene_facts.h>
 #include <decobench/deco/scene_perception.h>
+#include <decobench/deco/skill_model.h>
 #include <fmt/format.h>
 
 #include <Eigen/Dense>
@@ -119,10 +120,21 @@ PlanarPose FitFixture(const std::vector<FitPoint>& all, double z0, int max_point
                       const std::optional<PlanarPose>& previous, Prefer&& prefer) {
   const std::vector<FitPoint> points = Subsample(all, max_points);
   if (previous) return RefinePose(points, *previous, z0, 20);
+  // Eight headings on a quarter of the points, then the best ones refined on all of them.
+  const std::vector<FitPoint> coarse = Subsample(points, std::max(40, max_points / 4));
   std::vector<std::pair<double, PlanarPose>> fits;
   for (int k = 0; k < 8; ++k) {
-    const PlanarPose pose = RefinePose(points, CentredAt(points, k * M_PI / 4.0), z0, 25);
-    fits.push_back({FitCost(points, pose, z0), pose});
+    const PlanarPose pose = RefinePose(coarse, CentredAt(coarse, k * M_PI / 4.0), z0, 12);
+    fits.push_back({FitCost(coarse, pose, z0), pose});
+  }
+  std::sort(fits.begin(), fits.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  // Refine the candidates close to the best coarse fit on every point.
+  const double coarse_best = fits.front().first;
+  for (auto& [cost, pose] : fits) {
+    if (cost > 4.0 * coarse_best + 1e-5 * coarse.size()) break;
+    pose = RefinePose(points, pose, z0, 20);
+    cost = FitCost(points, pose, z0);
   }
   std::sort(fits.begin(), fits.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -450,7 +462,20 @@ SceneFacts ScenePerception::Update(const policy::Observation& observation) {
         seen.push_back(object);
       }
     }
-    for (const auto& [object, place] : PresupposedPlaces(instruction_, seen, unseen)) {
+    // Where an unseen object could hide: a closed drawer, or an occluded place of a fixture in
+    // view (the cupboard's inside).
+    std::vector<std::string> hiding;
+    for (const auto& [drawer, q] : openings_) {
+      if (DrawerStateOf(q) == DrawerState::kClosed) hiding.push_back(DrawerPlace(drawer));
+    }
+    for (const std::string& place : map_.occluded_places) {
+      for (const auto& [name, fixture] : map_.fixtures) {
+        const bool has = std::any_of(fixture.regions.begin(), fixture.regions.end(),
+                                     [&](const MapRegion& r) { return r.place == place; });
+        if (has && fixtures_.count(name)) hiding.push_back(place);
+      }
+    }
+    for (const auto& [object, place] : PresupposedPlaces(instruction_, seen, unseen, hiding)) {
       Track& track = tracks_[object];
       track.place = place;
       track.rest = Eigen::Vector3d(0, 0, z0);  // unknown point; only the place is presupposed

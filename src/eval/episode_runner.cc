@@ -92,6 +92,7 @@ struct EpisodeRunner::Impl {
   std::vector<std::vector<std::uint8_t>> frames;        // front camera at each keyframe
   int frame_width = 0, frame_height = 0;
   bool perceiving = false;  // this episode's DeCo reads perceived facts
+  SkillObserver skill_observer;
 
   Impl(const task::TaskRegistry& registry_in, const task::TaskSpec& spec_in,
        const deco::InstructionLibrary& library_in, const PolicyFactory& make_policy,
@@ -292,6 +293,11 @@ struct EpisodeRunner::Impl {
         record.failure_reason = fmt::format("skill {} ({}): {}", i, steps[i].task, why);
         return;
       }
+      if (skill_observer) {
+        perception.Update(source.Capture(true));
+        skill_observer(static_cast<int>(i), steps[i].task, perception.facts(),
+                       deco::SceneFactsFromSimulation(sim));
+      }
     }
   }
 
@@ -417,6 +423,10 @@ EpisodeRecord EpisodeRunner::Run(int variation, std::uint64_t init_seed,
 }
 
 const sim::Simulation& EpisodeRunner::simulation() const { return impl_->sim; }
+
+void EpisodeRunner::SetSkillObserver(SkillObserver observer) {
+  impl_->skill_observer = std::move(observer);
+}
 
 void EpisodeRunner::SetFramesDirectory(const std::filesystem::path& directory) {
   impl_->frames_dir = directory;

@@ -59,6 +59,32 @@ TEST(EvalCommandTest, TablesStateEveryCommandThatWroteTheLog) {
   EXPECT_THAT(again, Not(HasSubstr("--deco both")));
 }
 
+// --facts: perceived by default, ground-truth on request; each episode records its facts, the two
+// are separate columns (and separate episodes of the log), and the tables name them.
+TEST(EvalCommandTest, FactsOptionIsRecordedPerEpisodeAndNamedInTheTables) {
+  const fs::path dir = fs::path(testing::TempDir()) / "eval_cli_facts";
+  fs::remove_all(dir);
+  const std::string common = "eval --policy oracle --deco on --tasks open_drawer --episodes 1 "
+                             "--seeds 1 --workers 1 --chaining-poses 0 --out " + dir.string() +
+                             " --tables " + (dir / "t").string();
+  const CliRun perceived = Decobench(common);
+  ASSERT_EQ(perceived.exit_code, 0) << perceived.output;
+  const CliRun truth = Decobench(common + " --facts ground-truth");
+  ASSERT_EQ(truth.exit_code, 0) << truth.output;
+  const std::string log = Read(dir / "episodes.jsonl");
+  EXPECT_THAT(log, HasSubstr("\"facts\":\"perceived\""));
+  EXPECT_THAT(log, HasSubstr("\"facts\":\"ground-truth\""));
+  const std::string md = Read(dir / "t_atomic.md");
+  EXPECT_THAT(md, HasSubstr("DeCo's scene facts: "));
+  EXPECT_THAT(md, HasSubstr("perceived from the observation"));
+  EXPECT_THAT(md, HasSubstr("ground truth read from the simulator"));
+  EXPECT_THAT(md, HasSubstr("oracle + DeCo [ground-truth facts]"));
+  EXPECT_THAT(md, HasSubstr("--facts ground-truth"));
+  const CliRun bad = Decobench(common + " --facts oracle");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_THAT(bad.output, HasSubstr("--facts"));
+}
+
 TEST(EvalCommandTest, AnUnknownTaskIsAClearErrorAndWritesNothing) {
   const fs::path dir = fs::path(testing::TempDir()) / "eval_cli_unknown";
   fs::remove_all(dir);

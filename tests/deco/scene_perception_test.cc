@@ -159,6 +159,14 @@ TEST(PresupposedPlacesTest, ObjectPhrasesReferToSeenObjectsFirstThenToHiddenOnes
       PresupposedPlaces("open the top drawer and put the block in it", {"block_a"}, {"block_b"})
           .empty());
   EXPECT_TRUE(PresupposedPlaces("xyzzy the block", none, blocks).empty());
+  // Sweeping needs a broom; one nobody sees is in the only place that could hide it.
+  EXPECT_EQ(PresupposedPlaces("sweep the dirt into the dustpan", none, {"broom"}, {"cupboard"}),
+            (std::map<std::string, std::string>{{"broom", "cupboard"}}));
+  EXPECT_TRUE(PresupposedPlaces("sweep the dirt into the dustpan", none, {"broom"},
+                                {"cupboard", "drawer:top"})
+                  .empty());
+  EXPECT_TRUE(
+      PresupposedPlaces("sweep the dirt into the dustpan", {"broom"}, {}, {"cupboard"}).empty());
 }
 
 // After a scripted top-down grasp and lift, the rubbish between the closed fingers is held; with

@@ -13,10 +13,13 @@ namespace decobench::deco {
 // objects of its noun ("the block" with a block in view is that block; "the block" again is the
 // same one); what it needs beyond them comes from `unseen` (in order) and is placed at the
 // phrase's source ("out of the top drawer", "from it", "the block in the top drawer" with a
-// destination), else at the drawer mentioned last ("open the top drawer, take the block out").
-// Returns object → place; empty when the instruction does not parse.
+// destination), else at the drawer mentioned last ("open the top drawer, take the block out"),
+// else, when the scene has exactly one place that could hide it (`hiding`: closed drawers, the
+// cupboard's unseen inside), there. Sweeping needs a broom: an unseen one goes to the one hiding
+// place too. Returns object → place; empty when the instruction does not parse.
 std::map<std::string, std::string> PresupposedPlaces(const std::string& instruction,
                                                      const std::vector<std::string>& seen,
-                                                     const std::vector<std::string>& unseen);
+                                                     const std::vector<std::string>& unseen,
+                                                     const std::vector<std::string>& hiding = {});
 
 }  // namespace decobench::deco

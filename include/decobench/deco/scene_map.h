@@ -53,6 +53,9 @@ struct SceneMap {
   std::map<std::string, MapFixture> fixtures;
   std::vector<MapRegion> world_regions;  // regions fixed in the world (the table)
   std::vector<std::string> place_order;  // earlier places win where regions overlap
+  // Places whose inside the fixed cameras do not see (the cupboard's interior); with closed
+  // drawers, where an object the instruction needs but nobody sees may be hidden.
+  std::vector<std::string> occluded_places;
 
   // Reads a map file. Throws std::invalid_argument naming the file and the field.
   static SceneMap Load(const std::filesystem::path& path);

@@ -59,6 +59,12 @@ struct RunnerOptions {
   motion::ExecutorOptions executor;
 };
 
+// Called after every completed DeCo skill with the perceived facts of a fresh observation and the
+// simulator's (for measuring perception; see SetSkillObserver).
+using SkillObserver = std::function<void(int skill, const std::string& task,
+                                         const deco::SceneFacts& perceived,
+                                         const deco::SceneFacts& truth)>;
+
 // Builds the policy for one task's simulation (the oracle reads it; other policies ignore it).
 using PolicyFactory = std::function<std::unique_ptr<policy::Policy>(const sim::Simulation& sim)>;
 
@@ -80,6 +86,11 @@ class EpisodeRunner {
   // Saves the front camera at every keyframe of the following episodes as PNGs, plus a contact
   // sheet (sheet.png), into `directory`; an empty path stops saving.
   void SetFramesDirectory(const std::filesystem::path& directory);
+
+  // After every completed skill of the following DeCo episodes, captures an observation, updates
+  // the episode's perception with it and calls `observer`; null stops. The extra observations
+  // change no episode outcome.
+  void SetSkillObserver(SkillObserver observer);
 
   // The simulation episodes run in (e.g. to render a picture of the final state).
   const sim::Simulation& simulation() const;
