@@ -566,12 +566,12 @@ std::string MarkdownTable(const Aggregation& aggregation, const TableOptions& op
   const std::vector<std::string> paper_rows = PaperRows(rows, options);
   std::string out;
   if (!options.title.empty()) out += fmt::format("# {}\n\n", OneLine(options.title));
-  if (const std::string note = FactsNote(aggregation); !note.empty()) out += note + ".\n\n";
   out += fmt::format("Produced by `{}`. ", OneLine(options.created_by));
   out +=
       "Success rate in %: mean ± standard deviation over evaluation seeds (population std, as "
       "the paper reports it); the average is the mean over the tasks shown, its ± the std over "
       "seeds of the per-seed average.\n\n";
+  if (const std::string note = FactsNote(aggregation); !note.empty()) out += note + ".\n\n";
   out += "| task |";
   for (const ConfigSummary& c : aggregation.configs)
     out += fmt::format(" {} |", MarkdownEscape(c.Label()));

@@ -60,6 +60,26 @@ TEST(EpisodeRecordTest, JsonRoundTripKeepsEveryField) {
   EXPECT_EQ(back, r);
 }
 
+// DeCo's scene facts: kept through JSON, "ground-truth" for logs written before the field (they
+// used it), part of the episode's identity and a column of its own in the tables.
+TEST(EpisodeRecordTest, FactsAreRecordedAndSeparateEpisodesAndColumns) {
+  EpisodeRecord r = Full();
+  r.facts = "ground-truth";
+  nlohmann::json j = r;
+  EXPECT_EQ(j.at("facts"), "ground-truth");
+  EXPECT_EQ(nlohmann::json::parse(j.dump()).get<EpisodeRecord>(), r);
+  j.erase("facts");
+  EXPECT_EQ(j.get<EpisodeRecord>().facts, "ground-truth");
+  EpisodeRecord perceived = r;
+  perceived.facts = "perceived";
+  EXPECT_NE(EpisodeKey(r), EpisodeKey(perceived));
+  const Aggregation a = Aggregate({r, perceived});
+  ASSERT_EQ(a.configs.size(), 2u);
+  EXPECT_NE((a.configs[0].Label() + a.configs[1].Label()).find("[ground-truth facts]"),
+            std::string::npos);
+  EXPECT_NE(MarkdownTable(a, {}).find("ground truth read from the simulator"), std::string::npos);
+}
+
 TEST(EpisodeRecordTest, MissingOrMistypedFieldIsNamed) {
   nlohmann::json j = Full();
   j.erase("eval_seed");
@@ -269,6 +289,8 @@ TEST(TablesTest, MarkdownSnapshot) {
             "the average is the mean over the tasks shown, its ± the std over seeds of the "
             "per-seed average.\n"
             "\n"
+            "DeCo's scene facts: perceived from the observation (cameras and proprioception).\n"
+            "\n"
             "| task | oracle | oracle + DeCo |\n"
             "|---|---|---|\n"
             "| Put in & Close | 1.67 ± 2.36 | 98.33 ± 2.36 |\n"
@@ -286,6 +308,7 @@ TEST(TablesTest, CsvSnapshot) {
   EXPECT_EQ(CsvTable(Aggregate(HandMade()), o),
             "# produced by: decobench eval --policy oracle --deco on\n"
             "# Table II: long-horizon tasks\n"
+            "# DeCo's scene facts: perceived from the observation (cameras and proprioception)\n"
             "task,oracle mean,oracle std,oracle episodes,oracle + DeCo mean,oracle + DeCo std,"
             "oracle + DeCo episodes\n"
             "Put in & Close,1.67,2.36,60,98.33,2.36,60\n"
@@ -300,6 +323,7 @@ TEST(TablesTest, LatexSnapshot) {
   EXPECT_EQ(LatexTable(Aggregate(HandMade()), o),
             "% Produced by: decobench eval --policy oracle --deco on\n"
             "% Table II: long-horizon tasks\n"
+            "% DeCo's scene facts: perceived from the observation (cameras and proprioception)\n"
             "% Success rate in %: mean and population std over evaluation seeds.\n"
             "\\begin{tabular}{lcc}\n"
             "\\toprule\n"
