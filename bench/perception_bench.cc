@@ -114,6 +114,7 @@ int main(int argc, char** argv) {
   const deco::InstructionLibrary library = deco::LibraryFromRegistry(registry);
   deco::SymbolicPlanner planner;
   Tally initial, after_skills;
+  std::map<std::string, Tally> by_kind;  // initial states by task kind
   std::vector<double> plan_ms, perceive_ms;
 
   // 1 and 3: initial states.
@@ -144,9 +145,12 @@ int main(int argc, char** argv) {
           perceive_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
           plan_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t0).count());
         }
-        initial.Add(
-            deco::CompareFacts(planner_observation.facts, deco::SceneFactsFromSimulation(sim)),
-            fmt::format("{}/{} seed {}", spec.id, spec.variations[v].name, seed));
+        const deco::FactsComparison comparison =
+            deco::CompareFacts(planner_observation.facts, deco::SceneFactsFromSimulation(sim));
+        const std::string where =
+            fmt::format("{}/{} seed {}", spec.id, spec.variations[v].name, seed);
+        initial.Add(comparison, where);
+        by_kind[task::TaskKindName(spec.kind)].Add(comparison, where);
       }
     }
     std::cerr << fmt::format("{}: {} initial states, {:.2f} % so far\n", spec.id,
@@ -197,6 +201,13 @@ int main(int argc, char** argv) {
   report += initial.Markdown(fmt::format(
       "Initial states: every task variation x {} seeds (1000-{}), settled as the evaluator does",
       seeds, 999 + seeds));
+  report +=
+      "Initial states by task kind:\n\n| kind | states | facts | agree |\n|---|---|---|---|\n";
+  for (const auto& [kind, tally] : by_kind) {
+    report += fmt::format("| {} | {} | {} | {:.2f} % |\n", kind, tally.states, tally.facts,
+                          tally.facts ? 100.0 * tally.agreed / tally.facts : 0.0);
+  }
+  report += "\n";
   report += after_skills.Markdown(fmt::format(
       "After every skill: oracle + DeCo (perceived facts), {} episodes (seed 1000) of every "
       "long-horizon task; {} of {} episodes succeeded",

@@ -168,10 +168,19 @@ double FitOpening(const std::vector<std::pair<Eigen::Vector3d, const MapBox*>>& 
     const double c = cost(q);
     if (c < best_c) best_c = c, best_q = q;
   }
+  // Golden-section search on the bracket around the best scan point.
+  constexpr double kRatio = 0.6180339887498949;
   double a = best_q - 0.005, b = best_q + 0.005;
-  for (int i = 0; i < 30; ++i) {  // golden-section search on the bracket
-    const double m1 = b - 0.618 * (b - a), m2 = a + 0.618 * (b - a);
-    (cost(m1) < cost(m2) ? b : a) = (cost(m1) < cost(m2) ? m2 : m1);
+  double m1 = b - kRatio * (b - a), m2 = a + kRatio * (b - a);
+  double c1 = cost(m1), c2 = cost(m2);
+  for (int i = 0; i < 16; ++i) {
+    if (c1 < c2) {
+      b = m2, m2 = m1, c2 = c1;
+      m1 = b - kRatio * (b - a), c1 = cost(m1);
+    } else {
+      a = m1, m1 = m2, c1 = c2;
+      m2 = a + kRatio * (b - a), c2 = cost(m2);
+    }
   }
   return 0.5 * (a + b);
 }
