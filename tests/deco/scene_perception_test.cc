@@ -16,6 +16,8 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <map>
 
 #include "../support/shipped.h"
@@ -83,6 +85,74 @@ TEST(ScenePerceptionTest, InitialStateOfEveryTaskVariationIsPerceivedAsTheSimula
   EXPECT_GT(states, 50);
   EXPECT_GT(facts, 300);
   EXPECT_LE(hidden_unparsed, 12);  // take_item_out_of_drawer's six variations x two seeds
+}
+
+// The map (given as data) describes the shipped assets: every part and region of every fixture of
+// every task's scene, at its place in the fixture's (drawer's) frame, and the fixtures' height.
+TEST(SceneMapTest, ShippedMapMatchesTheAssetsOfEveryScene) {
+  const SceneMap& map = SceneMap::Shipped();
+  auto expect_box = [](const MapBox& box, const double* pos, const double* size,
+                       const std::string& what) {
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_NEAR(box.center[k], pos[k], 1e-9) << what;
+      EXPECT_NEAR(box.half[k], size[k], 1e-9) << what;
+    }
+  };
+  int checked = 0;
+  for (const task::TaskSpec& spec : Registry().tasks()) {
+    const sim::ModelPtr model = task::LoadSceneModel(spec, kAssetDir);
+    const mjModel* m = model->get();
+    for (const auto& [name, fixture] : map.fixtures) {
+      const int body = mj_name2id(m, mjOBJ_BODY, name.c_str());
+      if (body < 0) continue;
+      SCOPED_TRACE(spec.id + ": " + name);
+      EXPECT_NEAR(m->body_pos[3 * body + 2], map.fixture_height, 1e-9);
+      for (const auto& [part, box] : fixture.parts) {
+        const int g = mj_name2id(m, mjOBJ_GEOM, part.c_str());
+        ASSERT_GE(g, 0) << part;
+        EXPECT_EQ(m->geom_bodyid[g], body) << part;
+        expect_box(box, m->geom_pos + 3 * g, m->geom_size + 3 * g, part);
+        ++checked;
+      }
+      for (const MapRegion& region : fixture.regions) {
+        const std::string site_name =
+            region.place == kPlaceHolder ? "broom_holder_region" : region.place + "_region";
+        const int site = mj_name2id(m, mjOBJ_SITE, site_name.c_str());
+        ASSERT_GE(site, 0) << site_name;
+        expect_box(region.box, m->site_pos + 3 * site, m->site_size + 3 * site, site_name);
+      }
+      for (const MapDrawer& drawer : fixture.drawers) {
+        const int d = mj_name2id(m, mjOBJ_BODY, ("drawer_" + drawer.name).c_str());
+        ASSERT_GE(d, 0) << drawer.name;
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(drawer.origin[k], m->body_pos[3 * d + k], 1e-9);
+        for (const auto& [part, box] : drawer.parts) {
+          const int g = mj_name2id(m, mjOBJ_GEOM, part.c_str());
+          ASSERT_GE(g, 0) << part;
+          EXPECT_EQ(m->geom_bodyid[g], d) << part;
+          expect_box(box, m->geom_pos + 3 * g, m->geom_size + 3 * g, part);
+        }
+        const int site = mj_name2id(m, mjOBJ_SITE, ("drawer_" + drawer.name + "_region").c_str());
+        ASSERT_GE(site, 0);
+        expect_box(drawer.region, m->site_pos + 3 * site, m->site_size + 3 * site, drawer.name);
+      }
+    }
+  }
+  EXPECT_GT(checked, 100);
+}
+
+TEST(SceneMapTest, BadMapFileIsAClearError) {
+  const std::filesystem::path path = std::filesystem::path(testing::TempDir()) / "bad_map.json";
+  std::ofstream(path) << R"({"fixture_height": 0.75, "fixtures": {"chest": {"parts": {"a": )"
+                         R"({"center": [0, 0], "half": [1, 1, 1]}}, "regions": []}}, )"
+                         R"("world_regions": [], "place_order": []})";
+  try {
+    SceneMap::Load(path);
+    FAIL() << "loaded a bad map";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("fixtures.chest.parts.a.center"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(SceneMap::Load("/nonexistent/map.json"), std::invalid_argument);
 }
 
 // A block seen in an open drawer stays known inside it when the drawer is then closed (the
