@@ -129,10 +129,8 @@ PlanarPose FitFixture(const std::vector<FitPoint>& all, double z0, int max_point
   }
   std::sort(fits.begin(), fits.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });
-  // Refine the candidates close to the best coarse fit on every point.
-  const double coarse_best = fits.front().first;
+  // Refine every candidate on every point: a coarse fit can rank the right basin low.
   for (auto& [cost, pose] : fits) {
-    if (cost > 4.0 * coarse_best + 1e-5 * coarse.size()) break;
     pose = RefinePose(points, pose, z0, 20);
     cost = FitCost(points, pose, z0);
   }

@@ -64,7 +64,7 @@ struct PerceptionOptions {
   int min_fixture_points = 30;
   int min_drawer_points = 8;
   // At most this many points of a fixture enter its pose fit (evenly subsampled).
-  int max_fit_points = 200;
+  int max_fit_points = 300;
   // Where an object rests: this far above its lowest perceived point (capped at the middle of
   // its points), matching the place regions, which start at their support surface.
   double rest_height = 0.01;
