@@ -23,6 +23,7 @@ struct EvalArgs {
   std::string deco = "both";
   int chaining_poses = 6;
   std::string granularity = "full";
+  std::string facts = "perceived";
   std::filesystem::path out_dir = "out/eval";
   std::filesystem::path task_dir;
   bool tables_only = false;
@@ -39,13 +40,13 @@ const std::set<std::string> kNotResults = {
     "--frames-episodes",          "--retry-infrastructure", "--tasks-dir",        "--goal-library"};
 // Options that only change DeCo episodes: left out of the configuration of DeCo-off records.
 const std::vector<std::string> kDecoOnly = {"planner", "chaining-poses", "skill-budget",
-                                            "granularity", "replan"};
+                                            "granularity", "replan", "facts"};
 // Options Reproduce() states itself (the rest of the given ones are appended as given).
 const std::set<std::string> kReproduced = {
     "--policy", "--deco", "--tasks", "--episodes", "--seeds", "--first-seed", "--planner",
     "--chaining-poses", "--goal-library", "--replan", "--policy-name", "--variant",
     "--granularity", "--workers", "--out", "--tables", "--tables-only", "--frames",
-    "--frames-episodes", "--retry-infrastructure"};
+    "--frames-episodes", "--retry-infrastructure", "--facts"};
 
 // The command line that reproduces this evaluation, stated in every table: the main options
 // (with their defaults), then every other option given, as given.
@@ -54,14 +55,15 @@ std::string Reproduce(const EvalArgs& a, const CLI::App& cmd) {
   for (const std::string& t : a.options.tasks) tasks += (tasks.empty() ? "" : ",") + t;
   return fmt::format(
       "decobench eval --policy {} --deco {} --tasks {} --episodes {} --seeds {} --first-seed {} "
-      "--planner {} --chaining-poses {}{}{}{}{}{}",
+      "--planner {} --chaining-poses {}{}{}{}{}{}{}{}",
       a.options.policy, a.deco, tasks, a.options.episodes, a.options.seeds, a.options.first_seed,
       a.options.planner, a.chaining_poses,
       a.options.goal_library.empty() ? "" : " --goal-library " + a.options.goal_library.string(),
       a.options.runner.max_replans == 0 ? "" : fmt::format(" --replan {}", a.options.runner.max_replans),
       a.options.policy_label.empty() ? "" : " --policy-name " + a.options.policy_label,
       a.options.variant.empty() ? "" : " --variant " + a.options.variant,
-      a.granularity == "full" ? "" : " --granularity " + a.granularity) +
+      a.granularity == "full" ? "" : " --granularity " + a.granularity,
+      a.facts == "perceived" ? "" : " --facts " + a.facts) +
          GivenCommandLine("", cmd, kReproduced).substr(std::string("decobench ").size());
 }
 
@@ -120,6 +122,10 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
                   "DeCo's skills: full interactions (open-closed-open, default) or half (one "
                   "gripper change each: the planned steps' half instructions)")
       ->check(CLI::IsMember({"full", "half"}));
+  cmd->add_option("--facts", args->facts,
+                  "DeCo's scene facts: perceived from the observation (default) or ground-truth "
+                  "read from the simulator (privileged)")
+      ->check(CLI::IsMember({"perceived", "ground-truth"}));
   cmd->add_option("--goal-library", args->options.goal_library,
                   "instruction_library.json of a decomposition: goal poses for the skill monitor "
                   "when the policy predicts none")
@@ -149,6 +155,7 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
                                    : std::vector<bool>{false, true};
     o.runner.chaining.num_poses = args->chaining_poses;
     o.runner.half_interactions = args->granularity == "half";
+    o.runner.facts = *eval::ParseFactsMode(args->facts);  // checked by IsMember
     o.log = args->out_dir / "episodes.jsonl";
     const task::TaskRegistry registry = task::TaskRegistry::Load(
         args->task_dir.empty() ? std::filesystem::path(kTaskDir) : args->task_dir);

@@ -265,7 +265,8 @@ EvalSummary RunEvaluation(const task::TaskRegistry& registry, const EvalOptions&
           const EvalJob job{static_cast<int>(t), deco, options.first_seed + s, k};
           bool result = false;
           int infrastructure = 0;
-          auto it = by_key.find(EpisodeKey(label, options.variant, deco, tasks[t], job.seed, k));
+          auto it = by_key.find(EpisodeKey(label, options.variant, deco, tasks[t], job.seed, k,
+                                            FactsModeName(options.runner.facts)));
           if (it != by_key.end()) {
             for (size_t i : it->second) {
               const EpisodeRecord& r = loaded.records[i];

@@ -17,12 +17,25 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace decobench::eval {
 
+// Where DeCo's planner and chaining get the scene facts from.
+enum class FactsMode {
+  kPerceived,    // from the observation (deco::ScenePerception): the default
+  kGroundTruth,  // from the simulator's state (deco::SceneFactsFromSimulation): privileged
+};
+// "perceived" or "ground-truth" (the --facts values and the records' "facts" field).
+const char* FactsModeName(FactsMode mode);
+// The mode named `name`, or nullopt for any other word.
+std::optional<FactsMode> ParseFactsMode(const std::string& name);
+
 struct RunnerOptions {
   bool deco = true;
+  // DeCo's scene facts for planning and for chaining's held-object exclusion.
+  FactsMode facts = FactsMode::kPerceived;
   // DeCo: keyframes a skill may take before it is declared stuck (budget_exhausted).
   int skill_keyframe_budget = 20;
   // Policy alone: keyframes per step of the task's reference chain (the policy is not told the
@@ -46,6 +59,12 @@ struct RunnerOptions {
   motion::ExecutorOptions executor;
 };
 
+// Called after every completed DeCo skill with the perceived facts of a fresh observation and the
+// simulator's (for measuring perception; see SetSkillObserver).
+using SkillObserver = std::function<void(int skill, const std::string& task,
+                                         const deco::SceneFacts& perceived,
+                                         const deco::SceneFacts& truth)>;
+
 // Builds the policy for one task's simulation (the oracle reads it; other policies ignore it).
 using PolicyFactory = std::function<std::unique_ptr<policy::Policy>(const sim::Simulation& sim)>;
 
@@ -67,6 +86,11 @@ class EpisodeRunner {
   // Saves the front camera at every keyframe of the following episodes as PNGs, plus a contact
   // sheet (sheet.png), into `directory`; an empty path stops saving.
   void SetFramesDirectory(const std::filesystem::path& directory);
+
+  // After every completed skill of the following DeCo episodes, captures an observation, updates
+  // the episode's perception with it and calls `observer`; null stops. The extra observations
+  // change no episode outcome.
+  void SetSkillObserver(SkillObserver observer);
 
   // The simulation episodes run in (e.g. to render a picture of the final state).
   const sim::Simulation& simulation() const;
