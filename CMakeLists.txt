@@ -12,6 +12,8 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 option(DECOBENCH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(DECOBENCH_BUILD_BENCH "Build the benchmark programs" ON)
+option(DECOBENCH_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
+include(cmake/sanitize.cmake)  # DECOBENCH_SANITIZE and its fast part (scripts/sanitize.sh)
 
 # Every dependency comes from a Debian 12 package (scripts/setup.sh installs them).
 find_package(mujoco REQUIRED)
@@ -35,6 +37,11 @@ configure_file(include/decobench/config.h.in "${CMAKE_BINARY_DIR}/generated/deco
 # One static library per room (src/<room>), each globbing its own sources.
 function(decobench_room name)
   cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  decobench_room_is_prebuilt(${name} prebuilt)
+  if(prebuilt)  # a sanitizer fast part links it from a Release tree (cmake/sanitize.cmake)
+    decobench_import_room(${name} DEPS ${ARG_DEPS})
+    return()
+  endif()
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/src/${name}/*.cc")
   if(sources)
     add_library(decobench_${name} STATIC ${sources})
@@ -46,6 +53,9 @@ function(decobench_room name)
   target_include_directories(decobench_${name} ${scope}
     "${CMAKE_SOURCE_DIR}/include" "${CMAKE_BINARY_DIR}/generated")
   target_link_libraries(decobench_${name} ${scope} ${ARG_DEPS})
+  if(sources)
+    decobench_sanitize_room(${name})
+  endif()
 endfunction()
 
 decobench_room(sim DEPS mujoco::mujoco Eigen3::Eigen fmt::fmt)
@@ -65,16 +75,17 @@ decobench_room(demo DEPS decobench_motion decobench_render decobench_dataset dec
 # Decomposition reads datasets and validates segments on the recorded simulator state.
 decobench_room(decompose DEPS decobench_demo decobench_dataset decobench_task)
 # DeCo at inference: planner backends, scheduler/monitor, spatially-aware chaining.
-decobench_room(deco DEPS decobench_motion decobench_render decobench_task)
 # The VLM planner backend talks HTTP (libcurl) and JSON.
 find_package(CURL REQUIRED)
-target_link_libraries(decobench_deco PUBLIC CURL::libcurl nlohmann_json::nlohmann_json)
+decobench_room(deco DEPS decobench_motion decobench_render decobench_task CURL::libcurl nlohmann_json::nlohmann_json)
 # Policies (oracle, remote, learned) behind one interface; the evaluator runs them with or
 # without DeCo.
 # The remote policy's codec uses Debian's header-only msgpack-cxx (target msgpackc-cxx).
 find_package(msgpack CONFIG REQUIRED)
+# Its WebSocket client is Boost.Beast (header-only, with Boost.Asio).
+find_package(Boost 1.74 REQUIRED)
 # The oracle runs its scripted skill on a thread of its own, in turn with the evaluator.
-decobench_room(policy DEPS decobench_deco decobench_demo decobench_render decobench_task decobench_dataset msgpackc-cxx Threads::Threads)
+decobench_room(policy DEPS decobench_deco decobench_demo decobench_render decobench_task decobench_dataset msgpackc-cxx Boost::headers Threads::Threads)
 # The learned reference policy: segmented point clouds → object-centric keyframes.
 decobench_room(learn DEPS decobench_policy decobench_dataset decobench_render decobench_sim nlohmann_json::nlohmann_json)
 decobench_room(eval DEPS decobench_parallel decobench_learn decobench_decompose decobench_policy decobench_deco decobench_demo decobench_task nlohmann_json::nlohmann_json)
@@ -89,4 +100,7 @@ if(DECOBENCH_BUILD_TESTS)
 endif()
 if(DECOBENCH_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(DECOBENCH_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -17,8 +17,9 @@ packages=(
   libhdf5-dev
   libpng-dev zlib1g-dev
   nlohmann-json3-dev libcli11-dev libfmt-dev
-  libmsgpack-cxx-dev libwebsocketpp-dev libasio-dev libboost-dev libcurl4-openssl-dev
+  libmsgpack-cxx-dev libboost-dev libcurl4-openssl-dev
   python3 python3-numpy python3-h5py python3-msgpack python3-websockets
+  clang-14 libfuzzer-14-dev  # the libFuzzer targets of fuzz/ (scripts/fuzz.sh)
 )
 
 missing=()

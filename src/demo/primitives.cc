@@ -154,7 +154,9 @@ bool Pick(KeyframeRunner& run, SkillContext& ctx, const std::string& body, doubl
   const double reference = preferred_yaw.value_or(kHomeFingerYaw);
   const double offset = WrapToPi(yaw - reference);
   yaw = reference + offset - period * std::round(offset / period);
-  const Approach a = Reachable(ctx, yaw, lift, [&](double tilt) {
+  // A concrete Vector3d, not an Eigen expression: the expression would refer to the temporary
+  // offset vector after the lambda returned (stack-use-after-scope under AddressSanitizer).
+  const Approach a = Reachable(ctx, yaw, lift, [&](double tilt) -> Eigen::Vector3d {
     return object.position + Eigen::Vector3d(0, 0, GraspLift(h, tilt));
   });
   const Eigen::Vector3d grasp = object.position + Eigen::Vector3d(0, 0, GraspLift(h, a.tilt));

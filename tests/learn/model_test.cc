@@ -273,15 +273,16 @@ TEST(LearnedModelTest, ContactMovesAreKeptEvenWhenTheyVaryBetweenDemonstrations)
                                     k.ignore_collisions = true;
                                     return k;
                                   });
+  // The models are named: a range-for over a member of a temporary would read freed memory.
+  const LearnedModel kept = TrainFromDemos(demos, {});
   int contact = 0;
-  for (const StepModel& st : TrainFromDemos(demos, {}).skills[0].steps)
-    contact += st.ignore_collisions;
+  for (const StepModel& st : kept.skills[0].steps) contact += st.ignore_collisions;
   EXPECT_EQ(contact, 1);
   TrainOptions drop;
   drop.keep_contact_moves = false;
+  const LearnedModel dropped = TrainFromDemos(demos, drop);
   contact = 0;
-  for (const StepModel& st : TrainFromDemos(demos, drop).skills[0].steps)
-    contact += st.ignore_collisions;
+  for (const StepModel& st : dropped.skills[0].steps) contact += st.ignore_collisions;
   EXPECT_EQ(contact, 0);
 }
 
@@ -315,7 +316,8 @@ TEST(LearnedModelTest, PlannedPathStopsDoNotShiftTheContactMovesBeforeThem) {
     d.keyframes.back().pose = carry;  // the release, where the carry ended
     d.keyframes.back().after.tcp = carry;
   }
-  const SkillModel& skill = TrainFromDemos(demos, {}).skills.at(0);
+  const LearnedModel model = TrainFromDemos(demos, {});
+  const SkillModel& skill = model.skills.at(0);
   ASSERT_EQ(skill.episodes, 16);
   // approach, grasp, lift, release at the carry's end (the carry target merges into it, as a
   // keyframe the next one repeats): every demonstration's lift is the lift step.
@@ -352,7 +354,8 @@ TEST(LearnedModelTest, PlacementsAreRelativeToTheSceneNotToTheObjectInTheHand) {
     release.pose = TopDown(crate + Eigen::Vector3d(0, 0, 0.2));
     release.after.tcp = release.pose;
   }
-  const SkillModel& skill = TrainFromDemos(demos, {}).skills.at(0);
+  const LearnedModel model = TrainFromDemos(demos, {});
+  const SkillModel& skill = model.skills.at(0);
   ASSERT_EQ(skill.steps.size(), 4u);
   const PoseTarget& release = skill.steps[3].action;
   ASSERT_TRUE(release.position_reference.has_value());

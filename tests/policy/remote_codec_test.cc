@@ -1,6 +1,5 @@
 // The remote-policy protocol without a server: msgpack round trips of every message, strict
-// rejection of malformed replies, the remote: spec parser, the WebSocket handshake helpers and
-// the nearest-demo mask features.
+// rejection of malformed replies, the remote: spec parser and the nearest-demo mask features.
 #include <arpa/inet.h>
 #include <decobench/config.h>
 #include <decobench/eval/evaluator.h>
@@ -445,19 +444,6 @@ TEST(RemoteSpecTest, EvaluatorKnowsRemotePolicies) {
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), HasSubstr("remote:ws://"));
   }
-}
-
-TEST(WebSocketHelpersTest, Sha1Base64AndAcceptKey) {
-  const auto digest = remote::Sha1("abc");
-  std::string hex;
-  for (uint8_t b : digest) hex += fmt::format("{:02x}", b);
-  EXPECT_EQ(hex, "a9993e364706816aba3e25717850c26c9cd0d89d");
-  EXPECT_EQ(remote::Base64Encode(""), "");
-  EXPECT_EQ(remote::Base64Encode("f"), "Zg==");
-  EXPECT_EQ(remote::Base64Encode("fo"), "Zm8=");
-  EXPECT_EQ(remote::Base64Encode("foobar"), "Zm9vYmFy");
-  // RFC 6455 §1.3's example.
-  EXPECT_EQ(remote::WebSocketAccept("dGhlIHNhbXBsZSBub25jZQ=="), "s3pPLMBiTxaQ9kYGzzhZRbK+xOo=");
 }
 
 TEST(RemotePolicyTest, NoServerIsDisconnectedNotAnException) {

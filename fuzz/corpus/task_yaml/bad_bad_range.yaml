@@ -1,0 +1,17 @@
+# bad: a range with min > max
+id: bad_range
+kind: atomic
+domain: drawer
+scene: drawer
+skill: open_drawer
+variations:
+  - {name: bottom, o: bottom}
+  - {name: top, o: top}
+instructions:
+  - "open the {o} drawer"
+initial_state:
+  fixtures:
+    - {body: chest, x: [0.42, 0.48], y: [-0.08, 0.08], yaw: [3.5343, 2.7489]}
+  park: [block_a, block_b, jello]
+success:
+  - {predicate: joint_above, joint: "drawer_{o}_joint", value: 0.15}
