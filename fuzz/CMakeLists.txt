@@ -26,6 +26,7 @@ decobench_fuzzer(websocket SOURCES policy/remote_websocket.cc
 decobench_fuzzer(task_yaml LIBS decobench_task)
 decobench_fuzzer(episode_log SOURCES eval/results.cc eval/chart.cc
                  LIBS decobench_sim nlohmann_json::nlohmann_json)
-decobench_fuzzer(learned_model SOURCES learn/model.cc
+decobench_fuzzer(learned_model SOURCES learn/model.cc learn/features.cc render/camera_frame.cc
+                 policy/instruction_tokens.cc
                  LIBS decobench_sim nlohmann_json::nlohmann_json)
 decobench_fuzzer(dataset_reader LIBS decobench_dataset)

@@ -4,22 +4,25 @@
 # from its seed corpus fuzz/corpus/<target>/. Fails if any target crashes, leaks, times out on an
 # input or breaks a sanitizer check; the input is left in build-fuzz/crashes/<target>/.
 #
-#   bash scripts/fuzz.sh [SECONDS_PER_TARGET] [--record] [TARGET ...]
+#   bash scripts/fuzz.sh [SECONDS_PER_TARGET] [--record] [--no-build] [TARGET ...]
 #
 # SECONDS_PER_TARGET defaults to 60. Targets: remote_codec websocket task_yaml episode_log
 # learned_model dataset_reader (default: all). New inputs found are kept in build-fuzz/corpus/
 # (not in git) and reused by the next run. --record appends each run (target, seconds,
-# executions, crashes) to results/fuzzing.md and updates its cumulative table.
+# executions, crashes) to results/fuzzing.md and updates its cumulative table. --no-build runs
+# the targets already in build-fuzz/ as they are.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
 all_targets=(remote_codec websocket task_yaml episode_log learned_model dataset_reader)
 seconds=60
 record=0
+build=1
 targets=()
 for arg in "$@"; do
   case "$arg" in
     --record) record=1 ;;
+    --no-build) build=0 ;;
     '' | *[!0-9]*)
       if [[ " ${all_targets[*]} " == *" $arg "* ]]; then
         targets+=("$arg")
@@ -44,29 +47,31 @@ for tool in clang-14 clang++-14; do
 done
 
 dir=build-fuzz
-launcher=()
-if command -v ccache > /dev/null; then
-  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+if [ "$build" -eq 1 ]; then
+  launcher=()
+  if command -v ccache > /dev/null; then
+    launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+  fi
+  flags="-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer"
+  flags+=" -fno-sanitize-recover=undefined"
+  cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" \
+    -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
+    -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" \
+    -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+    -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
+    -DDECOBENCH_FUZZ=ON -DDECOBENCH_BUILD_TESTS=OFF -DDECOBENCH_BUILD_BENCH=OFF \
+    > "$dir.configure.log" 2>&1 || {
+    cat "$dir.configure.log"
+    exit 1
+  }
+  rm -f "$dir.configure.log"
+  build_start=$(date +%s)
+  cmake --build "$dir" -j "$(nproc)" --target "${targets[@]/#/fuzz_}" > "$dir/fuzz-build.log" 2>&1 || {
+    tail -n 60 "$dir/fuzz-build.log"
+    exit 1
+  }
+  echo "fuzz.sh: built ${#targets[@]} target(s) in $(($(date +%s) - build_start)) s"
 fi
-flags="-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer"
-flags+=" -fno-sanitize-recover=undefined"
-cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" \
-  -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
-  -DCMAKE_C_FLAGS="$flags" -DCMAKE_CXX_FLAGS="$flags" \
-  -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
-  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
-  -DDECOBENCH_FUZZ=ON -DDECOBENCH_BUILD_TESTS=OFF -DDECOBENCH_BUILD_BENCH=OFF \
-  > "$dir.configure.log" 2>&1 || {
-  cat "$dir.configure.log"
-  exit 1
-}
-rm -f "$dir.configure.log"
-build_start=$(date +%s)
-cmake --build "$dir" -j "$(nproc)" --target "${targets[@]/#/fuzz_}" > "$dir/fuzz-build.log" 2>&1 || {
-  tail -n 60 "$dir/fuzz-build.log"
-  exit 1
-}
-echo "fuzz.sh: built ${#targets[@]} target(s) in $(($(date +%s) - build_start)) s"
 
 export ASAN_OPTIONS="detect_leaks=1:allocator_may_return_null=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
@@ -76,12 +81,19 @@ for t in "${targets[@]}"; do
   corpus="$dir/corpus/$t"
   crashes="$dir/crashes/$t"
   mkdir -p "$corpus" "$crashes"
-  log="$dir/fuzz-$t.log"
+  if [ ! -x "$dir/fuzz/fuzz_$t" ]; then
+    echo "fuzz.sh: $dir/fuzz/fuzz_$t is not built (run without --no-build)" >&2
+    exit 1
+  fi
+  mkdir -p "$dir/logs"
+  log="$dir/logs/$t-$(date -u +%Y%m%dT%H%M%S)-$$.log"
   rc=0
+  run_start=$(date +%s)
   # The first folder collects new inputs; the seeds in git are read only.
   "$dir/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$crashes/" "$corpus" "fuzz/corpus/$t" > "$log" 2>&1 ||
     rc=$?
+  elapsed=$(($(date +%s) - run_start))
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -n 1)
   execs=${execs:-0}
   found=0
@@ -91,8 +103,8 @@ for t in "${targets[@]}"; do
     echo "fuzz.sh: $t FAILED (exit $rc), input in $crashes/; the report:" >&2
     grep -E "ERROR|SUMMARY|runtime error|Test unit written|==[0-9]+==" "$log" | head -n 20 >&2 || true
   fi
-  echo "fuzz.sh: $t: $seconds s, $execs executions, $found crash(es) (log: $log)"
-  rows+=("| $(date -u '+%Y-%m-%d %H:%M') | $t | $seconds | $execs | $found |")
+  echo "fuzz.sh: $t: $elapsed s, $execs executions, $found crash(es) (log: $log)"
+  rows+=("| $(date -u '+%Y-%m-%d %H:%M') | $t | $elapsed | $execs | $found |")
 done
 
 if [ "$record" -eq 1 ]; then

@@ -444,7 +444,8 @@ ChunkWriter::ChunkWriter(const Loc& loc, const std::string& name, hid_t file_typ
 
 void ChunkWriter::Write(hsize_t row, const void* chunk, size_t size) {
   if (Product(dims_, 1) == 0) return;
-  if (dims_.empty() || row >= dims_[0]) throw Error(file_, path_, fmt::format("row {} out of range", row));
+  if (dims_.empty() || row >= dims_[0])
+    throw Error(file_, path_, fmt::format("row {} out of range", row));
   std::vector<hsize_t> offset(dims_.size(), 0);
   offset[0] = row;
   Check(H5Dwrite_chunk(dataset_.get(), H5P_DEFAULT, /*filters=*/0, offset.data(), size, chunk),
@@ -497,8 +498,63 @@ void DatasetIn::ExpectClass(H5T_class_t type_class, const std::string& descripti
 
 hsize_t DatasetIn::NumElements() const { return Product(dims_); }
 
+void DatasetIn::CheckStorage(const std::vector<hsize_t>& start,
+                             const std::vector<hsize_t>& count) const {
+  // A corrupt file can declare elements or chunks of gigabytes; HDF5 allocates that much before
+  // it notices that the bytes lie past the end of the file. Refuse such sizes first.
+  Handle type = CheckId(H5Dget_type(dataset_.get()), file_, path_, "cannot get the datatype");
+  const std::size_t element = H5Tget_size(type.get());
+  if (element == 0 || element > kMaxElementBytes) {
+    throw Error(file_, path_,
+                fmt::format("corrupt file: element size of {} bytes (at most {})", element,
+                            kMaxElementBytes));
+  }
+  Handle dcpl(H5Dget_create_plist(dataset_.get()));
+  if (dcpl.get() < 0 || H5Pget_layout(dcpl.get()) != H5D_CHUNKED) return;
+  std::vector<hsize_t> chunk(dims_.size());
+  if (H5Pget_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()) !=
+          static_cast<int>(chunk.size()) ||
+      std::find(chunk.begin(), chunk.end(), 0) != chunk.end()) {
+    throw Error(file_, path_, "corrupt file: unreadable chunk layout");
+  }
+  hsize_t file_bytes = 0;
+  Handle file(H5Iget_file_id(dataset_.get()));
+  Check(H5Fget_filesize(file.get(), &file_bytes), file_, path_, "cannot get the file size");
+  // Deflate expands incompressible data by a few bytes per 16 KiB block; twice the raw size
+  // plus a margin can only be a corrupt chunk index.
+  const hsize_t raw = Product(chunk) * element;
+  const hsize_t limit = std::min<hsize_t>(2 * raw + 4096, file_bytes);
+  // Every chunk the selection touches, in row-major order of the chunk grid.
+  std::vector<hsize_t> first(dims_.size()), last(dims_.size()), at(dims_.size());
+  for (size_t i = 0; i < dims_.size(); ++i) {
+    if (count[i] == 0) return;
+    first[i] = start[i] / chunk[i];
+    last[i] = (start[i] + count[i] - 1) / chunk[i];
+    at[i] = first[i];
+  }
+  for (;;) {
+    std::vector<hsize_t> offset(dims_.size());
+    for (size_t i = 0; i < dims_.size(); ++i) offset[i] = at[i] * chunk[i];
+    hsize_t stored = 0;
+    if (H5Dget_chunk_storage_size(dataset_.get(), offset.data(), &stored) >= 0 && stored > limit) {
+      throw Error(file_, path_,
+                  fmt::format("corrupt file: a chunk at {} claims {} bytes (a {}-byte chunk "
+                              "stores at most {} in this {}-byte file)",
+                              ShapeString(offset), stored, raw, limit, file_bytes));
+    }
+    size_t i = dims_.size();
+    while (i > 0 && at[i - 1] == last[i - 1]) {
+      at[i - 1] = first[i - 1];
+      --i;
+    }
+    if (i == 0) return;
+    ++at[i - 1];
+  }
+}
+
 void DatasetIn::ReadAll(hid_t mem_type, void* out) const {
   if (NumElements() == 0) return;
+  CheckStorage(std::vector<hsize_t>(dims_.size(), 0), dims_);
   Check(H5Dread(dataset_.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out), file_, path_,
         "cannot read dataset");
 }
@@ -513,6 +569,7 @@ void DatasetIn::ReadRow(hsize_t row, hid_t mem_type, void* out) const {
   std::vector<hsize_t> start(dims_.size(), 0), count = dims_;
   start[0] = row;
   count[0] = 1;
+  CheckStorage(start, count);
   Check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(),
                             nullptr),
         file_, path_, "cannot select a row");

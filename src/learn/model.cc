@@ -1,5 +1,5 @@
 #include <decobench/learn/model.h>
-#include <decobench/policy/oracle_policy.h>
+#include <decobench/policy/instruction_tokens.h>
 #include <fmt/format.h>
 #include <unistd.h>
 

@@ -14,11 +14,6 @@
 namespace decobench::policy {
 namespace {
 
-const std::set<std::string>& StopWords() {
-  static const std::set<std::string> words = {"a", "an", "the", "please", "s"};
-  return words;
-}
-
 // Lower case with every run of white space collapsed to one blank and none at either end.
 std::string Normalise(const std::string& text) {
   std::string out;
@@ -70,24 +65,6 @@ double DistanceToRegion(const sim::Simulation& sim, int body, int site) {
 }
 
 }  // namespace
-
-std::vector<std::string> InstructionTokens(const std::string& text) {
-  std::vector<std::string> tokens;
-  std::string current;
-  auto flush = [&] {
-    if (!current.empty() && !StopWords().count(current)) tokens.push_back(current);
-    current.clear();
-  };
-  for (unsigned char c : text) {
-    if (std::isalnum(c)) {
-      current.push_back(static_cast<char>(std::tolower(c)));
-    } else {
-      flush();
-    }
-  }
-  flush();
-  return tokens;
-}
 
 InstructionMatch MatchInstruction(const deco::InstructionLibrary& library,
                                   const std::string& instruction) {

@@ -197,7 +197,13 @@ class DatasetIn {
   // The filters of the dataset's pipeline (H5Z_FILTER_* ids).
   std::vector<H5Z_filter_t> Filters() const;
 
+  // Largest element (datatype) size a DeCoBench dataset stores, in bytes.
+  static constexpr std::size_t kMaxElementBytes = 16;
+
  private:
+  // Throws Error "corrupt file: ..." when the element size or a stored chunk that the selection
+  // [start, start + count) touches has a size no valid file has (checked before HDF5 allocates).
+  void CheckStorage(const std::vector<hsize_t>& start, const std::vector<hsize_t>& count) const;
   std::string file_, path_;
   std::vector<hsize_t> dims_;
   Handle dataset_;

@@ -10,6 +10,7 @@
 
 #include <decobench/deco/planner.h>
 #include <decobench/motion/keyframe_executor.h>
+#include <decobench/policy/instruction_tokens.h>
 #include <decobench/policy/policy.h>
 #include <decobench/sim/simulation.h>
 #include <decobench/task/task_spec.h>
@@ -22,10 +23,6 @@
 #include <vector>
 
 namespace decobench::policy {
-
-// Words of an instruction as the matcher sees them: lower case, split at every character that is
-// not a letter or digit, without the stop words "a", "an", "the", "please" and "s" (of "drawer's").
-std::vector<std::string> InstructionTokens(const std::string& text);
 
 // The library entry an instruction maps to.
 struct InstructionMatch {

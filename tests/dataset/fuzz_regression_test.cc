@@ -1,0 +1,39 @@
+// Inputs the dataset-reader fuzz target (fuzz/dataset_reader_fuzzer.cc) found, fed to the
+// reader: each must end in a clear error naming the file and the HDF5 path.
+#include <decobench/dataset/dataset_reader.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <stdexcept>
+
+namespace decobench::dataset {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kCorpus =
+    fs::path(DECOBENCH_TEST_DATA_DIR).parent_path().parent_path() / "fuzz/corpus/dataset_reader";
+
+TEST(DatasetFuzzRegressionTest, ChunkClaimingFourGigabytesIsRefusedBeforeHdf5AllocatesIt) {
+  // A one-episode keyframe dataset whose chunk index says that a 128-byte depth chunk of
+  // left_shoulder_depth holds 4294967295 bytes. HDF5 allocated the 4 GiB before noticing that
+  // they lie past the end of the 161 KB file (11 s under AddressSanitizer: a fuzz timeout).
+  const fs::path file = kCorpus / "regression_chunk_of_4294967295_bytes.hdf5.seed";
+  ASSERT_TRUE(fs::exists(file)) << file;
+  const DatasetReader reader(file);
+  ASSERT_EQ(reader.NumEpisodes(), 1);
+  try {
+    (void)reader.ReadEpisode(0, true);
+    FAIL() << "the corrupt chunk was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), testing::HasSubstr("/data/demo_0/obs/left_shoulder_depth"));
+    EXPECT_THAT(e.what(), testing::HasSubstr("corrupt file: a chunk at [6, 0, 0] claims "
+                                             "4294967295 bytes"));
+  }
+  // Without images the same episode reads: the bad chunk is not touched.
+  EXPECT_EQ(reader.ReadEpisode(0, false).frames.size(), 17u);
+}
+
+}  // namespace
+}  // namespace decobench::dataset
