@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <numeric>
 
 namespace decobench::dataset::h5 {
@@ -46,6 +48,47 @@ std::string TakeErrorStack() {
   if (messages.empty()) return "";
   if (messages.size() == 1) return messages.front();
   return messages.front() + ": " + messages.back();
+}
+
+void CheckGlobalHeaps(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw Error(file, "", "cannot open");
+  const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  auto u64 = [&](std::size_t at) {
+    std::uint64_t v = 0;
+    for (int i = 7; i >= 0; --i) v = (v << 8) | static_cast<std::uint8_t>(bytes[at + i]);
+    return v;
+  };
+  constexpr std::size_t kHeader = 16;       // "GCOL", version 1, 3 reserved bytes, 8-byte size
+  constexpr std::size_t kObjectHeader = 16;  // index, references, reserved, 8-byte size
+  for (std::size_t at = bytes.find("GCOL"); at != std::string::npos;
+       at = bytes.find("GCOL", at + 4)) {
+    // A collection header: version 1, reserved zeros, at least 4 KiB inside the file. Image bytes
+    // that merely contain "GCOL" do not pass this.
+    if (at + kHeader > bytes.size() || bytes[at + 4] != 1 || bytes[at + 5] != 0 ||
+        bytes[at + 6] != 0 || bytes[at + 7] != 0) {
+      continue;
+    }
+    const std::uint64_t size = u64(at + 8);
+    if (size < 4096 || size > bytes.size() - at) continue;
+    const std::size_t end = at + size;
+    std::size_t p = at + kHeader;
+    while (p < end) {
+      if (p + kObjectHeader > end) break;  // a tail too small for an object header
+      const int index =
+          static_cast<std::uint8_t>(bytes[p]) | (static_cast<std::uint8_t>(bytes[p + 1]) << 8);
+      const std::uint64_t object = u64(p + 8);
+      // The free-space entry (index 0) counts its own header; objects are padded to 8 bytes.
+      const std::uint64_t step = index == 0 ? object : kObjectHeader + (object + 7) / 8 * 8;
+      if (step < kObjectHeader || step > end - p) {
+        throw Error(file, "",
+                    fmt::format("corrupt file: global heap collection at byte {}: object {} at "
+                                "byte {} has size {}",
+                                at, index, p, object));
+      }
+      p += step;
+    }
+  }
 }
 
 Error::Error(const std::string& file, const std::string& path, const std::string& what)

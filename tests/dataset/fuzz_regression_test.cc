@@ -35,5 +35,21 @@ TEST(DatasetFuzzRegressionTest, ChunkClaimingFourGigabytesIsRefusedBeforeHdf5All
   EXPECT_EQ(reader.ReadEpisode(0, false).frames.size(), 17u);
 }
 
+TEST(DatasetFuzzRegressionTest, GlobalHeapWithAnEmptyFreeSpaceEntryIsRefusedBeforeHdf5Loops) {
+  // The same dataset with the size of the global heap's free-space entry (which holds the
+  // variable-length string attributes) set to 0: HDF5 1.10.8 looped forever reading the first
+  // string attribute (`decompose` on it did not end in 5 minutes).
+  const fs::path file = kCorpus / "regression_global_heap_free_space_of_size_0.hdf5.seed";
+  ASSERT_TRUE(fs::exists(file)) << file;
+  try {
+    const DatasetReader reader(file);
+    FAIL() << "the corrupt global heap was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_THAT(e.what(), testing::HasSubstr(file.string()));
+    EXPECT_THAT(e.what(), testing::HasSubstr("corrupt file: global heap collection at byte 2048: "
+                                             "object 0 at byte 18560 has size 0"));
+  }
+}
+
 }  // namespace
 }  // namespace decobench::dataset

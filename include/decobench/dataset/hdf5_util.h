@@ -55,6 +55,12 @@ class QuietErrors {
 std::string TakeErrorStack();
 
 // A dataset error: "<file>: <hdf5 path>: <what>" (std::runtime_error).
+// Throws Error "corrupt file: global heap collection at byte N: ..." when a global heap
+// collection (the storage of variable-length strings) in `file` has an object walk that does not
+// end exactly at the collection's end. HDF5 1.10.8 loops forever on a free-space entry of size 0
+// (found by fuzz/dataset_reader_fuzzer.cc); reads the whole file once.
+void CheckGlobalHeaps(const std::string& file);
+
 class Error : public std::runtime_error {
  public:
   Error(const std::string& file, const std::string& path, const std::string& what);
