@@ -59,7 +59,7 @@ void CheckGlobalHeaps(const std::string& file) {
     for (int i = 7; i >= 0; --i) v = (v << 8) | static_cast<std::uint8_t>(bytes[at + i]);
     return v;
   };
-  constexpr std::size_t kHeader = 16;       // "GCOL", version 1, 3 reserved bytes, 8-byte size
+  constexpr std::size_t kHeader = 16;        // "GCOL", version 1, 3 reserved bytes, 8-byte size
   constexpr std::size_t kObjectHeader = 16;  // index, references, reserved, 8-byte size
   for (std::size_t at = bytes.find("GCOL"); at != std::string::npos;
        at = bytes.find("GCOL", at + 4)) {
