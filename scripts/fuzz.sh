@@ -120,7 +120,7 @@ if [ "$record" -eq 1 ]; then
     echo
     echo "Written by \`bash scripts/fuzz.sh SECONDS --record\` (each run appends its rows; the"
     echo "totals add every recorded run). A crash is any sanitizer report, uncaught exception,"
-    echo "leak, or input slower than 10 s; each one found became a regression test and a seed."
+    echo "leak, or input slower than 10 s; docs/fuzzing.md lists each one found and its fix."
     echo "Machine: $(nproc) cores, shared."
     echo
     echo "| target | runs | seconds | executions | crashes |"
