@@ -18,11 +18,12 @@ packages=(
   libhdf5-dev
   libpng-dev zlib1g-dev
   nlohmann-json3-dev libcli11-dev libfmt-dev
-  libmsgpack-cxx-dev libwebsocketpp-dev libasio-dev libboost-dev libcurl4-openssl-dev libssl-dev
+  libmsgpack-cxx-dev libboost-dev libcurl4-openssl-dev libssl-dev
   python3 python3-numpy python3-h5py python3-msgpack python3-websockets
   # rvt2mini (scripts/python/rvt2mini): PyTorch on OpenBLAS (Debian's torch links the generic
   # libblas.so.3; without OpenBLAS every matrix product runs on the reference BLAS, ~14x slower)
   python3-torch libopenblas0-pthread python3-matplotlib
+  clang-14 libfuzzer-14-dev  # the libFuzzer targets of fuzz/ (scripts/fuzz.sh)
 )
 
 missing=()

@@ -3,6 +3,13 @@ include(GoogleTest)
 
 # Each tests/<room>/<name>_test.cc is its own executable, linked against every room library.
 file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc")
+if(DECOBENCH_TEST_SOURCES)  # a chosen part (cmake/sanitize.cmake)
+  set(test_sources "")
+  foreach(pattern ${DECOBENCH_TEST_SOURCES})
+    file(GLOB matched CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${pattern}")
+    list(APPEND test_sources ${matched})
+  endforeach()
+endif()
 foreach(source ${test_sources})
   get_filename_component(test_name ${source} NAME_WE)
   get_filename_component(room_dir ${source} DIRECTORY)
@@ -14,6 +21,7 @@ foreach(source ${test_sources})
     DECOBENCH_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
     DECOBENCH_CLI_PATH="$<TARGET_FILE:decobench>")
   add_dependencies(${target} decobench)
+  decobench_sanitize_target(${target})
   gtest_discover_tests(${target} TEST_PREFIX "${room}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endforeach()
 

@@ -55,7 +55,7 @@ std::string Reproduce(const EvalArgs& a, const CLI::App& cmd) {
   for (const std::string& t : a.options.tasks) tasks += (tasks.empty() ? "" : ",") + t;
   return fmt::format(
       "decobench eval --policy {} --deco {} --tasks {} --episodes {} --seeds {} --first-seed {} "
-      "--planner {} --chaining-poses {}{}{}{}{}{}{}{}",
+      "--planner {} --chaining-poses {}{}{}{}{}{}{}",
       a.options.policy, a.deco, tasks, a.options.episodes, a.options.seeds, a.options.first_seed,
       a.options.planner, a.chaining_poses,
       a.options.goal_library.empty() ? "" : " --goal-library " + a.options.goal_library.string(),
