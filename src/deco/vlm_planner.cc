@@ -449,7 +449,10 @@ VlmPlannerConfig VlmPlannerConfig::FromFile(const std::filesystem::path& path) {
         field.set(config, reader.String(*node, key).value);
         continue;
       }
-      const double number = reader.Number(*node, key);
+      // Not a task file's -10..10 bound: each setting's own range is checked when the text is
+      // parsed below.
+      const double number =
+          reader.Number(*node, key, {-1e9, 1e9, "the bound of any VLM planner setting"});
       if (field.integer && (number != std::floor(number) || std::abs(number) > 1e9)) {
         reader.Fail(*node, key, "must be an integer");
       }

@@ -23,16 +23,19 @@ TEST(DatasetFuzzRegressionTest, ChunkClaimingFourGigabytesIsRefusedBeforeHdf5All
   ASSERT_TRUE(fs::exists(file)) << file;
   const DatasetReader reader(file);
   ASSERT_EQ(reader.NumEpisodes(), 1);
-  try {
-    (void)reader.ReadEpisode(0, true);
-    FAIL() << "the corrupt chunk was read";
-  } catch (const std::runtime_error& e) {
-    EXPECT_THAT(e.what(), testing::HasSubstr("/data/demo_0/obs/left_shoulder_depth"));
-    EXPECT_THAT(e.what(), testing::HasSubstr("corrupt file: a chunk at [6, 0, 0] claims "
-                                             "4294967295 bytes"));
+  // The fuzzer's mutation also left a NaN in the recorded states, which the checks on read
+  // (docs/dataset.md) refuse first; either refusal is a clean error, never the 4 GiB allocation.
+  for (bool images : {true, false}) {
+    try {
+      (void)reader.ReadEpisode(0, images);
+      FAIL() << "the corrupt episode was read (images: " << images << ")";
+    } catch (const std::runtime_error& e) {
+      EXPECT_THAT(e.what(), testing::HasSubstr(file.string()));
+      EXPECT_THAT(e.what(), testing::AnyOf(testing::HasSubstr("corrupt file: a chunk at [6, 0, 0] "
+                                                              "claims 4294967295 bytes"),
+                                           testing::HasSubstr("every value must be finite")));
+    }
   }
-  // Without images the same episode reads: the bad chunk is not touched.
-  EXPECT_EQ(reader.ReadEpisode(0, false).frames.size(), 17u);
 }
 
 TEST(DatasetFuzzRegressionTest, GlobalHeapWithAnEmptyFreeSpaceEntryIsRefusedBeforeHdf5Loops) {
