@@ -21,14 +21,9 @@ using ::testing::Not;
 
 using decobench::test::CliRun;
 using decobench::test::Decobench;
+using decobench::test::ReadFile;
 
 fs::path Dir(const std::string& name) { return fs::path(testing::TempDir()) / "decompose_cli" / name; }
-
-std::string Read(const fs::path& path) {
-  std::stringstream s;
-  s << std::ifstream(path).rdbuf();
-  return s.str();
-}
 
 // Each test process (ctest runs tests in parallel) works in its own folder.
 fs::path Fresh(const std::string& name) {
@@ -51,15 +46,15 @@ TEST(DecomposeCommandTest, DecomposesReplaysAndReportsAtBothGranularities) {
   EXPECT_THAT(d.output, HasSubstr("| put_in_opened_drawer | 1 | put_in_opened_drawer.hdf5 |"));
   EXPECT_TRUE(fs::exists(In("atomic") / "instruction_library.json"));
   EXPECT_FALSE(fs::exists(In("atomic") / "open_drawer")) << "the staging folder is cleaned up";
-  EXPECT_THAT(Read(In("decompose.md")), HasSubstr("2 validated (100.0 %)"));
-  EXPECT_THAT(Read(In("atomic") / "instruction_library.json"), HasSubstr("\"open the bottom drawer\""));
+  EXPECT_THAT(ReadFile(In("decompose.md")), HasSubstr("2 validated (100.0 %)"));
+  EXPECT_THAT(ReadFile(In("atomic") / "instruction_library.json"), HasSubstr("\"open the bottom drawer\""));
 
   const CliRun r =
       Decobench("replay --in " + In("atomic").string() + " --report " + In("replay.md").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("| open_drawer | 1 | 1 | 100.0 % |"));
   EXPECT_THAT(r.output, HasSubstr("| put_in_opened_drawer | 1 | 1 | 100.0 % |"));
-  EXPECT_THAT(Read(In("replay.md")), HasSubstr("Overall: 2/2"));
+  EXPECT_THAT(ReadFile(In("replay.md")), HasSubstr("Overall: 2/2"));
 
   const CliRun one = Decobench("replay --in " + In("atomic").string() + " --task open_drawer --episodes 1");
   ASSERT_EQ(one.exit_code, 0) << one.output;
@@ -73,7 +68,7 @@ TEST(DecomposeCommandTest, DecomposesReplaysAndReportsAtBothGranularities) {
                         "put_in_opened_drawer_half2"}) {
     EXPECT_TRUE(fs::exists(In("half") / (std::string(t) + ".hdf5"))) << t;
   }
-  EXPECT_THAT(Read(In("half") / "instruction_library.json"), HasSubstr("\"grasp the bottom drawer handle\""));
+  EXPECT_THAT(ReadFile(In("half") / "instruction_library.json"), HasSubstr("\"grasp the bottom drawer handle\""));
 }
 
 TEST(DecomposeCommandTest, MissingInputFailsNamingIt) {

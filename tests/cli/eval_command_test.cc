@@ -15,14 +15,9 @@ namespace {
 namespace fs = std::filesystem;
 using decobench::test::CliRun;
 using decobench::test::Decobench;
+using decobench::test::ReadFile;
 using ::testing::HasSubstr;
 using ::testing::Not;
-
-std::string Read(const fs::path& path) {
-  std::stringstream s;
-  s << std::ifstream(path).rdbuf();
-  return s.str();
-}
 
 TEST(EvalCommandTest, TablesStateEveryCommandThatWroteTheLog) {
   const fs::path dir = fs::path(testing::TempDir()) / "eval_cli_commands";
@@ -38,14 +33,14 @@ TEST(EvalCommandTest, TablesStateEveryCommandThatWroteTheLog) {
   ASSERT_EQ(Decobench(common + " --chaining-poses 0 --variant K=0").exit_code, 0);
 
   // The tables state the commands of their records, each once.
-  const std::string md = Read(dir / "t_atomic.md");
+  const std::string md = ReadFile(dir / "t_atomic.md");
   const std::string produced = md.substr(0, md.find("`. "));
   EXPECT_EQ(produced.find("--variant K=0"), produced.rfind("--variant K=0")) << produced;
   EXPECT_THAT(md, HasSubstr("--variant K=0 && decobench eval"));
   EXPECT_THAT(md, HasSubstr("--variant K=6`"));
   EXPECT_THAT(md, HasSubstr("oracle + DeCo (K=0)"));
   EXPECT_THAT(md, HasSubstr("oracle + DeCo (K=6)"));
-  const std::string svg = Read(dir / "t_atomic.svg");
+  const std::string svg = ReadFile(dir / "t_atomic.svg");
   EXPECT_EQ(svg.rfind("<svg", 0), 0u);
   EXPECT_THAT(svg, HasSubstr("oracle + DeCo (K=6)"));
   EXPECT_THAT(k6.output, HasSubstr("t_atomic.svg"));
@@ -55,7 +50,7 @@ TEST(EvalCommandTest, TablesStateEveryCommandThatWroteTheLog) {
   const CliRun rebuilt =
       Decobench("eval --tables-only --out " + dir.string() + " --tables " + (dir / "t").string());
   ASSERT_EQ(rebuilt.exit_code, 0) << rebuilt.output;
-  const std::string again = Read(dir / "t_atomic.md");
+  const std::string again = ReadFile(dir / "t_atomic.md");
   EXPECT_THAT(again, HasSubstr("--variant K=0 && decobench eval"));
   EXPECT_THAT(again, Not(HasSubstr("--deco both")));
 }
@@ -72,10 +67,10 @@ TEST(EvalCommandTest, FactsOptionIsRecordedPerEpisodeAndNamedInTheTables) {
   ASSERT_EQ(perceived.exit_code, 0) << perceived.output;
   const CliRun truth = Decobench(common + " --facts ground-truth");
   ASSERT_EQ(truth.exit_code, 0) << truth.output;
-  const std::string log = Read(dir / "episodes.jsonl");
+  const std::string log = ReadFile(dir / "episodes.jsonl");
   EXPECT_THAT(log, HasSubstr("\"facts\":\"perceived\""));
   EXPECT_THAT(log, HasSubstr("\"facts\":\"ground-truth\""));
-  const std::string md = Read(dir / "t_atomic.md");
+  const std::string md = ReadFile(dir / "t_atomic.md");
   EXPECT_THAT(md, HasSubstr("DeCo's scene facts: "));
   EXPECT_THAT(md, HasSubstr("perceived from the observation"));
   EXPECT_THAT(md, HasSubstr("ground truth read from the simulator"));

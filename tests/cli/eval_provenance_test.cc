@@ -27,14 +27,9 @@ namespace {
 namespace fs = std::filesystem;
 using decobench::test::CliRun;
 using decobench::test::Decobench;
+using decobench::test::ReadFile;
 using ::testing::HasSubstr;
 using ::testing::Not;
-
-std::string Read(const fs::path& path) {
-  std::stringstream s;
-  s << std::ifstream(path).rdbuf();
-  return s.str();
-}
 
 fs::path FreshDir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("decobench_eval_provenance_" + name);
@@ -135,7 +130,7 @@ TEST(EvalProvenanceTest, AnOlderLogWithoutProvenanceIsNotResumed) {
   const CliRun tables =
       Decobench("eval --tables-only --out " + dir.string() + " --tables " + (dir / "t").string());
   EXPECT_EQ(tables.exit_code, 0) << tables.output;
-  EXPECT_THAT(Read(dir / "t_atomic.md"), HasSubstr("100.00"));
+  EXPECT_THAT(ReadFile(dir / "t_atomic.md"), HasSubstr("100.00"));
 }
 
 TEST(EvalProvenanceTest, TablesListOnlyTheCommandsOfTheirOwnRecords) {
@@ -161,8 +156,8 @@ TEST(EvalProvenanceTest, TablesListOnlyTheCommandsOfTheirOwnRecords) {
   const CliRun r =
       Decobench("eval --tables-only --out " + dir.string() + " --tables " + (dir / "t").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  const std::string atomic = Read(dir / "t_atomic.md");
-  const std::string long_horizon = Read(dir / "t_long_horizon.md");
+  const std::string atomic = ReadFile(dir / "t_atomic.md");
+  const std::string long_horizon = ReadFile(dir / "t_long_horizon.md");
   EXPECT_THAT(atomic, HasSubstr("command A"));
   EXPECT_THAT(atomic, Not(HasSubstr("command B")));
   EXPECT_THAT(long_horizon, HasSubstr("command B"));
@@ -203,10 +198,10 @@ TEST(EvalProvenanceTest, AnUnreachablePolicyServerIsAnInfrastructureFailureNotAR
     EXPECT_THAT(record.failure_reason, HasSubstr("policy_error: disconnected"));
   }
   // Excluded from the rates (no 0 % cell), counted in the table.
-  const std::string md = Read(dir / "t_atomic.md");
+  const std::string md = ReadFile(dir / "t_atomic.md");
   EXPECT_THAT(md, Not(HasSubstr("0.00 ±")));
   EXPECT_THAT(md, HasSubstr("1 episode without a result"));
-  EXPECT_THAT(Read(dir / "t_atomic.csv"), HasSubstr("1 episodes without a result"));
+  EXPECT_THAT(ReadFile(dir / "t_atomic.csv"), HasSubstr("1 episodes without a result"));
 
   // The attempts are bounded; --retry-infrastructure tries again.
   const CliRun bounded = Decobench(command);
