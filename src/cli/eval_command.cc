@@ -40,13 +40,15 @@ const std::set<std::string> kNotResults = {
     "--frames-episodes",          "--retry-infrastructure", "--tasks-dir",        "--goal-library"};
 // Options that only change DeCo episodes: left out of the configuration of DeCo-off records.
 const std::vector<std::string> kDecoOnly = {"planner", "chaining-poses", "skill-budget",
-                                            "granularity", "replan", "facts"};
+                                            "granularity", "replan", "facts", "closed-loop"};
+// Re-plans closed-loop DeCo may make when --replan is not given.
+constexpr int kClosedLoopDefaultReplans = 3;
 // Options Reproduce() states itself (the rest of the given ones are appended as given).
 const std::set<std::string> kReproduced = {
     "--policy", "--deco", "--tasks", "--episodes", "--seeds", "--first-seed", "--planner",
     "--chaining-poses", "--goal-library", "--replan", "--policy-name", "--variant",
     "--granularity", "--workers", "--out", "--tables", "--tables-only", "--frames",
-    "--frames-episodes", "--retry-infrastructure", "--facts"};
+    "--frames-episodes", "--retry-infrastructure", "--facts", "--closed-loop"};
 
 // The command line that reproduces this evaluation, stated in every table: the main options
 // (with their defaults), then every other option given, as given.
@@ -55,9 +57,9 @@ std::string Reproduce(const EvalArgs& a, const CLI::App& cmd) {
   for (const std::string& t : a.options.tasks) tasks += (tasks.empty() ? "" : ",") + t;
   return fmt::format(
       "decobench eval --policy {} --deco {} --tasks {} --episodes {} --seeds {} --first-seed {} "
-      "--planner {} --chaining-poses {}{}{}{}{}{}{}",
+      "--planner {} --chaining-poses {}{}{}{}{}{}{}{}",
       a.options.policy, a.deco, tasks, a.options.episodes, a.options.seeds, a.options.first_seed,
-      a.options.planner, a.chaining_poses,
+      a.options.planner, a.chaining_poses, a.options.runner.closed_loop ? " --closed-loop" : "",
       a.options.goal_library.empty() ? "" : " --goal-library " + a.options.goal_library.string(),
       a.options.runner.max_replans == 0 ? "" : fmt::format(" --replan {}", a.options.runner.max_replans),
       a.options.policy_label.empty() ? "" : " --policy-name " + a.options.policy_label,
@@ -131,8 +133,14 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
                   "when the policy predicts none")
       ->check(CLI::ExistingFile);
   AddBounded(cmd, "--replan", args->options.runner.max_replans,
-             "Re-plan from the current state after a failed skill, at most N times (default 0)",
+             fmt::format("Re-plan from the current state after a failed skill (and, with "
+                         "--closed-loop, after a skill whose effect is not perceived), at most N "
+                         "times (default 0; {} with --closed-loop)",
+                         kClosedLoopDefaultReplans),
              {0, 10, true, "re-plans"});
+  cmd->add_flag("--closed-loop", args->options.runner.closed_loop,
+                "DeCo perceives the scene again after every skill and re-plans when it differs "
+                "from what the plan expected (default off: the paper's open-loop protocol)");
   cmd->add_option("--frames", args->options.frames_dir,
                   "Save front-camera PNGs of every keyframe (and a contact sheet) of chosen episodes "
                   "here");
@@ -187,7 +195,11 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
     }
     eval::ResolveEvalTasks(registry, o.tasks);  // a bad --tasks fails before anything is written
     o.created_by = Reproduce(*args, *cmd);
+    if (o.runner.closed_loop && cmd->count("--replan") == 0) {
+      o.runner.max_replans = kClosedLoopDefaultReplans;
+    }
     o.config = OptionsConfig(*cmd, kNotResults);
+    o.config["replan"] = o.runner.max_replans;  // the bound in force, given or defaulted
     o.deco_only_fields = kDecoOnly;
     const eval::EvalSummary summary = eval::RunEvaluation(
         registry, o, [](int done, int total, const eval::EpisodeRecord& r) {

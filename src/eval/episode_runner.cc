@@ -1,8 +1,10 @@
 #include <decobench/config.h>
+#include <decobench/deco/plan_monitor.h>
 #include <decobench/deco/scene_facts.h>
 #include <decobench/deco/scene_perception.h>
 #include <decobench/decompose/atomic_checks.h>
 #include <decobench/eval/episode_runner.h>
+#include <decobench/eval/perturbation.h>
 #include <decobench/policy/observation.h>
 #include <decobench/render/png_io.h>
 #include <decobench/render/renderer.h>
@@ -105,6 +107,12 @@ struct EpisodeRunner::Impl {
   int frame_width = 0, frame_height = 0;
   bool perceiving = false;  // this episode's DeCo reads perceived facts
   SkillObserver skill_observer;
+  // This episode's perturbations: which fired, and the clock and skill count they watch.
+  std::vector<bool> fired;
+  double episode_start = 0.0;
+  int skills_completed = 0;
+  std::uint64_t episode_seed = 0;
+  int episode_variation = 0;
 
   Impl(const task::TaskRegistry& registry_in, const task::TaskSpec& spec_in,
        const deco::InstructionLibrary& library_in, const PolicyFactory& make_policy,
@@ -239,8 +247,45 @@ struct EpisodeRunner::Impl {
     return body >= 0 ? std::vector<int>{body} : std::vector<int>{};
   }
 
+  // Applies the perturbations that are due: at_time ones whose time has come, after_skill ones
+  // once their count of completed skills is reached. Each fires once per episode.
+  void FirePerturbations(EpisodeRecord& record) {
+    const auto& list = bound.Perturbations(episode_variation);
+    for (size_t k = 0; k < list.size(); ++k) {
+      const task::BoundPerturbation& p = list[k];
+      const bool due = p.trigger == task::PerturbationSpec::Trigger::kAtTime
+                           ? sim.time() - episode_start >= p.at_time
+                           : skills_completed >= p.after_skill;
+      if (fired[k] || !due) continue;
+      fired[k] = true;
+      PerturbationEvent event;
+      event.index = static_cast<int>(k);
+      event.sim_seconds = sim.time() - episode_start;
+      event.skills_completed = skills_completed;
+      event.description = p.description;
+      std::mt19937_64 rng(PerturbationSeed(episode_seed, static_cast<int>(k)));
+      event.error = ApplyPerturbation(p, sim, executor, rng);
+      record.perturbations.push_back(event);
+      if (!frames_dir.empty()) Capture();  // a picture of the disturbed scene
+    }
+  }
+
+  // The scene facts DeCo plans from now: perceived from a fresh observation, or read from the
+  // simulator (--facts ground-truth).
+  deco::SceneFacts FactsNow() {
+    if (!perceiving) return deco::SceneFactsFromSimulation(sim);
+    perception.Update(source.Capture(true));
+    return perception.facts();
+  }
+
+  // How a plan's execution ended.
+  enum class PlanEnd { kCompleted, kFailed, kDiverged };
+
   // DeCo's scheduler: every planned skill in order, each until the monitor says it is complete.
-  void RunPlan(const std::vector<deco::PlannedStep>& steps, EpisodeRecord& record) {
+  // Closed-loop (`expected` non-null), the scene is perceived after every skill and a difference
+  // from the expected facts ends the plan with kDiverged, `diverged` saying what differs.
+  PlanEnd RunPlan(const std::vector<deco::PlannedStep>& steps, EpisodeRecord& record,
+                  const deco::PlanMonitor* expected, std::string& diverged) {
     for (size_t i = 0; i < steps.size(); ++i) {
       const auto t0 = Clock::now();
       const double sim0 = sim.time();
@@ -253,7 +298,10 @@ struct EpisodeRunner::Impl {
       std::optional<Pose> library_goal = LibraryGoalPose(steps[i], tolerances);
       SkillMonitor monitor(tolerances, executor.GripperOpen());
       while (outcome.keyframes < options.skill_keyframe_budget && why.empty()) {
-        const bool chaining = i > 0 && outcome.keyframes == 0 && options.chaining.num_poses > 0;
+        // Chained from the previous skill's end: also the first skill of a re-plan.
+        const bool chaining = (i > 0 || skills_completed > 0) && outcome.keyframes == 0 &&
+                              options.chaining.num_poses > 0;
+        FirePerturbations(record);
         const policy::Observation obs = Capture(chaining);
         const policy::PolicyReply reply = Act(obs);
         if (!reply.ok()) {
@@ -304,14 +352,24 @@ struct EpisodeRunner::Impl {
       record.skills.push_back(outcome);
       if (!why.empty()) {
         record.failure_reason = fmt::format("skill {} ({}): {}", i, steps[i].task, why);
-        return;
+        return PlanEnd::kFailed;
       }
+      ++skills_completed;
+      FirePerturbations(record);
       if (skill_observer) {
         perception.Update(source.Capture(true));
         skill_observer(static_cast<int>(i), steps[i].task, perception.facts(),
                        deco::SceneFactsFromSimulation(sim));
       }
+      if (expected != nullptr) {
+        const std::string mismatch = expected->Mismatch(static_cast<int>(i), FactsNow());
+        if (!mismatch.empty()) {
+          diverged = fmt::format("after skill {} ({}): {}", i, steps[i].task, mismatch);
+          return PlanEnd::kDiverged;
+        }
+      }
     }
+    return PlanEnd::kCompleted;
   }
 
   // The policy alone: conditioned on the task's instruction until it succeeds or its budget ends.
@@ -324,6 +382,7 @@ struct EpisodeRunner::Impl {
     const int budget = chain * options.keyframes_per_chain_step;
     std::string why = Reset([&] { policy->ResetSkill(instruction); });
     while (why.empty() && outcome.keyframes < budget && !bound.Succeeded(sim, variation)) {
+      FirePerturbations(record);  // at_time ones (no skills are counted without DeCo)
       const policy::PolicyReply reply = Act(Capture());
       if (!reply.ok()) {
         why = fmt::format("policy_error: {}: {}", policy::PolicyStatusName(reply.status),
@@ -356,6 +415,7 @@ struct EpisodeRunner::Impl {
     record.policy = policy->Name();
     record.deco = options.deco;
     record.facts = options.deco ? deco_facts_name() : "";
+    record.closed_loop = options.deco && options.closed_loop;
     perceiving = options.deco && options.facts == FactsMode::kPerceived;
     perception.Reset(instruction);
 
@@ -363,6 +423,11 @@ struct EpisodeRunner::Impl {
     executor.ResetToSimulation();
     executor.Idle(options.settle_steps);
     const double sim_start = sim.time();
+    fired.assign(bound.Perturbations(variation).size(), false);
+    episode_start = sim_start;
+    skills_completed = 0;
+    episode_seed = init_seed;
+    episode_variation = variation;
     const std::string reset_error = Reset([&] { policy->ResetEpisode(); });
 
     if (!reset_error.empty()) {
@@ -371,6 +436,7 @@ struct EpisodeRunner::Impl {
       record.planner = planner->Name();
       for (int attempt = 0; attempt <= options.max_replans; ++attempt) {
         deco::PlannerObservation observation;
+        FirePerturbations(record);
         const policy::Observation obs = Capture(/*cameras_needed=*/true);  // perceives it
         observation.facts =
             perceiving ? perception.facts() : deco::SceneFactsFromSimulation(sim);
@@ -403,8 +469,19 @@ struct EpisodeRunner::Impl {
           break;
         }
         record.failure_reason.clear();
-        RunPlan(plan.steps, record);
-        if (record.failure_reason.empty()) break;  // every skill completed
+        std::optional<deco::PlanMonitor> expected;
+        if (options.closed_loop) expected.emplace(observation.facts, plan.steps, library);
+        std::string diverged;
+        const PlanEnd end =
+            RunPlan(plan.steps, record, expected ? &*expected : nullptr, diverged);
+        if (end == PlanEnd::kCompleted) break;
+        const std::string& cause = end == PlanEnd::kDiverged ? diverged : record.failure_reason;
+        if (attempt < options.max_replans) {
+          record.replan_reasons.push_back(cause);
+        } else if (end == PlanEnd::kDiverged) {
+          // Out of re-plans: the episode is judged as it stands.
+          record.failure_reason = "closed_loop: out of re-plans; last difference " + cause;
+        }
       }
     } else {
       RunAlone(variation, instruction, record);

@@ -14,6 +14,8 @@
 
 #include <algorithm>
 #include <cstring>
+#include <functional>
+#include <set>
 #include <map>
 #include <stdexcept>
 
@@ -27,19 +29,28 @@ std::vector<std::string> ResolveEvalTasks(const task::TaskRegistry& registry,
   auto add = [&](const std::string& id) {
     if (std::find(ids.begin(), ids.end(), id) == ids.end()) ids.push_back(id);
   };
+  std::set<std::string> suites;
+  for (const task::TaskSpec& spec : registry.tasks()) {
+    if (!spec.suite.empty()) suites.insert(spec.suite);
+  }
   for (const std::string& name : names) {
-    bool kind = false;
+    bool group = false;
     for (const task::TaskSpec& spec : registry.tasks()) {
-      if (name == task::TaskKindName(spec.kind)) {
+      // A kind selects the main benchmark's tasks of that kind; a suite name, the suite's tasks.
+      const bool in_kind = spec.suite.empty() && name == task::TaskKindName(spec.kind);
+      if (in_kind || (!spec.suite.empty() && name == spec.suite)) {
         add(spec.id);
-        kind = true;
+        group = true;
       }
     }
-    if (kind) continue;
+    if (group) continue;
     if (registry.Find(name) == nullptr) {
+      std::string known;
+      for (const std::string& s : suites) known += ", " + s;
       throw std::invalid_argument(fmt::format(
-          "--tasks: '{}' is neither a task id nor a kind (atomic, source, long_horizon); "
-          "`decobench tasks` lists the ids", name));
+          "--tasks: '{}' is neither a task id, a kind (atomic, source, long_horizon) nor a "
+          "suite{}; `decobench tasks` lists the ids",
+          name, known.empty() ? "" : " (" + known.substr(2) + ")"));
     }
     add(name);
   }
@@ -87,13 +98,32 @@ std::vector<std::filesystem::path> WriteEvalTables(const task::TaskRegistry& reg
   const std::pair<task::TaskKind, const char*> tables[] = {
       {task::TaskKind::kLongHorizon, "Table II: long-horizon tasks (success %, mean ± std over seeds)"},
       {task::TaskKind::kAtomic, "Table I: atomic tasks (success %, mean ± std over seeds)"}};
+  std::set<std::string> present;
+  for (const EpisodeRecord& r : records) present.insert(r.task);
+  // One table per kind of the main benchmark, then one per suite: <stem>_<kind>, <stem>_<suite>.
+  struct Table {
+    std::string title, name;
+    std::function<bool(const task::TaskSpec&)> shows;
+  };
+  std::vector<Table> list;
   for (const auto& [kind, title] : tables) {
+    list.push_back({title, task::TaskKindName(kind), [kind = kind](const task::TaskSpec& spec) {
+                      return spec.suite.empty() && spec.kind == kind;
+                    }});
+  }
+  std::set<std::string> suites;
+  for (const task::TaskSpec& spec : registry.tasks()) {
+    if (!spec.suite.empty() && present.count(spec.id)) suites.insert(spec.suite);
+  }
+  for (const std::string& suite : suites) {
+    list.push_back({fmt::format("Suite '{}' (success %, mean ± std over seeds)", suite), suite,
+                    [suite](const task::TaskSpec& spec) { return spec.suite == suite; }});
+  }
+  for (const Table& table : list) {
     TableOptions options;
-    options.title = title;
-    std::set<std::string> present;
-    for (const EpisodeRecord& r : records) present.insert(r.task);
+    options.title = table.title;
     for (const task::TaskSpec& spec : registry.tasks()) {
-      if (spec.kind != kind || !present.count(spec.id)) continue;
+      if (!table.shows(spec) || !present.count(spec.id)) continue;
       options.tasks.push_back(spec.id);
       if (!spec.paper_task) options.non_paper_tasks.insert(spec.id);
     }
@@ -105,7 +135,7 @@ std::vector<std::filesystem::path> WriteEvalTables(const task::TaskRegistry& reg
                  [&](const EpisodeRecord& r) { return rows.count(r.task) > 0; });
     options.created_by = ProducedBy(shown, created_by);
     std::filesystem::path file = stem;
-    file += std::string("_") + task::TaskKindName(kind);
+    file += "_" + table.name;
     WriteTables(aggregation, options, file);
     for (const char* ext : {".md", ".csv", ".tex", ".svg"}) written.push_back(file.string() + ext);
   }
@@ -134,6 +164,7 @@ nlohmann::ordered_json RecordConfig(const task::TaskRegistry& registry,
       c["chaining-poses"] = options.runner.chaining.num_poses;
       c["skill-budget"] = options.runner.skill_keyframe_budget;
       c["replan"] = options.runner.max_replans;
+      c["closed-loop"] = options.runner.closed_loop;
       c["granularity"] = options.runner.half_interactions ? "half" : "full";
     }
   }
@@ -266,7 +297,8 @@ EvalSummary RunEvaluation(const task::TaskRegistry& registry, const EvalOptions&
           bool result = false;
           int infrastructure = 0;
           auto it = by_key.find(EpisodeKey(label, options.variant, deco, tasks[t], job.seed, k,
-                                            FactsModeName(options.runner.facts)));
+                                            FactsModeName(options.runner.facts),
+                                            options.runner.closed_loop));
           if (it != by_key.end()) {
             for (size_t i : it->second) {
               const EpisodeRecord& r = loaded.records[i];

@@ -78,6 +78,22 @@ void WriteAll(int fd, const std::string& data, const std::filesystem::path& path
 
 }  // namespace
 
+void to_json(json& j, const PerturbationEvent& e) {
+  j = json{{"index", e.index},
+           {"sim_seconds", e.sim_seconds},
+           {"skills_completed", e.skills_completed},
+           {"description", e.description},
+           {"error", e.error}};
+}
+
+void from_json(const json& j, PerturbationEvent& e) {
+  Field(j, "index", e.index);
+  Field(j, "sim_seconds", e.sim_seconds);
+  Field(j, "skills_completed", e.skills_completed);
+  Field(j, "description", e.description);
+  Field(j, "error", e.error);
+}
+
 void to_json(json& j, const SkillOutcome& s) {
   j = json{{"instruction", s.instruction},  {"task", s.task},     {"status", s.status},
            {"keyframes", s.keyframes},      {"reason", s.reason}, {"sim_seconds", s.sim_seconds},
@@ -116,6 +132,9 @@ void to_json(json& j, const EpisodeRecord& r) {
            {"failure_reason", r.failure_reason},
            {"keyframes", r.keyframes},
            {"replans", r.replans},
+           {"closed_loop", r.closed_loop},
+           {"replan_reasons", r.replan_reasons},
+           {"perturbations", r.perturbations},
            {"sim_seconds", r.sim_seconds},
            {"wall_seconds", r.wall_seconds},
            {"status", r.status.empty() ? (r.success ? kStatusSuccess : kStatusFailure) : r.status},
@@ -147,6 +166,21 @@ void from_json(const json& j, EpisodeRecord& r) {
   r.facts = r.deco ? "ground-truth" : "";  // what logs without the field used
   OptionalField(j, "facts", r.facts);
   OptionalField(j, "replans", r.replans);
+  r.closed_loop = false;  // logs without the fields ran open-loop and unperturbed
+  r.replan_reasons.clear();
+  r.perturbations.clear();
+  OptionalField(j, "closed_loop", r.closed_loop);
+  OptionalField(j, "replan_reasons", r.replan_reasons);
+  if (auto p = j.find("perturbations"); p != j.end()) {
+    if (!p->is_array()) throw std::invalid_argument("field 'perturbations': not an array");
+    for (size_t i = 0; i < p->size(); ++i) {
+      try {
+        r.perturbations.push_back((*p)[i].get<PerturbationEvent>());
+      } catch (const std::exception& e) {
+        throw std::invalid_argument(fmt::format("perturbations[{}]: {}", i, e.what()));
+      }
+    }
+  }
   auto skills = j.find("skills");
   if (skills == j.end() || !skills->is_array()) {
     throw std::invalid_argument("missing field 'skills' (an array)");
@@ -187,15 +221,17 @@ void from_json(const json& j, EpisodeRecord& r) {
 
 std::string EpisodeKey(const std::string& policy, const std::string& variant, bool deco,
                        const std::string& task, std::uint64_t eval_seed, int episode,
-                       const std::string& facts) {
+                       const std::string& facts, bool closed_loop) {
   // JSON-quoting the strings keeps the key unambiguous whatever characters they hold.
   json key = json::array({policy, variant, deco, task, eval_seed, episode});
   if (deco) key.push_back(facts);
+  if (deco && closed_loop) key.push_back("closed-loop");  // open-loop keys stay as they were
   return Dump(key);
 }
 
 std::string EpisodeKey(const EpisodeRecord& r) {
-  return EpisodeKey(r.policy, r.variant, r.deco, r.task, r.eval_seed, r.episode, r.facts);
+  return EpisodeKey(r.policy, r.variant, r.deco, r.task, r.eval_seed, r.episode, r.facts,
+                    r.closed_loop);
 }
 
 // ---- JsonlLog --------------------------------------------------------------------------------
@@ -395,7 +431,7 @@ void SaveConfig(ConfigStore& store, const std::string& id, const nlohmann::order
 // ---- aggregation -----------------------------------------------------------------------------
 
 std::string ConfigSummary::Label() const {
-  std::string label = deco ? policy + " + DeCo" : policy;
+  std::string label = deco ? policy + (closed_loop ? " + DeCo closed-loop" : " + DeCo") : policy;
   if (!variant.empty()) label += fmt::format(" ({})", variant);
   if (deco && facts == "ground-truth") label += " [ground-truth facts]";
   return label;
@@ -462,15 +498,17 @@ Aggregation Aggregate(const std::vector<EpisodeRecord>& records) {
       it->second = i;
     }
   }
-  std::map<std::tuple<std::string, std::string, bool, std::string>, ConfigSummary> configs;
+  std::map<std::tuple<std::string, std::string, bool, std::string, bool>, ConfigSummary> configs;
   for (const auto& [key, index] : last) {
     const EpisodeRecord& r = records[index];
     const std::string facts = r.deco ? r.facts : "";
-    ConfigSummary& c = configs[{r.policy, r.variant, r.deco, facts}];
+    const bool closed_loop = r.deco && r.closed_loop;
+    ConfigSummary& c = configs[{r.policy, r.variant, r.deco, facts, closed_loop}];
     c.policy = r.policy;
     c.variant = r.variant;
     c.deco = r.deco;
     c.facts = facts;
+    c.closed_loop = closed_loop;
     TaskSummary& t = c.tasks[r.task];
     t.task = r.task;
     t.kind = r.kind;

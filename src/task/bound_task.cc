@@ -45,6 +45,7 @@ struct BoundTask::Impl {
   struct Bound {
     BoundInitialState init;
     std::vector<std::unique_ptr<Predicate>> success;
+    std::vector<BoundPerturbation> perturbations;
   };
   std::vector<Bound> variations;
 
@@ -53,6 +54,62 @@ struct BoundTask::Impl {
     std::vector<std::unique_ptr<Predicate>> out;
     for (const PredicateSpec& predicate : spec.detail->success) {
       out.push_back(BindPredicate(predicate, context));
+    }
+    return out;
+  }
+
+  std::vector<BoundPerturbation> BindPerturbations(const TaskSpec& spec,
+                                                   const BindContext& ctx) const {
+    const mjModel* m = model->get();
+    std::vector<BoundPerturbation> out;
+    for (const PerturbationSpec& p : spec.detail->perturbations) {
+      BoundPerturbation b;
+      b.trigger = p.trigger;
+      b.after_skill = p.after_skill;
+      b.at_time = p.at_time;
+      b.effect = p.effect;
+      std::string what;
+      switch (p.effect) {
+        case PerturbationSpec::Effect::kSetJoint: {
+          b.joint = ctx.ScalarJoint(p.joint);
+          b.value = ToRange(p.value);
+          const std::string name = model->Name(mjOBJ_JOINT, b.joint);
+          if (m->jnt_limited[b.joint]) {
+            const double lo = m->jnt_range[2 * b.joint], hi = m->jnt_range[2 * b.joint + 1];
+            if (b.value.min < lo - 1e-12 || b.value.max > hi + 1e-12) {
+              ctx.Fail(p.value.mark, p.value.path,
+                       fmt::format("[{}, {}] lies outside joint {}'s range [{}, {}]", b.value.min,
+                                   b.value.max, name, lo, hi));
+            }
+          }
+          what = b.value.min == b.value.max
+                     ? fmt::format("set {} to {}", name, b.value.min)
+                     : fmt::format("set {} to [{}, {}]", name, b.value.min, b.value.max);
+          break;
+        }
+        case PerturbationSpec::Effect::kMoveBody:
+          b.body = ctx.Body(p.body);
+          if (!IsFreeBody(m, b.body)) {
+            ctx.Fail(p.body.mark, p.body.path,
+                     fmt::format("body '{}' is not a free body (a body with one <freejoint/>); "
+                                 "move_body moves free bodies (set_joint moves jointed parts)",
+                                 model->Name(mjOBJ_BODY, b.body)));
+          }
+          b.region = ctx.BoxSite(p.region);
+          b.bottom_offset = BottomOffset(m, b.body);
+          what = fmt::format("move {} into {}", model->Name(mjOBJ_BODY, b.body),
+                             model->Name(mjOBJ_SITE, b.region));
+          break;
+        case PerturbationSpec::Effect::kOpenGripper:
+          what = "open the gripper";
+          break;
+      }
+      const std::string when = p.trigger == PerturbationSpec::Trigger::kAfterSkill
+                                   ? fmt::format("after skill {}", p.after_skill)
+                                   : fmt::format("at t = {} s", p.at_time);
+      b.description = fmt::format("{}: {}{}", when, what,
+                                  p.description.empty() ? "" : " (" + p.description + ")");
+      out.push_back(std::move(b));
     }
     return out;
   }
@@ -249,6 +306,7 @@ BoundTask::BoundTask(const TaskSpec& spec, sim::ModelPtr model)
     Impl::Bound bound;
     bound.init = impl_->BindInitialState(spec_, context, home_key);
     bound.success = impl_->BindPredicates(spec_, context);
+    bound.perturbations = impl_->BindPerturbations(spec_, context);
     impl_->variations.push_back(std::move(bound));
   }
 }
@@ -267,6 +325,11 @@ const BoundInitialState& BoundTask::InitialState(int v) const {
 const std::vector<std::unique_ptr<Predicate>>& BoundTask::Success(int v) const {
   spec_.FieldsOf(v);
   return impl_->variations[v].success;
+}
+
+const std::vector<BoundPerturbation>& BoundTask::Perturbations(int v) const {
+  spec_.FieldsOf(v);
+  return impl_->variations[v].perturbations;
 }
 
 std::vector<std::unique_ptr<Predicate>> BoundTask::BindSuccess(const Fields& fields) const {

@@ -1,9 +1,11 @@
 // Strict loading of task files and the task registry.
+#include <decobench/config.h>
 #include <decobench/task/task_spec.h>
 
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <numbers>
 #include <set>
 #include <unordered_map>
@@ -17,11 +19,16 @@ constexpr NumberBounds kPlacement{-2.0, 2.0, "metres from the world origin: the 
 constexpr NumberBounds kYaw{-2 * std::numbers::pi, 2 * std::numbers::pi, "radians"};
 constexpr NumberBounds kJointValue{-10.0, 10.0, "radians or metres of a joint"};
 constexpr NumberBounds kDistance{0.0, 1.0, "metres"};
+constexpr NumberBounds kSkillCount{1, 100, "completed skills of an episode"};
+constexpr NumberBounds kEpisodeTime{0.0, 600.0, "simulated seconds after the episode's start"};
+const std::vector<std::string> kPerturbationTriggers = {"after_skill", "at_time"};
+const std::vector<std::string> kPerturbationEffects = {"set_joint", "move_body", "open_gripper"};
 
 const std::vector<std::string> kTopKeys = {"id",     "kind",       "domain",        "scene",
                                            "description", "skill",  "params",        "variations",
                                            "instructions", "half_instructions", "chain",
-                                           "initial_state", "success", "paper_task"};
+                                           "initial_state", "success", "paper_task", "suite",
+                                           "perturbations"};
 const std::vector<std::string> kKinds = {"atomic", "source", "long_horizon"};
 const std::vector<std::string> kDomains = {"drawer", "cupboard", "rubbish", "cross"};
 
@@ -127,6 +134,17 @@ class TaskParser {
     }
 
     if (auto node = top.Find("paper_task")) spec_.paper_task = reader_.Bool(*node, "paper_task");
+    if (auto node = top.Find("suite")) {
+      LocatedString suite = reader_.String(*node, "suite");
+      if (!IsIdentifier(suite.value) ||
+          std::find(kKinds.begin(), kKinds.end(), suite.value) != kKinds.end()) {
+        reader_.Fail(suite.mark, "suite",
+                     fmt::format("'{}' is not a suite name; use lower case letters, digits and "
+                                 "'_', other than a task kind ({})",
+                                 suite.value, JoinNames(kKinds)));
+      }
+      spec_.suite = suite.value;
+    }
     if (auto node = top.Find("params")) ParseParams(*node);
     ParseVariations(top.Required("variations"));
     if (top.Has("description")) CheckTemplate(description_);
@@ -146,6 +164,7 @@ class TaskParser {
     if (!atomic) ParseChain(top.Required("chain"));
     ParseInitialState(top.Required("initial_state"), top.KeyMark("initial_state"));
     ParseSuccess(top.Required("success"));
+    if (auto node = top.Find("perturbations")) ParsePerturbations(*node);
 
     spec_.detail = std::move(detail);
     return std::move(spec_);
@@ -375,6 +394,75 @@ class TaskParser {
     }
   }
 
+  // `perturbations:` a list of maps with exactly one trigger and one effect each.
+  void ParsePerturbations(const YAML::Node& node) {
+    const YAML::Node& list = reader_.Sequence(node, "perturbations");
+    std::vector<std::string> keys = kPerturbationTriggers;
+    keys.insert(keys.end(), kPerturbationEffects.begin(), kPerturbationEffects.end());
+    keys.push_back("description");
+    for (size_t i = 0; i < list.size(); ++i) {
+      const std::string path = fmt::format("perturbations[{}]", i);
+      YamlMap map(reader_, list[i], path, keys);
+      PerturbationSpec p;
+      p.mark = map.mark();
+      p.path = path;
+      auto exactly_one = [&](const std::vector<std::string>& names, const char* what) {
+        std::string found;
+        for (const std::string& name : names) {
+          if (!map.Has(name)) continue;
+          if (!found.empty()) {
+            reader_.Fail(map.KeyMark(name), map.Path(name),
+                         fmt::format("a perturbation has one {}; '{}' and '{}' are both given "
+                                     "(write two perturbations)",
+                                     what, found, name));
+          }
+          found = name;
+        }
+        if (found.empty()) {
+          reader_.Fail(map.mark(), path,
+                       fmt::format("a perturbation needs a {}: one of {}", what, JoinNames(names)));
+        }
+        return found;
+      };
+      const std::string trigger = exactly_one(kPerturbationTriggers, "trigger");
+      if (trigger == "after_skill") {
+        p.trigger = PerturbationSpec::Trigger::kAfterSkill;
+        const YAML::Node n = map.Required("after_skill");
+        const double k = reader_.Number(n, map.Path("after_skill"), kSkillCount);
+        if (k != std::floor(k)) {
+          reader_.Fail(n, map.Path("after_skill"),
+                       "after_skill counts completed skills: write a whole number (1 = after the "
+                       "first skill)");
+        }
+        p.after_skill = static_cast<int>(k);
+      } else {
+        p.trigger = PerturbationSpec::Trigger::kAtTime;
+        p.at_time = reader_.Number(map.Required("at_time"), map.Path("at_time"), kEpisodeTime);
+      }
+      const std::string effect = exactly_one(kPerturbationEffects, "effect");
+      const YAML::Node e = map.Required(effect);
+      if (effect == "set_joint") {
+        p.effect = PerturbationSpec::Effect::kSetJoint;
+        YamlMap j(reader_, e, map.Path("set_joint"), {"joint", "value"});
+        p.joint = TemplateString(j, "joint");
+        p.value = reader_.Range(j.Required("value"), j.Path("value"), kJointValue);
+      } else if (effect == "move_body") {
+        p.effect = PerturbationSpec::Effect::kMoveBody;
+        YamlMap b(reader_, e, map.Path("move_body"), {"body", "region"});
+        p.body = TemplateString(b, "body");
+        p.region = TemplateString(b, "region");
+      } else {
+        p.effect = PerturbationSpec::Effect::kOpenGripper;
+        if (!reader_.Bool(e, map.Path("open_gripper"))) {
+          reader_.Fail(e, map.Path("open_gripper"),
+                       "open_gripper: false does nothing; write true or remove the perturbation");
+        }
+      }
+      if (auto d = map.Find("description")) p.description = reader_.String(*d, map.Path("description")).value;
+      detail_->perturbations.push_back(std::move(p));
+    }
+  }
+
   void ParseSuccess(const YAML::Node& node) {
     const YAML::Node& list = reader_.Sequence(node, "success");
     if (list.size() == 0) {
@@ -550,6 +638,9 @@ TaskRegistry TaskRegistry::Load(const std::vector<std::filesystem::path>& paths)
   }
   for (const TaskSpec& spec : registry.tasks_) {
     for (int v = 0; v < spec.num_variations(); ++v) registry.Steps(spec, v);
+    // A perturbation names joints and bodies of the scene: checked now, not when an episode
+    // reaches its trigger (binding the other tasks is left to their users: it compiles a model).
+    if (!spec.detail->perturbations.empty()) BoundTask(spec, LoadSceneModel(spec, kAssetDir));
   }
   return registry;
 }

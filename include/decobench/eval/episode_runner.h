@@ -46,9 +46,14 @@ struct RunnerOptions {
   // goal pose, the monitor's goal is the library's goal pose relative to the skill's object
   // (tolerances widened to twice the library's spread). Null: only the policy's goal counts.
   std::shared_ptr<const decompose::InstructionLibraryFile> goal_library;
-  // Re-planning from the current state after a failed skill, at most this many times (0: off, the
-  // paper's protocol).
+  // Re-planning from the current state after a failed skill (and, closed-loop, after a skill
+  // whose predicted effect is not perceived), at most this many times (0: off, the paper's
+  // protocol).
   int max_replans = 0;
+  // Closed-loop DeCo: after every completed skill the scene is perceived again and compared with
+  // what the plan expected (deco::PlanMonitor); on a difference DeCo re-plans from the perceived
+  // facts (within max_replans). Off: the paper's open-loop protocol.
+  bool closed_loop = false;
   // DeCo with half interactions (the paper's p^half ablation): every planned atomic step runs
   // as its two half skills (the atomic task's half_instructions: open → closed, closed → open),
   // each complete after one gripper change and its goal pose.

@@ -46,6 +46,16 @@ struct SkillOutcome {
   bool operator==(const SkillOutcome& other) const = default;
 };
 
+// A perturbation the evaluator applied during an episode (the task file's `perturbations`).
+struct PerturbationEvent {
+  int index = 0;              // position in the task file's list
+  double sim_seconds = 0.0;   // simulated time since the episode's start when it fired
+  int skills_completed = 0;   // DeCo skills completed before it fired
+  std::string description;    // e.g. "after skill 1: set drawer_bottom_joint to 0 (pushed shut)"
+  std::string error;          // "" when applied, else why it could not be
+  bool operator==(const PerturbationEvent& other) const = default;
+};
+
 // One evaluated episode.
 struct EpisodeRecord {
   std::string task;  // task id
@@ -64,7 +74,12 @@ struct EpisodeRecord {
   // the field existed read as "ground-truth", which they used).
   std::string facts = "perceived";
   std::vector<std::string> plan;  // the planned atomic instructions (empty when DeCo is off)
-  int replans = 0;                // times DeCo re-planned after a failed skill (off by default)
+  int replans = 0;                // times DeCo re-planned (after a failed skill, or closed loop)
+  // Closed-loop DeCo (--closed-loop): the scene was perceived again after every skill and the
+  // plan re-made when the facts differed from the skill model's prediction.
+  bool closed_loop = false;
+  std::vector<std::string> replan_reasons;  // why each re-plan happened, in order
+  std::vector<PerturbationEvent> perturbations;  // in the order they fired
   std::vector<SkillOutcome> skills;
   bool success = false;
   std::string failure_reason;  // "" on success
@@ -84,6 +99,8 @@ struct EpisodeRecord {
   bool operator==(const EpisodeRecord& other) const = default;
 };
 
+void to_json(nlohmann::json& j, const PerturbationEvent& e);
+void from_json(const nlohmann::json& j, PerturbationEvent& e);
 void to_json(nlohmann::json& j, const SkillOutcome& s);
 void from_json(const nlohmann::json& j, SkillOutcome& s);
 void to_json(nlohmann::json& j, const EpisodeRecord& r);
@@ -92,11 +109,11 @@ void to_json(nlohmann::json& j, const EpisodeRecord& r);
 void from_json(const nlohmann::json& j, EpisodeRecord& r);
 
 // The identity of an episode in an evaluation: policy, variant, deco, task, eval seed, episode
-// and, with DeCo, its scene facts.
+// and, with DeCo, its scene facts and whether it ran closed-loop.
 std::string EpisodeKey(const EpisodeRecord& record);
 std::string EpisodeKey(const std::string& policy, const std::string& variant, bool deco,
                        const std::string& task, std::uint64_t eval_seed, int episode,
-                       const std::string& facts = "perceived");
+                       const std::string& facts = "perceived", bool closed_loop = false);
 
 // Appends records to a JSON-lines file, one line per record, each written with a single write()
 // and made durable with fsync before Append returns. At open, an unterminated last line left by
@@ -177,12 +194,14 @@ struct ConfigSummary {
   std::string variant;
   bool deco = false;
   std::string facts;  // DeCo's scene facts ("" when DeCo is off)
+  bool closed_loop = false;  // DeCo re-perceived and re-planned after every skill
   std::map<std::string, TaskSummary> tasks;  // by task id
   double average = 0.0;  // mean over its tasks of their mean (the paper's "Avg.")
   // Population std over seeds of the per-seed average over tasks; seeds that some task lacks
   // are left out (0 when no seed is shared by every task).
   double average_std = 0.0;
-  // "oracle", "oracle + DeCo", "oracle + DeCo (K=0)", "oracle + DeCo [ground-truth facts]".
+  // "oracle", "oracle + DeCo", "oracle + DeCo (K=0)", "oracle + DeCo [ground-truth facts]",
+  // "oracle + DeCo closed-loop".
   std::string Label() const;
 };
 

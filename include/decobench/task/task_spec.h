@@ -73,6 +73,25 @@ struct InitialStateSpec {
   std::vector<LocatedString> park;
 };
 
+// A scripted disturbance of an episode as written in a task file (`perturbations:`): one trigger
+// (after the k-th completed DeCo skill, or at a simulated time) and one effect. docs/tasks.md,
+// "Perturbations".
+struct PerturbationSpec {
+  enum class Trigger { kAfterSkill, kAtTime };
+  enum class Effect { kSetJoint, kMoveBody, kOpenGripper };
+  Trigger trigger = Trigger::kAfterSkill;
+  int after_skill = 0;  // kAfterSkill: fires once this many DeCo skills have completed (>= 1)
+  double at_time = 0;   // kAtTime: simulated seconds after the episode's start
+  Effect effect = Effect::kSetJoint;
+  LocatedString joint;   // kSetJoint: a one-dof joint, driven to `value`
+  RangeSpec value;       // kSetJoint: metres or radians (a range is sampled per episode)
+  LocatedString body;    // kMoveBody: a free body, put at a free spot of `region`
+  LocatedString region;  // kMoveBody: a box site
+  std::string description;  // "" or the file's own words, logged with the event
+  SourceMark mark;
+  std::string path;  // "perturbations[0]"
+};
+
 // A chain step as written (templates unexpanded), with file positions.
 struct ChainStepSpec {
   LocatedString task;
@@ -100,6 +119,10 @@ struct TaskSpec {
   // One of the paper's DeCoBench tasks (YAML `paper_task`, default true). Tables showing other
   // tasks too add an average over the paper's tasks alone, comparable with the paper's.
   bool paper_task = true;
+  // The suite the task belongs to (YAML `suite`; "" = the main benchmark). Task kinds select
+  // only main-benchmark tasks; a suite is selected by its name (e.g. --tasks robustness) and
+  // gets its own table.
+  std::string suite;
   std::vector<ChainStep> chain;           // unexpanded templates (source / long-horizon)
   // Parsed initial state, success and chain with file positions, kept for binding.
   struct Detail {
@@ -107,6 +130,7 @@ struct TaskSpec {
     InitialStateSpec initial_state;
     std::vector<PredicateSpec> success;
     std::vector<ChainStepSpec> chain;
+    std::vector<PerturbationSpec> perturbations;
   };
   std::shared_ptr<const Detail> detail;
 
@@ -160,6 +184,20 @@ struct BoundInitialState {
   std::vector<int> park;  // free bodies
 };
 
+// A perturbation resolved to model ids (see PerturbationSpec).
+struct BoundPerturbation {
+  PerturbationSpec::Trigger trigger = PerturbationSpec::Trigger::kAfterSkill;
+  int after_skill = 0;
+  double at_time = 0;
+  PerturbationSpec::Effect effect = PerturbationSpec::Effect::kSetJoint;
+  int joint = -1;                   // kSetJoint
+  BoundInitialState::Range value;   // kSetJoint
+  int body = -1;                    // kMoveBody
+  int region = -1;                  // kMoveBody: box site
+  double bottom_offset = 0.0;       // kMoveBody: the body's origin above its lowest point
+  std::string description;          // what the event log says, e.g. "set drawer_top_joint to 0"
+};
+
 // Placed and parked bodies start this far above their supporting face and settle onto it (a
 // box exactly touching a box makes MuJoCo 2.2's box-box collider report spurious deep contacts).
 inline constexpr double kDropClearance = 0.001;
@@ -198,6 +236,8 @@ class BoundTask {
   const BoundInitialState& InitialState(int v) const;
   // The success predicates of variation v (all must hold).
   const std::vector<std::unique_ptr<Predicate>>& Success(int v) const;
+  // The perturbations of variation v, in file order (empty for most tasks).
+  const std::vector<BoundPerturbation>& Perturbations(int v) const;
   // Binds the success predicates for arbitrary fields (e.g. a chain step's overrides).
   std::vector<std::unique_ptr<Predicate>> BindSuccess(const Fields& fields) const;
   // True when every success predicate of variation v holds.

@@ -1,0 +1,127 @@
+#include <decobench/eval/perturbation.h>
+
+#include <fmt/format.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace decobench::eval {
+namespace {
+
+// Attempts at a free spot for move_body, and the clearance kept from every other free body.
+constexpr int kSpotAttempts = 200;
+constexpr double kSpotClearance = 0.06;
+constexpr double kSpotMargin = 0.02;  // from the region's sides
+
+double Uniform(std::mt19937_64& rng, double lo, double hi) {
+  if (lo == hi) return lo;
+  return lo + (hi - lo) * (static_cast<double>(rng() >> 11) * 0x1.0p-53);
+}
+
+int Steps(const sim::Simulation& sim, double seconds) {
+  return std::max(1, static_cast<int>(std::lround(seconds / sim.timestep())));
+}
+
+std::string SetJoint(const task::BoundPerturbation& p, sim::Simulation& sim,
+                     motion::KeyframeExecutor& executor, std::mt19937_64& rng) {
+  const mjModel* m = sim.m();
+  mjData* d = sim.d();
+  const int qadr = m->jnt_qposadr[p.joint], vadr = m->jnt_dofadr[p.joint];
+  const double start = d->qpos[qadr], target = Uniform(rng, p.value.min, p.value.max);
+  const int n = Steps(sim, kPerturbationDriveSeconds);
+  const double duration = n * sim.timestep();
+  for (int i = 1; i <= n; ++i) {
+    // Kinematically driven along a smooth (cosine) profile, as a hand pushes: the joint follows
+    // whatever resists it, and the peak acceleration (~1 m/s² for 0.2 m in 1 s) is low enough
+    // for friction to carry a drawer's contents along instead of slamming them into a wall.
+    const double phase = M_PI * i / n;
+    d->qpos[qadr] = start + (target - start) * 0.5 * (1.0 - std::cos(phase));
+    d->qvel[vadr] = (target - start) * 0.5 * M_PI / duration * std::sin(phase);
+    executor.Idle(1);
+  }
+  d->qpos[qadr] = target;
+  d->qvel[vadr] = 0.0;
+  executor.Idle(Steps(sim, kPerturbationSettleSeconds));
+  return "";
+}
+
+std::string MoveBody(const task::BoundPerturbation& p, sim::Simulation& sim,
+                     motion::KeyframeExecutor& executor, std::mt19937_64& rng) {
+  const mjModel* m = sim.m();
+  mjData* d = sim.d();
+  const double* size = m->site_size + 3 * p.region;
+  const double* site_pos = d->site_xpos + 3 * p.region;
+  const double* site_mat = d->site_xmat + 9 * p.region;
+  std::vector<Eigen::Vector3d> others;
+  for (int b = 1; b < m->nbody; ++b) {
+    if (b == p.body || m->body_jntnum[b] != 1 || m->jnt_type[m->body_jntadr[b]] != mjJNT_FREE) {
+      continue;
+    }
+    others.emplace_back(d->xpos[3 * b], d->xpos[3 * b + 1], d->xpos[3 * b + 2]);
+  }
+  const double u = std::max(0.0, size[0] - kSpotMargin), v = std::max(0.0, size[1] - kSpotMargin);
+  for (int attempt = 0; attempt < kSpotAttempts; ++attempt) {
+    const double local[3] = {Uniform(rng, -u, u), Uniform(rng, -v, v),
+                             -size[2] + p.bottom_offset + task::kDropClearance};
+    Eigen::Vector3d pos;
+    for (int r = 0; r < 3; ++r) {
+      pos[r] = site_pos[r] + site_mat[3 * r] * local[0] + site_mat[3 * r + 1] * local[1] +
+               site_mat[3 * r + 2] * local[2];
+    }
+    const bool clear = std::all_of(others.begin(), others.end(), [&](const Eigen::Vector3d& o) {
+      return (o - pos).norm() >= kSpotClearance;
+    });
+    if (!clear) continue;
+    // Upright in the region's frame, as the initial states place objects.
+    double quat[4];
+    mju_mat2Quat(quat, site_mat);
+    const int joint = m->body_jntadr[p.body];
+    double* qpos = d->qpos + m->jnt_qposadr[joint];
+    std::copy(pos.data(), pos.data() + 3, qpos);
+    std::copy(quat, quat + 4, qpos + 3);
+    std::fill(d->qvel + m->jnt_dofadr[joint], d->qvel + m->jnt_dofadr[joint] + 6, 0.0);
+    sim.Forward();
+    executor.Idle(Steps(sim, kPerturbationSettleSeconds));
+    return "";
+  }
+  return fmt::format("no spot of {} is {} m from every other object ({} attempts)",
+                     sim.model().Name(mjOBJ_SITE, p.region), kSpotClearance, kSpotAttempts);
+}
+
+std::string OpenGripper(sim::Simulation& sim, motion::KeyframeExecutor& executor) {
+  motion::KeyframeAction action;
+  action.tcp_pose = executor.TcpPose();
+  action.gripper_open = true;
+  action.ignore_collisions = true;  // the arm stays where it is; only the fingers move
+  const motion::ExecutionResult r = executor.Execute(action);
+  executor.Idle(Steps(sim, kPerturbationSettleSeconds));
+  if (r.ok() || executor.GripperOpen()) return "";
+  return fmt::format("the gripper did not open: {}", r.message);
+}
+
+}  // namespace
+
+std::string ApplyPerturbation(const task::BoundPerturbation& perturbation, sim::Simulation& sim,
+                              motion::KeyframeExecutor& executor, std::mt19937_64& rng) {
+  switch (perturbation.effect) {
+    case task::PerturbationSpec::Effect::kSetJoint:
+      return SetJoint(perturbation, sim, executor, rng);
+    case task::PerturbationSpec::Effect::kMoveBody:
+      return MoveBody(perturbation, sim, executor, rng);
+    case task::PerturbationSpec::Effect::kOpenGripper:
+      return OpenGripper(sim, executor);
+  }
+  return "unknown effect";
+}
+
+std::uint64_t PerturbationSeed(std::uint64_t init_seed, int index) {
+  // SplitMix64 of the pair: independent streams for neighbouring seeds and indices.
+  std::uint64_t z = init_seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(index) + 1;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
+}  // namespace decobench::eval
