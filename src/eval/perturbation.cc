@@ -14,6 +14,12 @@ namespace {
 constexpr int kSpotAttempts = 200;
 constexpr double kSpotClearance = 0.06;
 constexpr double kSpotMargin = 0.02;  // from the region's sides
+// The pushing hand of set_joint: a PD pull towards the reference, bounded like a person's push.
+constexpr double kPushStiffness = 2000.0;  // N/m (N·m/rad × 10 for hinges, see SetJoint)
+constexpr double kPushDamping = 100.0;
+constexpr double kPushForceNewtons = 40.0;
+constexpr double kPushTorqueNewtonMetres = 4.0;
+constexpr double kPushTolerance = 0.01;  // metres or radians from the target: reached
 
 double Uniform(std::mt19937_64& rng, double lo, double hi) {
   if (lo == hi) return lo;
@@ -31,19 +37,27 @@ std::string SetJoint(const task::BoundPerturbation& p, sim::Simulation& sim,
   const int qadr = m->jnt_qposadr[p.joint], vadr = m->jnt_dofadr[p.joint];
   const double start = d->qpos[qadr], target = Uniform(rng, p.value.min, p.value.max);
   const int n = Steps(sim, kPerturbationDriveSeconds);
-  const double duration = n * sim.timestep();
+  const bool slide = m->jnt_type[p.joint] == mjJNT_SLIDE;
+  const double limit = slide ? kPushForceNewtons : kPushTorqueNewtonMetres;
   for (int i = 1; i <= n; ++i) {
-    // Kinematically driven along a smooth (cosine) profile, as a hand pushes: the joint follows
-    // whatever resists it, and the peak acceleration (~1 m/s² for 0.2 m in 1 s) is low enough
-    // for friction to carry a drawer's contents along instead of slamming them into a wall.
-    const double phase = M_PI * i / n;
-    d->qpos[qadr] = start + (target - start) * 0.5 * (1.0 - std::cos(phase));
-    d->qvel[vadr] = (target - start) * 0.5 * M_PI / duration * std::sin(phase);
+    // A hand pushing the part along a smooth (cosine) reference with a bounded force: what is
+    // free to move follows it, and what is blocked (a block caught under the frame, the arm in
+    // the way) stops it, as it would stop a person.
+    const double phase = M_PI * std::min(1.0, 1.25 * i / n);
+    const double reference = start + (target - start) * 0.5 * (1.0 - std::cos(phase));
+    const double push = kPushStiffness * (reference - d->qpos[qadr]) -
+                        kPushDamping * d->qvel[vadr];
+    d->qfrc_applied[vadr] = std::clamp(push * (slide ? 1.0 : 0.1), -limit, limit);
     executor.Idle(1);
   }
-  d->qpos[qadr] = target;
-  d->qvel[vadr] = 0.0;
+  d->qfrc_applied[vadr] = 0.0;
   executor.Idle(Steps(sim, kPerturbationSettleSeconds));
+  const double reached = d->qpos[qadr];
+  if (std::abs(reached - target) > kPushTolerance) {
+    return fmt::format("{} stopped at {:.3f}, {:.3f} from its target {:.3f} (something blocks it)",
+                       sim.model().Name(mjOBJ_JOINT, p.joint), reached,
+                       std::abs(reached - target), target);
+  }
   return "";
 }
 

@@ -48,8 +48,51 @@ TEST(ShippedTasksTest, IdsAreUniqueAndMatchFileAndKindFolder) {
   for (const TaskSpec& spec : Registry().tasks()) {
     EXPECT_TRUE(ids.insert(spec.id).second) << "duplicate id " << spec.id;
     EXPECT_EQ(spec.file.stem().string(), spec.id);
-    EXPECT_EQ(spec.file.parent_path().filename().string(), TaskKindName(spec.kind)) << spec.id;
+    // tasks/<kind>/ for the main benchmark, tasks/<suite>/ for a suite's tasks.
+    const std::string folder = spec.suite.empty() ? TaskKindName(spec.kind) : spec.suite;
+    EXPECT_EQ(spec.file.parent_path().filename().string(), folder) << spec.id;
   }
+}
+
+TEST(ShippedTasksTest, TheRobustnessSuitePerturbsPaperTasksAndIsNotAPaperTask) {
+  int suite = 0;
+  for (const TaskSpec& spec : Registry().tasks()) {
+    if (spec.suite != "robustness") {
+      EXPECT_TRUE(spec.detail->perturbations.empty()) << spec.id << ": perturbed but in no suite";
+      continue;
+    }
+    ++suite;
+    SCOPED_TRACE(spec.id);
+    EXPECT_FALSE(spec.paper_task);
+    EXPECT_EQ(spec.kind, TaskKind::kLongHorizon);
+    EXPECT_FALSE(spec.detail->perturbations.empty());
+    // Every variant is one of the paper's long-horizon tasks (its chain and success) plus events.
+    const TaskSpec* base = nullptr;
+    for (const TaskSpec& other : Registry().tasks()) {
+      if (other.paper_task && other.kind == TaskKind::kLongHorizon &&
+          spec.id.rfind(other.id + "_", 0) == 0) {
+        base = &other;
+      }
+    }
+    ASSERT_NE(base, nullptr) << "names no paper task it perturbs";
+    EXPECT_EQ(spec.num_variations(), base->num_variations());
+    for (int v = 0; v < spec.num_variations(); ++v) {
+      EXPECT_EQ(spec.Chain(v), base->Chain(v));
+      EXPECT_EQ(spec.Instructions(v), base->Instructions(v));
+    }
+    BoundTask bound(spec, SceneOf(spec));
+    for (int v = 0; v < spec.num_variations(); ++v) {
+      for (const BoundPerturbation& p : bound.Perturbations(v)) {
+        EXPECT_FALSE(p.description.empty());
+        if (p.trigger == PerturbationSpec::Trigger::kAfterSkill) {
+          // It fires during the plan: before the chain's last step has completed, or right
+          // after it (a scene changed once the robot is done).
+          EXPECT_LE(p.after_skill, static_cast<int>(base->chain.size()));
+        }
+      }
+    }
+  }
+  EXPECT_GE(suite, 8);
 }
 
 TEST(ShippedTasksTest, VariationCountsFollowTheBenchmark) {

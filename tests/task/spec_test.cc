@@ -175,7 +175,20 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"unquoted_template.yaml", 17, "success[0].joint", "must be quoted"},
         BadCase{"negative_margin.yaml", 16, "initial_state.objects[0].margin", "outside the allowed range 0 to 1"},
         BadCase{"empty_success.yaml", 16, "success", "at least one success predicate"},
-        BadCase{"bad_paper_task.yaml", 4, "paper_task", "expected true or false, got 'maybe'"}),
+        BadCase{"bad_paper_task.yaml", 4, "paper_task", "expected true or false, got 'maybe'"},
+        BadCase{"perturbation_unknown_joint.yaml", 20, "perturbations[0].set_joint.joint",
+                "unknown joint 'drawer_bottom_slider'"},
+        BadCase{"perturbation_unknown_body.yaml", 20, "perturbations[0].move_body.body",
+                "unknown body 'block_z'"},
+        BadCase{"perturbation_fixed_body.yaml", 20, "perturbations[0].move_body.body",
+                "not a free body"},
+        BadCase{"perturbation_two_effects.yaml", 21, "perturbations[0].open_gripper",
+                "one effect; 'set_joint' and 'open_gripper' are both given"},
+        BadCase{"perturbation_no_trigger.yaml", 19, "perturbations[0]", "needs a trigger"},
+        BadCase{"perturbation_fractional_skill.yaml", 19, "perturbations[0].after_skill",
+                "whole number"},
+        BadCase{"perturbation_joint_out_of_range.yaml", 20,
+                "perturbations[0].set_joint.value", "outside joint"}),
     [](const testing::TestParamInfo<BadCase>& info) {
       std::string name = fs::path(info.param.file).replace_extension().string();
       std::replace(name.begin(), name.end(), '/', '_');
@@ -188,7 +201,7 @@ TEST(BadTaskFileTest, EveryBadFileIsInTheTable) {
   for (const auto& entry : fs::recursive_directory_iterator(DataDir() / "bad")) {
     if (entry.path().extension() == ".yaml") ++files;
   }
-  EXPECT_EQ(files, 29u);
+  EXPECT_EQ(files, 36u);
 }
 
 }  // namespace

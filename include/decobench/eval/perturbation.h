@@ -13,13 +13,14 @@
 
 namespace decobench::eval {
 
-// Physics time a set_joint perturbation takes to drive its joint to the target (a push, not a
-// teleport: the drawer's contents move with it) and the settling time after every effect.
-inline constexpr double kPerturbationDriveSeconds = 1.0;
+// Physics time a set_joint perturbation pushes its joint towards the target (a push with a
+// bounded force, not a teleport) and the settling time after every effect.
+inline constexpr double kPerturbationDriveSeconds = 1.5;
 inline constexpr double kPerturbationSettleSeconds = 0.3;
 
-// Applies `perturbation` to the running episode: set_joint drives the joint to its (sampled)
-// value over kPerturbationDriveSeconds while the arm holds its pose; move_body puts the body at a
+// Applies `perturbation` to the running episode: set_joint pushes the joint towards its
+// (sampled) value for kPerturbationDriveSeconds with a bounded force while the arm holds its pose
+// (not reaching it within 1 cm is reported); move_body puts the body at a
 // free spot of its region (at least 6 cm from every other free body) and lets it settle;
 // open_gripper opens the fingers where the arm is. Returns "" when applied, else why not
 // (e.g. no free spot in the region). `rng` draws the sampled values.

@@ -36,6 +36,7 @@ struct Variation {
 struct ChainStep {
   std::string task;  // an atomic task id
   Fields fields;
+  bool operator==(const ChainStep& other) const = default;
 };
 
 // A chain step resolved against the registry: which variation of the atomic task it runs and the
