@@ -12,7 +12,7 @@ namespace {
 
 // Attempts at a free spot for move_body, and the clearance kept from every other free body.
 constexpr int kSpotAttempts = 200;
-constexpr double kSpotClearance = 0.06;
+constexpr double kSpotClearance = 0.10;  // the tasks' own min_distance between objects
 constexpr double kSpotMargin = 0.02;  // from the region's sides
 // The pushing hand of set_joint: a PD pull towards the reference, bounded like a person's push.
 constexpr double kPushStiffness = 2000.0;  // N/m (N·m/rad × 10 for hinges, see SetJoint)

@@ -21,7 +21,7 @@ inline constexpr double kPerturbationSettleSeconds = 0.3;
 // Applies `perturbation` to the running episode: set_joint pushes the joint towards its
 // (sampled) value for kPerturbationDriveSeconds with a bounded force while the arm holds its pose
 // (not reaching it within 1 cm is reported); move_body puts the body at a
-// free spot of its region (at least 6 cm from every other free body) and lets it settle;
+// free spot of its region (at least 10 cm from every other free body) and lets it settle;
 // open_gripper opens the fingers where the arm is. Returns "" when applied, else why not
 // (e.g. no free spot in the region). `rng` draws the sampled values.
 std::string ApplyPerturbation(const task::BoundPerturbation& perturbation, sim::Simulation& sim,
