@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <set>
 #include <unordered_map>
@@ -636,11 +637,15 @@ TaskRegistry TaskRegistry::Load(const std::vector<std::filesystem::path>& paths)
     where.emplace(spec.id, file);
     registry.tasks_.push_back(std::move(spec));
   }
+  std::map<std::string, sim::ModelPtr> scenes;  // compiled once per scene
   for (const TaskSpec& spec : registry.tasks_) {
     for (int v = 0; v < spec.num_variations(); ++v) registry.Steps(spec, v);
     // A perturbation names joints and bodies of the scene: checked now, not when an episode
     // reaches its trigger (binding the other tasks is left to their users: it compiles a model).
-    if (!spec.detail->perturbations.empty()) BoundTask(spec, LoadSceneModel(spec, kAssetDir));
+    if (spec.detail->perturbations.empty()) continue;
+    sim::ModelPtr& model = scenes[spec.scene];
+    if (!model) model = LoadSceneModel(spec, kAssetDir);
+    BoundTask(spec, model);
   }
   return registry;
 }
