@@ -287,7 +287,11 @@ std::vector<std::string> ResolveTasks(const std::vector<std::string>& names,
   for (const std::string& name : names) {
     bool matched = false;
     for (size_t i = 0; i < known_ids.size(); ++i) {
-      if (name == known_ids[i] || name == "all" || name == known_kinds[i]) {
+      // "all" is the main benchmark: a suite's tasks (their "kind" is the suite's name) are
+      // selected by id or by the suite's name.
+      const bool main = known_kinds[i] == "atomic" || known_kinds[i] == "source" ||
+                        known_kinds[i] == "long_horizon";
+      if (name == known_ids[i] || (name == "all" && main) || name == known_kinds[i]) {
         out.push_back(known_ids[i]);
         matched = true;
       }
@@ -308,7 +312,7 @@ int RunGenerate(const GenerateArgs& args) {
   std::vector<std::string> ids, kinds;
   for (const auto& t : registry.tasks()) {
     ids.push_back(t.id);
-    kinds.push_back(task::TaskKindName(t.kind));
+    kinds.push_back(t.suite.empty() ? task::TaskKindName(t.kind) : t.suite);
   }
   std::vector<std::string> selected = ResolveTasks(args.tasks, ids, kinds);
   demo::ParseImageMode(args.images);  // fail before any work on a bad value

@@ -35,8 +35,9 @@ struct GenerateArgs {
   std::string provenance;
 };
 
-// Expands task ids and kind names into registry task ids; throws std::invalid_argument for an
-// unknown name, listing the known ones.
+// Expands task ids, kind names and suite names (`known_kinds[i]` is task i's kind, or its suite
+// for a suite's task) into registry task ids; "all" is every task of the main benchmark. Throws
+// std::invalid_argument for an unknown name, listing the known ones.
 std::vector<std::string> ResolveTasks(const std::vector<std::string>& names,
                                       const std::vector<std::string>& known_ids,
                                       const std::vector<std::string>& known_kinds);
