@@ -73,7 +73,10 @@ add_custom_command(OUTPUT "${decobench_code_version_cc}"
   DEPENDS ${decobench_versioned_sources} "${CMAKE_SOURCE_DIR}/CMakeLists.txt"
   COMMENT "Computing the code version (hash of the sources)")
 decobench_room(provenance DEPS OpenSSL::Crypto nlohmann_json::nlohmann_json fmt::fmt)
-target_sources(decobench_provenance PRIVATE "${decobench_code_version_cc}")
+decobench_room_is_prebuilt(provenance decobench_provenance_prebuilt)
+if(NOT decobench_provenance_prebuilt)  # a prebuilt library already holds its code version
+  target_sources(decobench_provenance PRIVATE "${decobench_code_version_cc}")
+endif()
 # Forked worker processes for generation and evaluation.
 decobench_room(parallel DEPS fmt::fmt)
 decobench_room(render DEPS decobench_sim PkgConfig::OSMESA PNG::PNG)

@@ -35,7 +35,7 @@ fast_rooms="task;dataset;policy;eval;learn"
 fast_tests="task/spec_test.cc;task/registry_test.cc;dataset/io_test.cc;dataset/resume_test.cc"
 fast_tests+=";policy/remote_codec_test.cc;policy/remote_websocket_test.cc;policy/remote_policy_test.cc"
 fast_tests+=";eval/results_test.cc;learn/model_test.cc;*/fuzz_regression_test.cc"
-prebuilt_rooms=(sim parallel render robot motion demo decompose deco cli)
+prebuilt_rooms=(sim provenance parallel render robot motion demo decompose deco cli)
 
 start=$(date +%s)
 if [ "$mode" = fast ]; then
