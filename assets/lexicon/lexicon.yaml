@@ -47,6 +47,12 @@ objects:
             default_destination: dustpan}
   dirt: {class: dirt, seeds: [dirt, dust, debris, crumb, crumbs, grime, speck], plural: true,
          default_destination: dustpan}
+  # Generic nouns: any movable object of the scene, resolved by the context (what the named
+  # drawer holds, the only object on the table); an ambiguous one is an error naming the
+  # candidates. `generic: true` keeps WordNet from leading other nouns here ("toy" -> object).
+  thing: {class: any, seeds: [item, thing, object, stuff, article, belonging, something,
+                                    anything, everything],
+          generic: true}
 
 # Attributes (colours of the shipped bodies, assets/objects/*.xml rgba): "the red block" is a
 # block among `bodies`.

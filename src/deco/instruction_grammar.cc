@@ -56,6 +56,12 @@ std::string Join(const std::vector<std::string>& words, size_t begin, size_t end
   return out;
 }
 
+std::vector<int> Range(size_t begin, size_t end) {
+  std::vector<int> out;
+  for (size_t i = begin; i < end; ++i) out.push_back(static_cast<int>(i));
+  return out;
+}
+
 bool IsModal(const std::string& w) {
   return w == "should" || w == "must" || w == "can" || w == "will" || w == "could" ||
          w == "would" || w == "needs" || w == "need" || w == "has" || w == "have";
@@ -185,6 +191,7 @@ class Parser {
     auto v = VerbAt(pos_);
     clause.verb = ClassOf(v->first.concept_name);
     clause.verb_word = Join(tokens_, pos_, pos_ + v->second);
+    clause.verb_tokens = Range(pos_, pos_ + v->second);
     Advance(v->second);
   }
 
@@ -374,6 +381,7 @@ class Parser {
         clause.objects = std::move(subject.objects);
         clause.relations = std::move(subject.relations);
         clause.state = subject.state;
+        clause.state_tokens = subject.state_tokens;
         return;
       }
     }
@@ -385,18 +393,54 @@ class Parser {
         clause.objects = std::move(subject.objects);
         clause.relations = std::move(subject.relations);
         clause.state = subject.state;
+        clause.state_tokens = subject.state_tokens;
         return;
       }
       FailUnexpected("an instruction starts with a verb");
     }
-    clause.verb = before.back().verb;
-    clause.verb_word = before.back().verb_word;
+    // The verb carried over is the last one that can take what the clause names: "put one block
+    // in the bottom drawer, closing it afterwards, and the other one in the middle drawer" puts.
+    const ClauseParse* source = &before.back();
+    if (NeedsObjectVerb(subject)) {
+      for (auto it = before.rbegin(); it != before.rend(); ++it) {
+        if (!IsDrawerOnly(*it)) {
+          source = &*it;
+          break;
+        }
+      }
+    }
+    clause.verb = source->verb;
+    clause.verb_word = source->verb_word;
     clause.elided = true;
     clause.objects = std::move(subject.objects);
     clause.relations = std::move(subject.relations);
     clause.state = subject.state;
+    clause.state_tokens = subject.state_tokens;
     clause.direction_out = subject.direction_out;
     clause.direction_in = subject.direction_in;
+  }
+
+  // A clause that only opens or closes drawers ("close it", "shut the top drawer").
+  static bool IsDrawerOnly(const ClauseParse& c) {
+    if (c.verb == VerbClass::kOpen || c.verb == VerbClass::kClose) return true;
+    const bool drawer_objects =
+        !c.objects.empty() &&
+        std::all_of(c.objects.begin(), c.objects.end(),
+                    [](const EntityPhrase& p) { return p.kind == EntityPhrase::Kind::kDrawer; });
+    return drawer_objects && c.relations.empty();
+  }
+  // Whether an elided clause's words need a verb that moves objects: an object noun, or a
+  // place to put or take something ("and the other one in the middle drawer").
+  static bool NeedsObjectVerb(const ClauseParse& subject) {
+    for (const EntityPhrase& p : subject.objects) {
+      if (p.kind == EntityPhrase::Kind::kObject && !p.noun.empty()) return true;
+    }
+    for (const RelationPhrase& r : subject.relations) {
+      const bool chest =
+          r.location.kind == EntityPhrase::Kind::kPlace && r.location.place == "chest";
+      if (!chest && r.location.kind != EntityPhrase::Kind::kImplicit) return true;
+    }
+    return false;
   }
 
   // "..., put it in another drawer, the top one": a drawer phrase alone names the drawer the
@@ -411,6 +455,7 @@ class Parser {
       if (r.location.kind == EntityPhrase::Kind::kDrawer && r.location.drawers.empty()) {
         r.location.drawers = clause.objects[0].drawers;
         r.location.quantity = EntityPhrase::Quantity::kDefinite;
+        for (int t : clause.objects[0].tokens) r.location.tokens.push_back(t);
         return true;
       }
     }
@@ -499,6 +544,7 @@ class Parser {
     const size_t start = pos_;
     EntityPhrase np = ParseNpInner();
     np.words = Join(tokens_, start, pos_);
+    np.tokens = Range(start, pos_);
     return np;
   }
 
@@ -706,6 +752,15 @@ class Parser {
       np.noun_class = c.cls;
       np.default_destination = c.default_destination;
       np.plural = object->plural;
+      // Quantified generic nouns: "everything"/"stuff" are all that fit, "something" is any one.
+      const std::string word = Peek();
+      if (c.generic && (word == "everything" || word == "stuff")) {
+        np.plural = true;
+        if (np.quantity == EntityPhrase::Quantity::kDefinite)
+          np.quantity = EntityPhrase::Quantity::kAll;
+      }
+      if (c.generic && (word == "something" || word == "anything"))
+        np.quantity = EntityPhrase::Quantity::kIndefinite;
       Advance();
       while (lex_.IsNounTail(Peek()) && !(At("box") && np.noun == "box")) {
         if (Peek() == "boxes" || Peek() == "pieces" || Peek() == "particles" || Peek() == "bits")
@@ -739,6 +794,7 @@ class Parser {
     r.role = role;
     r.preposition = std::move(preposition);
     r.after_object = static_cast<int>(clause.objects.size());
+    r.tokens = Range(relation_start_, pos_);
     if (StartsNp(pos_)) {
       r.location = ParseNp();
       // "out of the bottom drawer and the middle drawer": one location, two drawers.
@@ -746,6 +802,7 @@ class Parser {
              (At("and") || At("or")) && At("the", 1) && DrawerNameAt(pos_ + 2) &&
              (At("drawer", 3) || At("one", 3))) {
         r.location.drawers.push_back(*DrawerNameAt(pos_ + 2));
+        for (int t : Range(pos_, pos_ + 4)) r.location.tokens.push_back(t);
         Advance(4);
         r.location.plural = true;
       }
@@ -800,6 +857,8 @@ class Parser {
       if (At("back")) clause.direction_in = true;
       if (At("open")) clause.state = DrawerState::kOpen;
       if (At("shut") || At("closed")) clause.state = DrawerState::kClosed;
+      if (At("open") || At("shut") || At("closed"))
+        clause.state_tokens.push_back(static_cast<int>(pos_));
       Advance();
     }
     if (clause.objects.empty() && StartsNp(pos_)) {
@@ -814,6 +873,7 @@ class Parser {
   void ParseTail(ClauseParse& clause, bool stop_at_verb) {
     while (!AtClauseEnd()) {
       const std::string w = Peek();
+      relation_start_ = pos_;
       if (stop_at_verb && (IsModal(w) || IsCopula(w) || (IsVerbAt(pos_) && !IsPreposition(w))))
         return;
       if (w == "and") {  // "... and onto the chest"
@@ -845,9 +905,11 @@ class Parser {
         Advance(w == "thanks" ? 1 : 2);
       } else if (w == "open" || w == "opened") {
         clause.state = DrawerState::kOpen;
+        clause.state_tokens.push_back(static_cast<int>(pos_));
         Advance();
       } else if (w == "closed" || w == "shut") {
         clause.state = DrawerState::kClosed;
+        clause.state_tokens.push_back(static_cast<int>(pos_));
         Advance();
       } else if (w == "out") {
         if (At("of", 1) || At("from", 1)) {
@@ -900,6 +962,7 @@ class Parser {
           r.role = RelationPhrase::Role::kAmbiguous;
           r.preposition = "on top of";
           r.after_object = static_cast<int>(clause.objects.size());
+          r.tokens = Range(relation_start_, pos_);
           r.location = ParseNp();
           if (r.location.kind == EntityPhrase::Kind::kPlace && r.location.place == "chest") {
             r.location.place = "chest_top";
@@ -928,6 +991,7 @@ class Parser {
             RelationPhrase r;  // "put the block in the drawer with the jello": beside it
             r.role = RelationPhrase::Role::kAmbiguous;
             r.preposition = "next to";
+            r.tokens = Range(relation_start_, relation_start_ + 1);
             r.after_object = static_cast<int>(clause.objects.size());
             r.location = tool;
             clause.relations.push_back(std::move(r));
@@ -969,7 +1033,8 @@ class Parser {
   std::vector<std::string> tokens_;
   const Lexicon& lex_;
   size_t pos_ = 0;
-  bool wanted_ = false;  // "I want ...", "make sure ...": a state may stand without a verb
+  size_t relation_start_ = 0;  // where the location phrase being parsed starts (its preposition)
+  bool wanted_ = false;        // "I want ...", "make sure ...": a state may stand without a verb
 };
 
 // Decodes one UTF-8 sequence at `i`; the code point, or -1 when invalid.
@@ -1117,8 +1182,9 @@ InstructionParse ParseInstruction(const std::string& text, const Lexicon& lexico
     out.error = *invalid;
     return out;
   }
+  out.tokens = TokenizeInstruction(text);
   try {
-    out.clauses = Parser(TokenizeInstruction(text), lexicon).Run();
+    out.clauses = Parser(out.tokens, lexicon).Run();
     out.ok = true;
   } catch (const ParseFailure& f) {
     out.status = f.status;

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <functional>
 #include <map>
 #include <set>
 
@@ -42,7 +43,42 @@ bool ClassMatches(const std::string& cls, const std::string& body) {
   if (cls == "grocery") return IsGrocery(body);
   if (cls == "broom") return IsBroom(body);
   if (cls == "rubbish") return IsRubbish(body);
-  return cls == body;  // spam, sugar
+  if (cls == "any") return true;  // "the item", "the thing": any movable object
+  return cls == body;             // spam, sugar
+}
+
+// Whether some skill, applied regardless of its precondition, puts object `o` at one of
+// `places`: what a generic noun ("put the item in the cupboard") can mean there.
+bool SomeSkillPuts(const World& world, const SymbolicState& state, int o,
+                   const std::vector<int>& places) {
+  for (const SkillSchema& skill : BuiltInSkills()) {
+    std::vector<std::vector<int>> choices;
+    for (const SkillArg& arg : skill.args) {
+      std::vector<int> values;
+      if (arg.kind == SkillArg::Kind::kDrawer) {
+        for (size_t d = 0; d < world.drawers().size(); ++d) values.push_back(static_cast<int>(d));
+      } else if (!arg.accepts || arg.accepts(world.objects()[o])) {
+        values.push_back(o);
+      }
+      choices.push_back(std::move(values));
+    }
+    std::vector<int> args(choices.size(), 0);
+    std::function<bool(size_t)> any = [&](size_t k) {
+      if (k == choices.size()) {
+        SymbolicState next = state;
+        skill.apply(world, next, args);
+        return next.places[o] != state.places[o] &&
+               std::find(places.begin(), places.end(), next.places[o]) != places.end();
+      }
+      for (int v : choices[k]) {
+        args[k] = v;
+        if (any(k + 1)) return true;
+      }
+      return false;
+    };
+    if (any(0)) return true;
+  }
+  return false;
 }
 
 // A resolved location phrase.
@@ -81,10 +117,11 @@ class Grounder {
       goal_.object_rank.push_back(kUnmentioned + o);
   }
 
-  Goal Run(const std::vector<ClauseParse>& clauses) {
+  Goal Run(const std::vector<ClauseParse>& clauses, const std::vector<std::string>& tokens) {
     for (const ClauseParse& clause : clauses) {
       GoalClause out;
       out.text = clause.text;
+      Consume(clause.verb_tokens);
       Ground(clause, out.literals);
       if (clause.one_by_one && out.literals.size() > 1) {
         // "one after the other": every literal its own milestone, in the order named.
@@ -108,6 +145,7 @@ class Grounder {
                                 }),
                  lits.end());
     }
+    RequireEveryWordUsed(clauses, tokens);
     for (GoalClause& c : clauses_) {
       if (!c.literals.empty()) goal_.clauses.push_back(std::move(c));
     }
@@ -117,6 +155,48 @@ class Grounder {
 
  private:
   static constexpr int kUnmentioned = 1000;
+
+  void Consume(const std::vector<int>& tokens) { consumed_.insert(tokens.begin(), tokens.end()); }
+  void Consume(const RelationPhrase& r) {
+    Consume(r.tokens);
+    Consume(r.location.tokens);
+  }
+
+  // The structural guard: every word of a phrase, verb or state the grammar found must have
+  // been used by the grounding; a part of the instruction left over is an error naming it, never
+  // a plan that silently ignores it.
+  void RequireEveryWordUsed(const std::vector<ClauseParse>& clauses,
+                            const std::vector<std::string>& tokens) const {
+    std::set<int> content;
+    for (const ClauseParse& c : clauses) {
+      content.insert(c.verb_tokens.begin(), c.verb_tokens.end());
+      content.insert(c.state_tokens.begin(), c.state_tokens.end());
+      for (const EntityPhrase& p : c.objects) content.insert(p.tokens.begin(), p.tokens.end());
+      for (const RelationPhrase& r : c.relations) {
+        content.insert(r.tokens.begin(), r.tokens.end());
+        content.insert(r.location.tokens.begin(), r.location.tokens.end());
+      }
+    }
+    // Runs of consecutive unused words, each "'words' (word n)".
+    std::vector<std::pair<int, std::string>> runs;
+    int previous = -2;
+    for (int t : content) {
+      if (consumed_.count(t) || t < 0 || t >= static_cast<int>(tokens.size())) continue;
+      if (t == previous + 1 && !runs.empty()) {
+        runs.back().second += " " + tokens[t];
+      } else {
+        runs.push_back({t, tokens[t]});
+      }
+      previous = t;
+    }
+    if (runs.empty()) return;
+    std::string list;
+    for (size_t i = 0; i < runs.size(); ++i) {
+      list += fmt::format("{}'{}' (word {})", i ? ", " : "", runs[i].second, runs[i].first + 1);
+    }
+    Unparsable(
+        fmt::format("the planner could not use {} of the instruction; rephrase that part", list));
+  }
 
   bool MentionedAfter(size_t clause, const ObjectTerm& term) const {
     for (size_t j = clause + 1; j < clauses_.size(); ++j) {
@@ -311,6 +391,15 @@ class Grounder {
     }
   }
 
+  std::string NamesOf(const std::vector<int>& objects, const char* last = " and ") const {
+    std::string out;
+    for (size_t i = 0; i < objects.size(); ++i) {
+      if (i) out += i + 1 == objects.size() ? last : ", ";
+      out += world_.objects()[objects[i]];
+    }
+    return out.empty() ? "none" : out;
+  }
+
   std::string Candidates(const std::string& noun) const {
     std::vector<std::string> names;
     for (const std::string& o : world_.objects()) names.push_back(o);
@@ -362,6 +451,7 @@ class Grounder {
   Objects ResolveObject(const EntityPhrase& phrase, VerbClass verb,
                         const std::vector<Location>& selectors, bool objects_only = false) {
     using Q = EntityPhrase::Quantity;
+    Consume(phrase.tokens);
     const bool drawer_verb = verb == VerbClass::kOpen || verb == VerbClass::kClose;
     // "shut that one", "closing each one": with a drawer verb a bare "one" is a drawer.
     EntityPhrase bare = phrase;
@@ -478,6 +568,25 @@ class Grounder {
       for (const Location& s : selectors) ok = ok && (s.current || ObjectAt(o, s));
       if (ok) fitting.push_back(o);
     }
+    const bool generic = p.noun_class == "any";
+    if (generic) {
+      // A generic noun is only what the context makes it: the descriptions, then what the
+      // skills can bring to the destination; never a stale description dropped.
+      if (fitting.empty()) {
+        UnknownObject(fmt::format("'{}': no object of the scene fits (objects: {})", p.words,
+                                  NamesOf(candidates)));
+      }
+      if (!clause_destination_.empty()) {
+        std::vector<int> movable;
+        for (int o : fitting) {
+          if (SomeSkillPuts(world_, state_, o, clause_destination_)) movable.push_back(o);
+        }
+        if (movable.empty()) {
+          NoPlan(fmt::format("'{}': no skill puts any of {} there", p.words, NamesOf(fitting)));
+        }
+        fitting = movable;
+      }
+    }
     if (fitting.empty()) fitting = candidates;
 
     std::vector<ObjectTerm> terms;
@@ -495,6 +604,10 @@ class Grounder {
         if (fitting.size() == 1) {
           terms.push_back({fitting[0], -1});
           break;
+        }
+        if (generic && earlier_objects.empty() && earlier_variables.empty()) {
+          Unparsable(fmt::format("'{}' is ambiguous: it could be {}; name the object", p.words,
+                                 NamesOf(fitting, " or ")));
         }
         // "the block" again: the block mentioned before.
         const Mention* before = nullptr;
@@ -735,6 +848,14 @@ class Grounder {
       if (const Mention* m = LastMention({Mention::Kind::kDrawer, Mention::Kind::kPlace}))
         implicit_source = m->location;
     }
+    // Where the clause puts things, for generic nouns ("put the item in the cupboard").
+    clause_destination_.clear();
+    for (size_t i = 0; i < c.relations.size(); ++i) {
+      if (roles[i] != Role::kDestination) continue;
+      clause_destination_ = clause_destination_.empty()
+                                ? locations[i].places
+                                : Intersect(clause_destination_, locations[i].places);
+    }
     // Objects, each with the descriptions that apply to it.
     std::vector<Objects> objects;
     for (size_t k = 0; k < c.objects.size(); ++k) {
@@ -745,6 +866,7 @@ class Grounder {
             c.relations[i].after_object != static_cast<int>(k) + 1)
           continue;
         selectors.push_back(locations[i]);
+        Consume(c.relations[i]);
       }
       if (implicit_source) selectors.push_back(*implicit_source);
       objects.push_back(ResolveObject(c.objects[k], verb, selectors, /*objects_only=*/true));
@@ -759,6 +881,9 @@ class Grounder {
     bool into_chest = false;
     for (size_t i = 0; i < c.relations.size(); ++i) {
       if (roles[i] != Role::kDestination) continue;
+      // An exchange or a replacement puts things where the other one was: a destination
+      // beside it has no meaning and stays unused (the guard names it).
+      if (verb != VerbClass::kExchange && verb != VerbClass::kReplace) Consume(c.relations[i]);
       const std::string& prep = c.relations[i].preposition;
       if (locations[i].chest && prep != "on" && prep != "onto" && prep != "upon" &&
           prep != "on top of") {
@@ -774,6 +899,7 @@ class Grounder {
     }
 
     if (verb == VerbClass::kSweep) {
+      for (const RelationPhrase& r : c.relations) Consume(r);  // "the dirt on the table"
       if (objects.empty()) {
         if (world_.dirt_total() == 0) UnknownObject("the scene has no dirt to sweep");
         Rank(goal_.dirt_rank);
@@ -960,6 +1086,7 @@ class Grounder {
     std::vector<int> places;
     for (const EntityPhrase& p : c.objects) {
       if (p.kind == EntityPhrase::Kind::kPlace) {
+        Consume(p.tokens);
         Location loc;
         loc.places = PlacesOf(p.place);
         MentionLocation(loc);
@@ -970,6 +1097,20 @@ class Grounder {
       if (!o.is_drawer) Unparsable(fmt::format("'{}': empty what?", c.text));
       for (int d : o.drawers) places.push_back(world_.DrawerPlaceIndex(d));
     }
+    // "empty the middle drawer onto the chest", "... into the cupboard": where the contents go.
+    std::optional<std::vector<int>> destination;
+    for (const RelationPhrase& r : c.relations) {
+      if (r.role == RelationPhrase::Role::kSource) continue;
+      const Location loc = ResolveLocation(r);
+      if (loc.chest && r.preposition != "on" && r.preposition != "onto" &&
+          r.preposition != "upon" && r.preposition != "on top of")
+        Unparsable(fmt::format("'{}': name the drawer (bottom, middle or top)", c.text));
+      destination = destination ? Intersect(*destination, loc.places) : loc.places;
+      Consume(r);
+      MentionLocation(loc);
+    }
+    if (destination && destination->empty())
+      Unparsable(fmt::format("'{}': the places named do not overlap", c.text));
     Mention m;
     m.kind = Mention::Kind::kObject;
     m.plural = true;
@@ -978,9 +1119,9 @@ class Grounder {
         if (state_.places[o] != place) continue;
         const ObjectTerm t{static_cast<int>(o), -1};
         GoalLiteral l;
-        l.kind = GoalLiteral::Kind::kObjectNotIn;
+        l.kind = destination ? GoalLiteral::Kind::kObjectIn : GoalLiteral::Kind::kObjectNotIn;
         l.term = t;
-        l.places = {place};
+        l.places = destination ? *destination : std::vector<int>{place};
         literals.push_back(l);
         RankTerm(t);
         m.terms.push_back(t);
@@ -1032,6 +1173,13 @@ class Grounder {
       for (int d : o.drawers) drawers.push_back(d);
     }
     std::optional<DrawerState> target = c.state;
+    Consume(c.state_tokens);
+    // A drawer clause uses "into the chest" and bare particles ("push it in"); any other place
+    // ("... and the other one in the middle drawer" carried over to "close") stays unused.
+    for (size_t i = 0; i < c.relations.size(); ++i) {
+      if (locations[i].chest || c.relations[i].location.kind == EntityPhrase::Kind::kImplicit)
+        Consume(c.relations[i]);
+    }
     if (!target) {
       bool into = false;
       for (size_t i = 0; i < c.relations.size(); ++i) {
@@ -1083,7 +1231,9 @@ class Grounder {
   std::vector<GoalClause> clauses_;
   std::vector<Mention> mentions_;
   std::map<int, std::vector<int>> destination_of_;  // object → where the goal puts it
-  std::vector<int> clause_objects_;  // candidates of the clause being grounded (named objects)
+  std::set<int> consumed_;                          // word positions the grounding used
+  std::vector<int> clause_objects_;      // candidates of the clause being grounded (named objects)
+  std::vector<int> clause_destination_;  // places the clause's destination phrases name
   int next_rank_ = 0;
 };
 
@@ -1098,7 +1248,7 @@ GroundedGoal GroundInstruction(const InstructionParse& parse, const World& world
     return out;
   }
   try {
-    out.goal = Grounder(world, state).Run(parse.clauses);
+    out.goal = Grounder(world, state).Run(parse.clauses, parse.tokens);
   } catch (const GroundFailure& f) {
     out.status = f.status;
     out.detail = f.detail;

@@ -104,6 +104,8 @@ Lexicon::Lexicon(const LexiconOptions& options) {
     if (n["default_destination"])
       c.default_destination = n["default_destination"].as<std::string>();
     c.mass = n["plural"] && n["plural"].as<bool>();
+    c.generic = n["generic"] && n["generic"].as<bool>();
+    if (c.generic) generic_objects_.insert(c.name);
     for (const std::string& w : Words(file_, n["seeds"], "objects." + c.name + ".seeds"))
       add_seed(object_seeds_, w, c.name, n);
     objects_[c.name] = c;
@@ -138,6 +140,7 @@ Lexicon::Lexicon(const LexiconOptions& options) {
 
   // Hypernyms of every object seed's first two senses, two steps up: "jelly" names the jello.
   for (const auto& [seed, concept_name] : object_seeds_) {
+    if (generic_objects_.count(concept_name)) continue;
     const std::vector<std::uint32_t> senses = wordnet_->Senses(seed, WordNetPos::kNoun);
     for (size_t i = 0; i < senses.size() && i < 2; ++i) {
       std::vector<std::uint32_t> frontier = {senses[i]};
@@ -256,6 +259,7 @@ std::optional<Placement> Lexicon::ThroughWordNet(Kind kind, const std::string& w
   } best;
   auto offer = [&](int score, const std::string& concept_name, const std::string& seed) {
     if (concept_name.empty()) return;
+    if (kind == Kind::kObject && generic_objects_.count(concept_name)) return;
     if (score < best.score) {
       best = {score, concept_name, seed, false};
     } else if (score == best.score && concept_name != best.concept_name) {

@@ -16,7 +16,8 @@ bool NounFits(const std::string& noun, const std::string& body) {
   if (noun == "box") return IsJelloBox(body) || IsGrocery(body);
   if (noun == "broom") return IsBroom(body);
   if (noun == "rubbish") return IsRubbish(body);
-  return noun == body;  // spam, sugar
+  if (noun == "thing") return true;  // "the item": any object
+  return noun == body;               // spam, sugar
 }
 
 // The places a location phrase names; "it" is the drawer mentioned last.
@@ -93,7 +94,13 @@ std::map<std::string, std::string> PresupposedPlaces(const std::string& instruct
       const int wanted = CountOf(phrase);
       int count = wanted;
       bool any_visible = false;
-      for (auto it = visible.begin(); it != visible.end();) {
+      // An object said to come from a place no camera sees into (a closed drawer) is not one
+      // of the visible ones.
+      const bool from_hidden =
+          !where.empty() && std::all_of(where.begin(), where.end(), [&](const std::string& w) {
+            return std::find(hiding.begin(), hiding.end(), w) != hiding.end();
+          });
+      for (auto it = from_hidden ? visible.end() : visible.begin(); it != visible.end();) {
         if (!NounFits(phrase.noun, *it)) {
           ++it;
           continue;
@@ -117,6 +124,33 @@ std::map<std::string, std::string> PresupposedPlaces(const std::string& instruct
         result[*it] = where[std::min<size_t>(assigned, where.size() - 1)];
         ++assigned;
         it = remaining.erase(it);
+      }
+    }
+    // "empty the middle drawer" presupposes something in it: with nothing seen there (it is a
+    // closed drawer no camera sees into), the first unseen object a drawer holds (a block, then
+    // the jello) is taken to be inside.
+    if (clause.verb == VerbClass::kEmpty) {
+      for (const EntityPhrase& phrase : clause.objects) {
+        std::vector<std::string> places;
+        if (phrase.kind == EntityPhrase::Kind::kDrawer) {
+          for (const std::string& d : phrase.drawers) places.push_back(DrawerPlace(d));
+          if (phrase.drawers.empty() && !last_drawer.empty()) places.push_back(last_drawer);
+        } else if (phrase.kind == EntityPhrase::Kind::kIt && !last_drawer.empty()) {
+          places.push_back(last_drawer);
+        }
+        for (const std::string& place : places) {
+          if (std::find(hiding.begin(), hiding.end(), place) == hiding.end()) continue;
+          if (std::any_of(result.begin(), result.end(),
+                          [&](const auto& r) { return r.second == place; }))
+            continue;
+          for (auto fits : {IsBlock, IsJelloBox}) {
+            auto it = std::find_if(remaining.begin(), remaining.end(), fits);
+            if (it == remaining.end()) continue;
+            result[*it] = place;
+            remaining.erase(it);
+            break;
+          }
+        }
       }
     }
     // Sweeping needs a broom: one nobody sees is in the one place that could hide it.

@@ -53,7 +53,7 @@ std::string Describe(const FactsComparison& c) {
 }
 
 TEST(ScenePerceptionTest, InitialStateOfEveryTaskVariationIsPerceivedAsTheSimulatorHasIt) {
-  int states = 0, facts = 0, hidden_unparsed = 0;
+  int states = 0, facts = 0, instance_swaps = 0;
   for (const task::TaskSpec& spec : Registry().tasks()) {
     Scene scene(spec);
     for (int v = 0; v < spec.num_variations(); ++v) {
@@ -61,18 +61,26 @@ TEST(ScenePerceptionTest, InitialStateOfEveryTaskVariationIsPerceivedAsTheSimula
         SCOPED_TRACE(fmt::format("{}/{} seed {}", spec.id, spec.variations[v].name, seed));
         scene.bound.ApplyInitialState(scene.sim, v, seed);
         const policy::Observation obs = scene.Observe();
-        scene.perception.Reset(spec.Instructions(v).front());
+        const std::string instruction = spec.Instructions(v).front();
+        EXPECT_TRUE(ParseInstruction(instruction).ok) << instruction;
+        scene.perception.Reset(instruction);
         const SceneFacts perceived = scene.perception.Update(obs);
         const SceneFacts truth = SceneFactsFromSimulation(scene.sim);
         FactsComparison c = CompareFacts(perceived, truth);
-        // The one documented exception: a block hidden in a closed drawer that the instruction
-        // cannot presuppose because the planner's parser does not understand it (the source
-        // task's "take the item out of ..."): perception reports it not seen.
-        if (!ParseInstruction(spec.Instructions(v).front()).ok) {
-          hidden_unparsed += std::erase_if(c.disagreements, [&](const FactDisagreement& d) {
-            return d.category.rfind("place drawer:", 0) == 0 &&
-                   d.category.find("-> not perceived") != std::string::npos;
-          });
+        // The one documented exception: which of two blocks hides in a closed drawer cannot be
+        // seen, and an instruction that names no colour cannot tell (the source task's blue
+        // variations): the presupposed block is in the right drawer but may be the other one.
+        for (const auto& [hidden, place] : truth.object_place) {
+          for (const auto& [named, presupposed] : perceived.object_place) {
+            if (named == hidden || presupposed != place || !IsBlock(named) || !IsBlock(hidden) ||
+                truth.object_place.count(named) || perceived.object_place.count(hidden) ||
+                place.rfind("drawer:", 0) != 0)
+              continue;
+            ++instance_swaps;
+            std::erase_if(c.disagreements, [&](const FactDisagreement& d) {
+              return d.detail.rfind(named + ":", 0) == 0 || d.detail.rfind(hidden + ":", 0) == 0;
+            });
+          }
         }
         EXPECT_TRUE(c.disagreements.empty())
             << "perceived: " << DescribeFacts(perceived) << "\ntruth:     " << DescribeFacts(truth)
@@ -84,7 +92,7 @@ TEST(ScenePerceptionTest, InitialStateOfEveryTaskVariationIsPerceivedAsTheSimula
   }
   EXPECT_GT(states, 50);
   EXPECT_GT(facts, 300);
-  EXPECT_LE(hidden_unparsed, 12);  // take_item_out_of_drawer's six variations x two seeds
+  EXPECT_LE(instance_swaps, 6);  // take_item_out_of_drawer's three blue variations x two seeds
 }
 
 // The map (given as data) describes the shipped assets: every part and region of every fixture of

@@ -76,6 +76,7 @@ struct EntityPhrase {
   bool plural = false;
   bool distributive = false;  // "each block": "it" afterwards means every one of them
   std::string words;          // the phrase as written
+  std::vector<int> tokens;    // its word positions in InstructionParse::tokens
 };
 
 // A location phrase: a preposition and what it points at.
@@ -89,7 +90,8 @@ struct RelationPhrase {
   Role role = Role::kAmbiguous;
   std::string preposition;  // as written, e.g. "out of", "on top of"
   EntityPhrase location;
-  int after_object = 0;  // how many object phrases precede it in the clause
+  int after_object = 0;     // how many object phrases precede it in the clause
+  std::vector<int> tokens;  // the preposition's word positions
 };
 
 // One clause: a verb with its objects, location phrases and state words.
@@ -106,6 +108,8 @@ struct ClauseParse {
   bool one_by_one = false;  // "one after the other": each object or drawer its own milestone
   bool shares_next_objects = false;  // "open and close the drawer": the next clause's objects
   std::string text;                  // the clause's words
+  std::vector<int> verb_tokens;      // word positions of the verb (none when elided)
+  std::vector<int> state_tokens;     // word positions of the state word
 };
 
 struct InstructionParse {
@@ -114,6 +118,10 @@ struct InstructionParse {
   // too long) or kUnparsable (known words in an order the grammar does not take).
   PlanStatus status = PlanStatus::kOk;
   std::vector<ClauseParse> clauses;
+  // The words, as TokenizeInstruction gives them. Every word a phrase, verb or state of
+  // `clauses` spans must be used by the grounding (else kUnparsable naming it), so that no
+  // part of an instruction is dropped silently.
+  std::vector<std::string> tokens;
   std::string word;                  // the word that stopped parsing (on failure)
   std::vector<std::string> nearest;  // kUnknownWord: the nearest words the lexicon knows
   std::string error;                 // why, naming the word and its position

@@ -37,6 +37,7 @@ struct ObjectConcept {
   std::string cls;   // the body class: block, jello, spam, sugar, box, grocery, broom, ...
   std::string default_destination;  // "" or a place name
   bool mass = false;                // "dirt": always every piece
+  bool generic = false;             // "item", "thing": any movable object; never a WordNet target
 };
 
 // How a word was placed, for messages and tests: "seed", "inflection of <base>",
@@ -102,6 +103,7 @@ class Lexicon {
   std::map<std::string, std::vector<std::string>> attribute_bodies_;
   std::map<std::string, ObjectConcept> objects_;
   std::set<std::string> noun_tails_, connectives_, fillers_;
+  std::set<std::string> generic_objects_;  // object concepts WordNet never leads to
   // Hypernyms (offsets) of the object seeds' first senses: a noun naming one of them ("jelly")
   // names the seed's concept.
   std::map<std::uint32_t, std::string> object_hypernyms_;
