@@ -1,5 +1,4 @@
 #include <decobench/deco/cost_map.h>
-
 #include <fmt/format.h>
 
 #include <algorithm>

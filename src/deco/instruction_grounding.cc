@@ -52,6 +52,13 @@ bool ClassMatches(const std::string& cls, const std::string& body) {
 bool SomeSkillPuts(const World& world, const SymbolicState& state, int o,
                    const std::vector<int>& places) {
   for (const SkillSchema& skill : BuiltInSkills()) {
+    // A skill without an object argument acts on its implicit object only (the broom, the
+    // rubbish); applying it to a scene without one would be meaningless.
+    const bool object_arg =
+        std::any_of(skill.args.begin(), skill.args.end(),
+                    [](const SkillArg& a) { return a.kind == SkillArg::Kind::kObject; });
+    if (!object_arg && !(skill.implicit_object && skill.implicit_object(world.objects()[o])))
+      continue;
     std::vector<std::vector<int>> choices;
     for (const SkillArg& arg : skill.args) {
       std::vector<int> values;
@@ -583,6 +590,15 @@ class Grounder {
         }
         if (movable.empty()) {
           NoPlan(fmt::format("'{}': no skill puts any of {} there", p.words, NamesOf(fitting)));
+        }
+        // "everything" is every object that fits: one no skill can bring there is an error,
+        // not left out.
+        if ((p.quantity == Q::kAll || p.quantity == Q::kCount) && movable.size() < fitting.size()) {
+          std::vector<int> stuck;
+          for (int o : fitting) {
+            if (std::find(movable.begin(), movable.end(), o) == movable.end()) stuck.push_back(o);
+          }
+          NoPlan(fmt::format("'{}': no skill puts {} there", p.words, NamesOf(stuck)));
         }
         fitting = movable;
       }

@@ -2,9 +2,8 @@
 #include <decobench/task/predicate.h>
 #include <fmt/format.h>
 
-#include <cmath>
-
 #include <algorithm>
+#include <cmath>
 #include <string_view>
 
 namespace decobench::deco {

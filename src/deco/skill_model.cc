@@ -69,6 +69,9 @@ std::vector<SkillSchema> MakeSkills(const ContainerCapacity& capacity) {
       },
       [](const World&, SymbolicState& s, const Args& a) { s.drawers[a[0]] = DrawerState::kOpen; },
       "drawer o not open and every other drawer closed -> drawer o open"));
+  skills.back().rationale =
+      "every drawer skill was demonstrated with the other drawers closed, so the model opens one "
+      "drawer at a time";
   skills.push_back(Skill(
       "put_in_opened_drawer", {DrawerArg(), {SkillArg::Kind::kObject, "object", false, IsBlock}},
       [drawer_capacity = capacity.drawer](const World& w, const SymbolicState& s, const Args& a) {

@@ -104,6 +104,103 @@ struct Node {
   int action = -1;
 };
 
+// "drawer top open", "block_a in drawer:top", for messages.
+std::string DescribeLiteral(const BoundGoal::Literal& l, const World& world) {
+  std::string places;
+  for (size_t i = 0; i < l.places.size(); ++i)
+    places += (i ? "|" : "") + world.places()[l.places[i]];
+  switch (l.kind) {
+    case GoalLiteral::Kind::kObjectIn:
+      return world.objects()[l.object] + " in " + places;
+    case GoalLiteral::Kind::kObjectNotIn:
+      return world.objects()[l.object] + " not in " + places;
+    case GoalLiteral::Kind::kDrawerIs:
+      return fmt::format("drawer {} {}", world.drawers()[l.drawer],
+                         DrawerStateName(l.drawer_state));
+    case GoalLiteral::Kind::kAllDirtInDustpan:
+      return "all dirt in the dustpan";
+    case GoalLiteral::Kind::kHeld:
+      return world.objects()[l.object] + " held";
+  }
+  return "?";
+}
+
+// Why no plan exists, in the skills' words: the first set of facts the goal asks for together
+// (a milestone, or the end state) that no reachable state has, and, when each fact alone is
+// reachable, the skill whose precondition keeps them apart ("open_drawer needs every other
+// drawer closed"). Empty when the reason is not that simple.
+std::string ExplainNoPlan(const World& world, const SymbolicState& start, const Goal& goal,
+                          const std::vector<int>& assignment,
+                          const std::vector<GroundedAction>& actions,
+                          const std::vector<SkillSchema>& skills) {
+  constexpr size_t kMaxStates = 20000;
+  std::vector<SymbolicState> reachable = {start};
+  std::unordered_map<std::uint64_t, std::vector<size_t>> seen;
+  seen[HashState(start)].push_back(0);
+  for (size_t i = 0; i < reachable.size() && reachable.size() < kMaxStates; ++i) {
+    for (const GroundedAction& action : actions) {
+      const SkillSchema& skill = skills[action.skill];
+      if (!skill.applicable(world, reachable[i], action.args)) continue;
+      SymbolicState next = reachable[i];
+      skill.apply(world, next, action.args);
+      auto& bucket = seen[HashState(next)];
+      if (std::any_of(bucket.begin(), bucket.end(), [&](size_t k) { return reachable[k] == next; }))
+        continue;
+      bucket.push_back(reachable.size());
+      reachable.push_back(std::move(next));
+    }
+  }
+  const BoundGoal bound = Bind(goal, assignment);
+  std::vector<std::pair<std::vector<BoundGoal::Literal>, std::string>> sets;
+  for (size_t c = 0; c < bound.clauses.size(); ++c)
+    sets.push_back({bound.clauses[c], "'" + goal.clauses[c].text + "'"});
+  sets.push_back({bound.final_literals, "the end state"});
+  for (const auto& [literals, what] : sets) {
+    if (literals.empty()) continue;
+    if (std::any_of(reachable.begin(), reachable.end(),
+                    [&](const SymbolicState& s) { return AllHold(literals, s); }))
+      continue;
+    std::string facts;
+    for (size_t i = 0; i < literals.size(); ++i)
+      facts += (i ? (i + 1 == literals.size() ? " and " : ", ") : "") +
+               DescribeLiteral(literals[i], world);
+    for (size_t i = 0; i < literals.size(); ++i) {
+      if (!std::any_of(reachable.begin(), reachable.end(),
+                       [&](const SymbolicState& s) { return Holds(literals[i], s); })) {
+        return fmt::format("{} asks for {}, and no atomic skill makes {} true from this scene",
+                           what, facts, DescribeLiteral(literals[i], world));
+      }
+    }
+    // Each fact alone is reachable: find a skill that would make fact i true from a state where
+    // the others hold, but whose precondition forbids it there.
+    for (size_t i = 0; i < literals.size(); ++i) {
+      std::vector<BoundGoal::Literal> others = literals;
+      others.erase(others.begin() + i);
+      for (const SymbolicState& s : reachable) {
+        if (!AllHold(others, s)) continue;
+        for (const GroundedAction& action : actions) {
+          const SkillSchema& skill = skills[action.skill];
+          SymbolicState next = s;
+          skill.apply(world, next, action.args);
+          if (!Holds(literals[i], next) || skill.applicable(world, s, action.args)) continue;
+          std::string held;
+          for (const BoundGoal::Literal& o : others) {
+            held += (held.empty() ? "" : " and ") + DescribeLiteral(o, world);
+          }
+          return fmt::format(
+              "{} asks for {} at once, which no sequence of the atomic skills reaches: with {}, "
+              "{} cannot run (its precondition: {}){}",
+              what, facts, held, action.Describe(), skill.summary,
+              skill.rationale.empty() ? "" : "; " + skill.rationale);
+        }
+      }
+    }
+    return fmt::format("{} asks for {}, which no sequence of the atomic skills reaches", what,
+                       facts);
+  }
+  return "";
+}
+
 }  // namespace
 
 std::vector<std::vector<int>> GoalAssignments(const Goal& goal) {
@@ -328,9 +425,12 @@ PlanResult SymbolicPlanner::Plan(const std::string& instruction,
                 fmt::format("search stopped after {} states without reaching {}",
                             options_.max_states, goal_text));
   }
+  const std::string why = ExplainNoPlan(world, start, goal, assignments.front(), actions, skills_);
   return fail(
       PlanStatus::kNoPlan,
-      fmt::format("no sequence of the atomic skills reaches {} from this scene", goal_text));
+      why.empty()
+          ? fmt::format("no sequence of the atomic skills reaches {} from this scene", goal_text)
+          : fmt::format("{} (goal: {})", why, goal_text));
 }
 
 }  // namespace decobench::deco

@@ -252,5 +252,88 @@ TEST(InstructionGroundingTest, SweepAndRubbish) {
   EXPECT_THAT(Goal("put the block in the top drawer", s), HasSubstr("unknown_object"));
 }
 
+// No part of an instruction is dropped: a phrase the grounding does not use is an error naming
+// its words, whatever the grammar made of it.
+TEST(InstructionGroundingTest, EveryPhraseMustBeUsedOrTheInstructionIsRefused) {
+  const Scene two = DrawerScene({{"block_a", "chest_top"}, {"block_b", "chest_top"}});
+  // A location phrase added to a drawer clause (built by hand, independent of the grammar).
+  InstructionParse parse = MustParse("close the top drawer");
+  RelationPhrase extra;
+  extra.role = Role::kAmbiguous;
+  extra.preposition = "in";
+  extra.location.kind = Kind::kDrawer;
+  extra.location.drawers = {"middle"};
+  parse.tokens.insert(parse.tokens.end(), {"in", "the", "middle", "drawer"});
+  extra.tokens = {4};
+  extra.location.tokens = {5, 6, 7};
+  parse.clauses[0].relations.push_back(extra);
+  const GroundedGoal g = GroundInstruction(parse, two.world, two.state);
+  EXPECT_EQ(g.status, PlanStatus::kUnparsable);
+  EXPECT_THAT(g.detail, HasSubstr("'in the middle drawer' (word 5)"));
+  // Through the grammar: a drawer verb carried over to a place it cannot use.
+  EXPECT_THAT(
+      Goal("put the block in the top drawer and close the other one in the middle drawer", two),
+      HasSubstr("could not use 'in the middle drawer'"));
+  SceneFacts kitchen;
+  kitchen.object_place = {{"sugar", "cupboard"}, {"spam", "table"}};
+  EXPECT_THAT(Goal("swap the spam with the sugar into the cupboard", Scene(kitchen)),
+              HasSubstr("could not use 'into the cupboard'"));
+}
+
+// An elided clause takes the last verb that can act on what it names, not a participle about a
+// drawer in between ("closing it afterwards").
+TEST(InstructionGroundingTest, ElidedClauseTakesTheVerbThatFitsItsWords) {
+  const Scene two = DrawerScene({{"block_a", "chest_top"}, {"block_b", "chest_top"}});
+  EXPECT_EQ(Goal("put one block in the bottom drawer, closing it afterwards, and the other one in "
+                 "the middle drawer",
+                 two),
+            "[?block0 in drawer:bottom] then [drawer bottom closed] then [?block1 in "
+            "drawer:middle]");
+  EXPECT_EQ(Goal("open the top drawer, close it, and then the bottom one", two),
+            "[drawer top open] then [drawer top closed] then [drawer bottom closed]");
+}
+
+// Generic nouns name any movable object, resolved by the context; an ambiguous one names the
+// candidates instead of picking one.
+TEST(InstructionGroundingTest, GenericNounsAreResolvedByContextOrNameTheCandidates) {
+  const Scene hidden = DrawerScene({{"block_a", "drawer:bottom"}});
+  EXPECT_EQ(Goal("take the item out of the bottom drawer", hidden),
+            "[block_a not in drawer:bottom]");
+  EXPECT_EQ(Goal("take the thing out of the drawer and close it", hidden),
+            "[block_a not in drawer:bottom] then [drawer bottom closed]");
+  const Scene two = DrawerScene({{"block_a", "chest_top"}, {"block_b", "chest_top"}});
+  EXPECT_THAT(Goal("put the object in the top drawer", two),
+              HasSubstr("'the object' is ambiguous: it could be block_a or block_b"));
+  EXPECT_EQ(Goal("put something in the top drawer", two), "[?thing0 in drawer:top]");
+  SceneFacts mixed;
+  mixed.drawer_opening = {{"bottom", 0.0}, {"middle", 0.0}, {"top", 0.0}};
+  mixed.object_place = {{"block_a", "chest_top"}, {"strawberry_jello", "table"}};
+  // Only the block goes into a drawer, only the jello into the cupboard.
+  EXPECT_EQ(Goal("put the thing in the top drawer", Scene(mixed)), "[block_a in drawer:top]");
+  EXPECT_EQ(Goal("put the item in the cupboard", Scene(mixed)), "[strawberry_jello in cupboard]");
+  EXPECT_THAT(Goal("put everything in the cupboard", Scene(mixed)),
+              HasSubstr("no_plan: 'everything': no skill puts block_a there"));
+  SceneFacts kitchen;
+  kitchen.object_place = {{"spam", "table"}, {"sugar", "table"}, {"strawberry_jello", "table"}};
+  EXPECT_THAT(Goal("put the item in the cupboard", Scene(kitchen)),
+              HasSubstr("it could be spam, strawberry_jello or sugar"));
+  kitchen.object_place["sugar"] = "cupboard";
+  kitchen.object_place.erase("strawberry_jello");
+  EXPECT_EQ(Goal("put the thing that is on the table in the cupboard", Scene(kitchen)),
+            "[spam in cupboard]");
+}
+
+TEST(InstructionGroundingTest, EmptyADrawerOntoOrIntoAPlace) {
+  const Scene s = DrawerScene({{"block_a", "drawer:middle"}});
+  EXPECT_EQ(Goal("empty the middle drawer onto the chest and close it", s),
+            "[block_a in chest_top] then [drawer middle closed]");
+  EXPECT_EQ(Goal("empty the middle drawer", s), "[block_a not in drawer:middle]");
+  SceneFacts jello;
+  jello.drawer_opening = {{"bottom", 0.0}, {"middle", 0.0}, {"top", 0.0}};
+  jello.object_place = {{"strawberry_jello", "drawer:top"}};
+  EXPECT_EQ(Goal("empty the top drawer into the cupboard", Scene(jello)),
+            "[strawberry_jello in cupboard]");
+}
+
 }  // namespace
 }  // namespace decobench::deco

@@ -22,6 +22,8 @@ using ::testing::HasSubstr;
 // The measured accuracy of the planner this commit ships (results/planner_accuracy.md): any
 // regression fails. Baseline before any tuning: 92 / 191 (results/planner_accuracy_baseline.md).
 constexpr double kMinAccuracy = 191.0 / 191.0;
+// Held-out set: 34 / 55 before the round that fixed it, measured after it.
+constexpr int kHeldOutCorrect = 45;
 
 const std::filesystem::path kDevSet =
     std::filesystem::path(DECOBENCH_TEST_DATA_DIR) / "deco/planner_dev_set.yaml";
@@ -72,6 +74,26 @@ TEST(PlannerDevSetTest, ProbeSetStaysAtTheMeasuredFigure) {
       std::cout << "[ miss ] line " << o.item->line << " \"" << o.item->text << "\"\n";
   }
   EXPECT_GE(report.Accuracy(), 1.0);
+}
+
+// The held-out set (tests/data/deco/planner_heldout_set.yaml, written before the round that
+// fixed it): it stays at its measured figure, and a miss is always a typed error, never a plan
+// other than the one expected.
+TEST(PlannerDevSetTest, HeldOutSetStaysAtTheMeasuredFigureAndNeverPlansWrongly) {
+  const DevSet heldout =
+      LoadDevSet(std::filesystem::path(DECOBENCH_TEST_DATA_DIR) / "deco/planner_heldout_set.yaml",
+                 test::ShippedRegistry(), kAssetDir);
+  EXPECT_GE(heldout.items.size(), 40u);
+  SymbolicPlanner planner;
+  const DevSetReport report = RunDevSet(heldout, planner, test::ShippedLibrary());
+  for (const DevSetOutcome& o : report.outcomes) {
+    if (o.correct) continue;
+    std::cout << "[ miss ] line " << o.item->line << " \"" << o.item->text
+              << "\": " << PlanStatusName(o.status) << " " << o.detail << "\n";
+    EXPECT_FALSE(o.status == PlanStatus::kOk && o.item->expect_status == PlanStatus::kOk)
+        << "a wrong plan for \"" << o.item->text << "\"";
+  }
+  EXPECT_GE(report.correct, kHeldOutCorrect);
 }
 
 TEST(PlannerDevSetTest, MalformedFilesNameTheLine) {

@@ -245,6 +245,19 @@ TEST(PresupposedPlacesTest, ObjectPhrasesReferToSeenObjectsFirstThenToHiddenOnes
                   .empty());
   EXPECT_TRUE(
       PresupposedPlaces("sweep the dirt into the dustpan", {"broom"}, {}, {"cupboard"}).empty());
+  // Generic nouns presuppose any object ("the item" of the source task take_item_out_of_drawer).
+  EXPECT_EQ(PresupposedPlaces("take the item out of the bottom drawer and close it", none, blocks),
+            (std::map<std::string, std::string>{{"block_a", "drawer:bottom"}}));
+  // "empty the drawer" presupposes something in it when no camera sees into it.
+  const std::vector<std::string> closed = {"drawer:bottom", "drawer:middle", "drawer:top"};
+  EXPECT_EQ(PresupposedPlaces("empty the middle drawer onto the chest and close it", none,
+                              {"block_a", "block_b", "jello"}, closed),
+            (std::map<std::string, std::string>{{"block_a", "drawer:middle"}}));
+  EXPECT_TRUE(PresupposedPlaces("empty the middle drawer", none, blocks, {"drawer:top"}).empty());
+  // A block said to come out of a closed drawer is not the one in view on the chest.
+  EXPECT_EQ(
+      PresupposedPlaces("take the block out of the top drawer", {"block_b"}, {"block_a"}, closed),
+      (std::map<std::string, std::string>{{"block_a", "drawer:top"}}));
 }
 
 // After a scripted top-down grasp and lift, the rubbish between the closed fingers is held; with

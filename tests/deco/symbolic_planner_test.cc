@@ -462,6 +462,13 @@ TEST(SymbolicPlannerTest, ImpossibleGoalsAreNoPlan) {
   r = PlanFor("put the block in the top drawer", held);
   EXPECT_EQ(r.status, PlanStatus::kNoPlan);
   EXPECT_THAT(r.detail, HasSubstr("holds block_a"));
+  // Two drawers open at once: the detail names the precondition that forbids it.
+  r = PlanFor("open two drawers", one_block);
+  EXPECT_EQ(r.status, PlanStatus::kNoPlan);
+  EXPECT_THAT(r.detail, HasSubstr("drawer bottom open and drawer middle open at once"));
+  EXPECT_THAT(r.detail, HasSubstr("open_drawer {o: bottom} cannot run"));
+  EXPECT_THAT(r.detail, HasSubstr("every other drawer closed"));
+  EXPECT_THAT(r.detail, HasSubstr("demonstrated with the other drawers closed"));
 }
 
 TEST(SymbolicPlannerTest, StepsMissingFromTheLibraryAreNamed) {

@@ -149,7 +149,8 @@ struct SkillSchema {
   std::function<bool(const World&, const SymbolicState&, const std::vector<int>& args)> applicable;
   // Applies the effect to `state`.
   std::function<void(const World&, SymbolicState& state, const std::vector<int>& args)> apply;
-  std::string summary;  // precondition → effect in words (docs, messages)
+  std::string summary;    // precondition → effect in words (docs, messages)
+  std::string rationale;  // why the precondition is what it is, for "no plan" messages
   // What a skill without arguments acts on, for tie-breaking by mention order: a body class
   // (broom, rubbish) or the dirt.
   std::function<bool(const std::string& body)> implicit_object;
