@@ -1,4 +1,5 @@
 #include <decobench/deco/chaining.h>
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -190,12 +191,9 @@ void ValidatePoses(const Pose& from, const Pose& to, const char* what) {
 
 const char* ChainingStatusName(ChainingStatus status) {
   switch (status) {
-    case ChainingStatus::kOk:
-      return "ok";
-    case ChainingStatus::kDisabled:
-      return "disabled";
-    case ChainingStatus::kNoPath:
-      return "no_path";
+    case ChainingStatus::kOk: return "ok";
+    case ChainingStatus::kDisabled: return "disabled";
+    case ChainingStatus::kNoPath: return "no_path";
   }
   return "unknown";
 }
@@ -525,11 +523,8 @@ ChainingResult ExecuteChaining(motion::KeyframeExecutor& executor, const Chainin
   const bool gripper_open = executor.controller().gripper_commanded_open();
   std::vector<motion::KeyframeAction> actions;
   switch (plan.status) {
-    case ChainingStatus::kOk:
-      actions = ChainingActions(plan.poses, gripper_open);
-      break;
-    case ChainingStatus::kDisabled:
-      break;
+    case ChainingStatus::kOk: actions = ChainingActions(plan.poses, gripper_open); break;
+    case ChainingStatus::kDisabled: break;
     case ChainingStatus::kNoPath:
       if (!options.direct_when_no_path) {
         result.status = motion::ExecutionStatus::kPlanningTimeout;

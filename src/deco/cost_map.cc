@@ -1,4 +1,5 @@
 #include <decobench/deco/cost_map.h>
+
 #include <fmt/format.h>
 
 #include <algorithm>

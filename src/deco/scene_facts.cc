@@ -2,8 +2,9 @@
 #include <decobench/task/predicate.h>
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <cmath>
+
+#include <algorithm>
 #include <string_view>
 
 namespace decobench::deco {
