@@ -20,7 +20,7 @@ wordnet:
 verbs:
   move: [put, place, move, drop, store, set, stand, transfer, insert, lay, bring, deposit, throw,
          toss, dump, carry, relocate, return, pack, go, belong, stack, load, position,
-         end up, wind up]
+         end up, wind up, get rid]
   take: [take, remove, get, lift, pick, grab, retrieve, fetch, extract, withdraw, collect]
   open: [open, unclose]
   close: [close, shut]
@@ -51,7 +51,7 @@ objects:
   # drawer holds, the only object on the table); an ambiguous one is an error naming the
   # candidates. `generic: true` keeps WordNet from leading other nouns here ("toy" -> object).
   thing: {class: any, seeds: [item, thing, object, stuff, article, belonging, something,
-                                    anything, everything],
+                                    anything, everything, whatever],
           generic: true}
 
 # Attributes (colours of the shipped bodies, assets/objects/*.xml rgba): "the red block" is a

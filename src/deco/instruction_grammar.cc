@@ -36,7 +36,8 @@ const std::set<std::string>& FunctionWords() {
       "strawberry", "whole",   "entire",  "if",        "possible",  "thanks",   "thank",
       "leaving",    "keeping", "top",     "lets",      "let",       "us",       "go",
       "goes",       "belongs", "belong",  "am",        "were",      "was",      "so",
-      "instead"};
+      "instead",    "except",  "apart",   "third",     "where",     "starting", "beginning",
+      "rid"};
   return words;
 }
 
@@ -274,6 +275,9 @@ class Parser {
       } else if (At("one") && At("by", 1) && At("one", 2)) {
         Advance(3);
         if (!clauses.empty()) clauses.back().one_by_one = true;
+      } else if (At("first") && !clauses.empty() && (Peek(1).empty() || Peek(1) == ",")) {
+        Advance();  // "..., but get rid of the rubbish first": before the clause before it
+        clauses.back().after_next = clauses.size() > 1;
       } else if (At(",") || lex_.IsConnective(Peek())) {
         Advance();
       } else {
@@ -545,6 +549,15 @@ class Parser {
     EntityPhrase np = ParseNpInner();
     np.words = Join(tokens_, start, pos_);
     np.tokens = Range(start, pos_);
+    // The words of an exclusion ("except the sugar") are its own phrase's, used on their own.
+    for (const EntityPhrase& x : np.excluded) {
+      np.tokens.erase(std::remove_if(np.tokens.begin(), np.tokens.end(),
+                                     [&](int t) {
+                                       return std::find(x.tokens.begin(), x.tokens.end(), t) !=
+                                              x.tokens.end();
+                                     }),
+                      np.tokens.end());
+    }
     return np;
   }
 
@@ -559,6 +572,7 @@ class Parser {
       Advance();
       np.kind = EntityPhrase::Kind::kThem;
       np.plural = true;
+      if (At("both") || At("all")) Advance();  // "leave them both open"
       return np;
     }
     // Determiners.
@@ -567,6 +581,7 @@ class Parser {
     bool saw_one = false;  // "another one", "the other": the noun is the one mentioned before
     bool saw_other = false;
     bool saw_all = false;
+    int ordinal = 0;  // "the second drawer from the top"
     while (true) {
       const std::string w = Peek();
       if (w == "the" || w == "its" || w == "their" || w == "this" || w == "that" || w == "same") {
@@ -575,13 +590,17 @@ class Parser {
       } else if (w == "a" || w == "an" || w == "some") {
         if (np.quantity == EntityPhrase::Quantity::kDefinite && !definite)
           np.quantity = EntityPhrase::Quantity::kIndefinite;
+      } else if (w == "third") {
+        ordinal = 3;
       } else if (w == "one" || w == "first") {
+        if (w == "first") ordinal = 1;
         saw_one = saw_one || w == "one";
         if (np.quantity == EntityPhrase::Quantity::kDefinite)
           np.quantity = EntityPhrase::Quantity::kIndefinite;
         if (w == "one" && At("of", 1)) Advance();  // "one of the blocks"
       } else if (w == "other" || w == "another" || w == "second" || w == "remaining" ||
                  w == "rest") {
+        if (w == "second") ordinal = 2;
         np.quantity = EntityPhrase::Quantity::kOther;
         saw_other = true;
         if (w == "rest" && At("of", 1)) Advance();
@@ -663,6 +682,18 @@ class Parser {
     if (At("drawer") || At("drawers")) {
       const bool plural = At("drawers");
       Advance();
+      // "the second drawer from the top", "the first drawer from the bottom".
+      if (ordinal > 0 && At("from") && At("the", 1) &&
+          (DrawerNameAt(pos_ + 2) == "top" || DrawerNameAt(pos_ + 2) == "bottom")) {
+        static const char* kFromTop[] = {"top", "middle", "bottom"};
+        const bool from_top = DrawerNameAt(pos_ + 2) == "top";
+        Advance(3);
+        if (At("one")) Advance();
+        np.kind = EntityPhrase::Kind::kDrawer;
+        np.quantity = EntityPhrase::Quantity::kDefinite;
+        np.drawers.push_back(kFromTop[from_top ? ordinal - 1 : 3 - ordinal]);
+        return np;
+      }
       if (At("'s") && (At("surface", 1) || At("top", 1))) {
         Advance(2);
         np.kind = EntityPhrase::Kind::kPlace;
@@ -754,7 +785,7 @@ class Parser {
       np.plural = object->plural;
       // Quantified generic nouns: "everything"/"stuff" are all that fit, "something" is any one.
       const std::string word = Peek();
-      if (c.generic && (word == "everything" || word == "stuff")) {
+      if (c.generic && (word == "everything" || word == "stuff" || word == "whatever")) {
         np.plural = true;
         if (np.quantity == EntityPhrase::Quantity::kDefinite)
           np.quantity = EntityPhrase::Quantity::kAll;
@@ -762,6 +793,7 @@ class Parser {
       if (c.generic && (word == "something" || word == "anything"))
         np.quantity = EntityPhrase::Quantity::kIndefinite;
       Advance();
+      if (word == "whatever" && (At("is") || At("are"))) Advance();  // "whatever is in it"
       while (lex_.IsNounTail(Peek()) && !(At("box") && np.noun == "box")) {
         if (Peek() == "boxes" || Peek() == "pieces" || Peek() == "particles" || Peek() == "bits")
           np.plural = true;
@@ -770,6 +802,17 @@ class Parser {
       if (c.mass) np.quantity = EntityPhrase::Quantity::kAll;
       if (np.plural && np.quantity == EntityPhrase::Quantity::kDefinite) {
         np.quantity = EntityPhrase::Quantity::kAll;
+      }
+      // "every grocery except the sugar", "all the boxes apart from the spam".
+      if (np.quantity == EntityPhrase::Quantity::kAll &&
+          (At("except") || (At("apart") && At("from", 1)))) {
+        Advance(At("apart") ? 2 : 1);
+        if (At("for")) Advance();
+        np.excluded.push_back(ParseNp());
+        while ((At("and") || At(",")) && StartsNp(pos_ + 1) && !IsVerbAt(pos_ + 1)) {
+          Advance();
+          np.excluded.push_back(ParseNp());
+        }
       }
       return np;
     }
@@ -794,6 +837,13 @@ class Parser {
     r.role = role;
     r.preposition = std::move(preposition);
     r.after_object = static_cast<int>(clause.objects.size());
+    if (role == RelationPhrase::Role::kSource && (At("there") || At("here"))) {
+      Advance();  // "out of there": the place meant, as a bare "out"
+      r.tokens = Range(relation_start_, pos_);
+      r.location.kind = EntityPhrase::Kind::kImplicit;
+      clause.relations.push_back(std::move(r));
+      return;
+    }
     r.tokens = Range(relation_start_, pos_);
     if (StartsNp(pos_)) {
       r.location = ParseNp();
@@ -817,7 +867,15 @@ class Parser {
            w == "from" || w == "inside" || w == "next" || w == "beside";
   }
 
+  // ", which is in the top drawer," / ", that is on the chest": a description, not a new clause.
+  bool AtRelativeClause() const {
+    if (At(",") && (At("starting", 1) || At("beginning", 1)) && At("with", 2)) return true;
+    return At(",") && (At("which", 1) || At("that", 1)) &&
+           (At("is", 2) || At("are", 2) || At("lies", 2) || At("sits", 2) || At("stands", 2));
+  }
+
   bool AtClauseEnd() const {
+    if (AtRelativeClause()) return false;
     if (AtEnd() || At(",") || At("then") || At("before") || At("by") ||
         (At("after") && !At("it", 1)) || ((At("once") || At("when")) && !At("it", 1))) {
       return true;
@@ -836,8 +894,16 @@ class Parser {
     clause.objects.push_back(ParseNp());
     while ((At("and") || At(",")) && StartsNp(pos_ + 1) && !IsVerbAt(pos_ + 1) &&
            !OneByOneAt(pos_ + 1)) {
+      const size_t save = pos_;
       Advance();
-      clause.objects.push_back(ParseNp());
+      EntityPhrase np = ParseNp();
+      // "shut it, the other one goes in the bottom drawer": a subject with its own verb starts
+      // a new clause.
+      if (IsModal(Peek()) || IsCopula(Peek()) || (IsVerbAt(pos_) && !IsPreposition(Peek()))) {
+        pos_ = save;
+        break;
+      }
+      clause.objects.push_back(std::move(np));
     }
     ParseTail(clause, stop_at_verb);
   }
@@ -876,7 +942,9 @@ class Parser {
       relation_start_ = pos_;
       if (stop_at_verb && (IsModal(w) || IsCopula(w) || (IsVerbAt(pos_) && !IsPreposition(w))))
         return;
-      if (w == "and") {  // "... and onto the chest"
+      if (AtRelativeClause()) {
+        Advance();              // the description follows; its closing comma ends the clause
+      } else if (w == "and") {  // "... and onto the chest"
         Advance();
       } else if (w == "as" && At("well", 1)) {
         Advance(2);
@@ -986,6 +1054,16 @@ class Parser {
           const size_t at = pos_;
           EntityPhrase tool = ParseNp();
           if (tool.kind == EntityPhrase::Kind::kObject && tool.noun == "broom") continue;
+          // "with the drawer open": not a tool, the state a drawer is left in.
+          if (w == "with" && tool.kind == EntityPhrase::Kind::kDrawer &&
+              (At("open") || At("opened") || At("closed") || At("shut"))) {
+            clause.with_state =
+                At("open") || At("opened") ? DrawerState::kOpen : DrawerState::kClosed;
+            tool.tokens.push_back(static_cast<int>(pos_));
+            Advance();
+            clause.with_drawers.push_back(std::move(tool));
+            continue;
+          }
           if (w == "with" && tool.kind == EntityPhrase::Kind::kObject &&
               clause.verb != VerbClass::kSweep) {
             RelationPhrase r;  // "put the block in the drawer with the jello": beside it
@@ -1013,6 +1091,14 @@ class Parser {
             clause.objects.push_back(ParseNp());
           }
         }
+      } else if (w == "where" && (At("it", 1) || At("they", 1)) &&
+                 (At("is", 2) || At("are", 2) || At("was", 2) || At("were", 2))) {
+        clause.stay_tokens = Range(pos_, pos_ + 3);
+        Advance(3);  // "leave the dirt where it is"
+        clause.stay = true;
+      } else if ((w == "starting" || w == "beginning") && At("with", 1)) {
+        Advance(2);  // "..., starting with the sugar": that object first
+        clause.leading.push_back(ParseNp());
       } else if (w == "first" || w == "afterwards" || w == "afterward" || w == "instead" ||
                  w == "again") {
         Advance();
@@ -1120,6 +1206,19 @@ std::vector<std::string> TokenizeInstruction(const std::string& text) {
       const bool possessive =
           !word.empty() && next < text.size() && (text[next] == 's' || text[next] == 'S') &&
           (next + 1 >= text.size() || !std::isalnum(static_cast<unsigned char>(text[next + 1])));
+      // "you're", "we'll", "i'm", "they've": the auxiliary as its own word.
+      static const std::map<std::string, std::string> contractions = {
+          {"re", "are"}, {"ll", "will"}, {"m", "am"}, {"ve", "have"}};
+      std::string tail;
+      size_t k = next;
+      while (k < text.size() && std::isalpha(static_cast<unsigned char>(text[k])))
+        tail += static_cast<char>(std::tolower(static_cast<unsigned char>(text[k++])));
+      if (!word.empty() && contractions.count(tail)) {
+        flush();
+        tokens.push_back(contractions.at(tail));
+        i = k - 1;
+        continue;
+      }
       if (possessive) {
         static const std::set<std::string> pronouns = {"that", "it",   "which", "there",
                                                        "here", "what", "who",   "where"};

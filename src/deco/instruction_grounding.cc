@@ -130,6 +130,17 @@ class Grounder {
       out.text = clause.text;
       Consume(clause.verb_tokens);
       Ground(clause, out.literals);
+      // "... and leave it on the chest with the drawer open": the drawer's state too.
+      for (const EntityPhrase& p : clause.with_drawers) {
+        const Objects d = ResolveObject(p, VerbClass::kClose, {});
+        for (int drawer : d.drawers) {
+          GoalLiteral l;
+          l.kind = GoalLiteral::Kind::kDrawerIs;
+          l.drawer = drawer;
+          l.drawer_state = *clause.with_state;
+          out.literals.push_back(l);
+        }
+      }
       if (clause.one_by_one && out.literals.size() > 1) {
         // "one after the other": every literal its own milestone, in the order named.
         for (const GoalLiteral& l : out.literals) clauses_.push_back({{l}, clause.text});
@@ -178,7 +189,13 @@ class Grounder {
     for (const ClauseParse& c : clauses) {
       content.insert(c.verb_tokens.begin(), c.verb_tokens.end());
       content.insert(c.state_tokens.begin(), c.state_tokens.end());
-      for (const EntityPhrase& p : c.objects) content.insert(p.tokens.begin(), p.tokens.end());
+      content.insert(c.stay_tokens.begin(), c.stay_tokens.end());
+      for (const EntityPhrase& p : c.leading) content.insert(p.tokens.begin(), p.tokens.end());
+      for (const EntityPhrase& p : c.with_drawers) content.insert(p.tokens.begin(), p.tokens.end());
+      for (const EntityPhrase& p : c.objects) {
+        content.insert(p.tokens.begin(), p.tokens.end());
+        for (const EntityPhrase& x : p.excluded) content.insert(x.tokens.begin(), x.tokens.end());
+      }
       for (const RelationPhrase& r : c.relations) {
         content.insert(r.tokens.begin(), r.tokens.end());
         content.insert(r.location.tokens.begin(), r.location.tokens.end());
@@ -383,9 +400,18 @@ class Grounder {
 
   // Earlier references to objects of `noun`: fixed objects and variables.
   void EarlierOfNoun(const std::string& noun, std::vector<int>& objects,
-                     std::vector<int>& variables) const {
-    for (const Mention& m : mentions_) {
+                     std::vector<int>& variables, bool partitioned = false) const {
+    for (size_t i = 0; i < mentions_.size(); ++i) {
+      const Mention& m = mentions_[i];
       if (m.kind != Mention::Kind::kObject || m.noun != noun) continue;
+      // "both blocks ..., put one on the chest and the other in the top drawer": once one of a
+      // group is picked, "the other" is the rest of the group, not outside it.
+      if (partitioned && m.terms.size() > 1 &&
+          std::any_of(mentions_.begin() + i + 1, mentions_.end(), [&](const Mention& later) {
+            return later.kind == Mention::Kind::kObject && later.noun == noun &&
+                   later.terms.size() == 1;
+          }))
+        continue;
       for (const ObjectTerm& t : m.terms) {
         if (t.object >= 0 && std::find(objects.begin(), objects.end(), t.object) == objects.end()) {
           objects.push_back(t.object);
@@ -564,9 +590,21 @@ class Grounder {
       mentions_.push_back(m);
       return out;
     }
-    const std::vector<int> candidates = RawCandidates(p);
+    std::vector<int> candidates = RawCandidates(p);
     if (candidates.empty())
       UnknownObject(Candidates((p.attribute.empty() ? "" : p.attribute + " ") + p.noun));
+    // "every box except the sugar".
+    for (const EntityPhrase& x : p.excluded) {
+      Consume(x.tokens);
+      const std::vector<int> out_of = RawCandidates(WithNoun(x));
+      if (out_of.empty()) UnknownObject(Candidates(x.noun));
+      candidates.erase(
+          std::remove_if(
+              candidates.begin(), candidates.end(),
+              [&](int o) { return std::find(out_of.begin(), out_of.end(), o) != out_of.end(); }),
+          candidates.end());
+    }
+    if (candidates.empty()) UnknownObject(fmt::format("'{}': nothing is left", p.words));
     // Descriptions ("the block in the top drawer") narrow the candidates; when none fits, the
     // description may be stale (the goal may hold already), so it is dropped.
     std::vector<int> fitting;
@@ -614,7 +652,7 @@ class Grounder {
       if (static_cast<int>(fitting.size()) < n) fitting = candidates;
     };
     std::vector<int> earlier_objects, earlier_variables;
-    EarlierOfNoun(p.noun, earlier_objects, earlier_variables);
+    EarlierOfNoun(p.noun, earlier_objects, earlier_variables, p.quantity == Q::kOther);
     switch (p.quantity) {
       case Q::kDefinite: {
         if (fitting.size() == 1) {
@@ -891,6 +929,13 @@ class Grounder {
       }
     }
     for (size_t i = 0; i < c.relations.size(); ++i) MentionLocation(locations[i]);
+    // "..., starting with the sugar": that object comes before everything else.
+    for (const EntityPhrase& p : c.leading) {
+      const std::vector<int> first = RawCandidates(WithNoun(p));
+      if (first.size() != 1) Unparsable(fmt::format("'starting with {}': which one?", p.words));
+      Consume(p.tokens);
+      goal_.object_rank[first[0]] = --leading_rank_;
+    }
 
     // Destination: the intersection of the destination phrases.
     std::optional<std::vector<int>> destination;
@@ -927,7 +972,8 @@ class Grounder {
     }
 
     // "I need the block out of the bottom drawer": a state with only a source is a take.
-    if (verb == VerbClass::kLeave && !destination &&
+    // So is "bring the broom out of the cabinet": a move with a source and no destination.
+    if ((verb == VerbClass::kLeave || verb == VerbClass::kMove) && !destination &&
         std::any_of(roles.begin(), roles.end(), [](Role r) { return r == Role::kSource; })) {
       verb = VerbClass::kTake;
     }
@@ -936,6 +982,17 @@ class Grounder {
       case VerbClass::kSweep:
       case VerbClass::kLeave: {
         if (objects.empty()) Unparsable(fmt::format("'{}': {} what?", c.text, c.verb_word));
+        if (!destination && c.stay && verb == VerbClass::kLeave) {
+          // "leave the dirt where it is": each object stays at its place (dirt needs nothing).
+          Consume(c.stay_tokens);
+          for (const Objects& o : objects) {
+            for (const ObjectTerm& t : o.terms) {
+              if (t.object < 0) Unparsable(fmt::format("'{}': which one stays?", c.text));
+              literals.push_back(InLiteral(t, {state_.places[t.object]}));
+            }
+          }
+          return;
+        }
         if (!destination) {
           // "throw away the rubbish": where the lexicon says it goes.
           std::string place;
@@ -949,7 +1006,7 @@ class Grounder {
               c.objects[0].kind == EntityPhrase::Kind::kIt) {
             place = m->default_destination;
           }
-          if (!place.empty()) {
+          if (!place.empty() && verb != VerbClass::kLeave) {  // "leave the dirt": not swept
             destination = PlacesOf(place);
           } else if (const Mention* m =
                          LastMention({Mention::Kind::kDrawer, Mention::Kind::kPlace});
@@ -1248,6 +1305,7 @@ class Grounder {
   std::vector<Mention> mentions_;
   std::map<int, std::vector<int>> destination_of_;  // object → where the goal puts it
   std::set<int> consumed_;                          // word positions the grounding used
+  int leading_rank_ = 0;                 // ranks below every mention, for "starting with ..."
   std::vector<int> clause_objects_;      // candidates of the clause being grounded (named objects)
   std::vector<int> clause_destination_;  // places the clause's destination phrases name
   int next_rank_ = 0;

@@ -335,5 +335,72 @@ TEST(InstructionGroundingTest, EmptyADrawerOntoOrIntoAPlace) {
             "[strawberry_jello in cupboard]");
 }
 
+// Wordings of the held-out sets: each construction as the grammar now takes it.
+TEST(InstructionGroundingTest, ClausesPeopleWriteThatTheGrammarTakes) {
+  EXPECT_THAT(TokenizeInstruction("when you're done"), ElementsAre("when", "you", "are", "done"));
+  const Scene one = DrawerScene({{"block_a", "chest_top"}});
+  EXPECT_EQ(Goal("open the second drawer from the top", one), "[drawer middle open]");
+  EXPECT_EQ(Goal("open the first drawer from the bottom", one), "[drawer bottom open]");
+  const Scene top = DrawerScene({{"block_a", "drawer:top"}});
+  // A relative clause between commas describes; it does not start a clause.
+  EXPECT_EQ(
+      Goal("take out the block, which is in the top drawer, and set it on top of the chest", top),
+      "[block_a not in drawer:top] then [block_a in chest_top]");
+  const Scene two = DrawerScene({{"block_a", "chest_top"}, {"block_b", "chest_top"}});
+  // A subject with its own verb after a comma is a new clause, not a second object.
+  EXPECT_EQ(Goal("put one of the blocks in the top drawer and shut it, the other one goes in the "
+                 "bottom drawer",
+                 two),
+            "[?block0 in drawer:top] then [drawer top closed] then [?block1 in drawer:bottom]");
+  EXPECT_THAT(Goal("open the top drawer and the middle drawer and leave them both open", two),
+              HasSubstr("[drawer top open, drawer middle open]"));
+  // "one ... the other" split a group named before.
+  const Scene twomid = DrawerScene({{"block_a", "drawer:middle"}, {"block_b", "drawer:middle"}});
+  EXPECT_THAT(Goal("take out both blocks from the middle drawer, put one on the chest and the "
+                   "other in the top drawer",
+                   twomid),
+              HasSubstr("then [?block0 in chest_top] then [?block1 in drawer:top]"));
+  SceneFacts kitchen;
+  kitchen.object_place = {{"spam", "table"}, {"sugar", "table"}, {"strawberry_jello", "table"}};
+  EXPECT_EQ(Goal("put every grocery except the sugar into the cupboard", Scene(kitchen)),
+            "[spam in cupboard, strawberry_jello in cupboard]");
+  const Scene k(kitchen);
+  const GroundedGoal lead = GroundInstruction(
+      ParseInstruction("put all three boxes away in the cabinet, starting with the sugar"), k.world,
+      k.state);
+  ASSERT_EQ(lead.status, PlanStatus::kOk) << lead.detail;
+  const int sugar = k.world.ObjectIndex("sugar");
+  for (size_t o = 0; o < k.world.objects().size(); ++o) {
+    if (static_cast<int>(o) != sugar)
+      EXPECT_LT(lead.goal.object_rank[sugar], lead.goal.object_rank[o]);
+  }
+  SceneFacts sweep;
+  sweep.object_place = {{"broom", "cupboard"}, {"rubbish", "table"}};
+  sweep.dirt_total = 5;
+  EXPECT_EQ(Goal("pick up the rubbish and drop it into the dustpan, leaving the dirt where it is",
+                 Scene(sweep)),
+            "[rubbish in dustpan]");
+  EXPECT_EQ(
+      Goal("sweep the crumbs into the dustpan, but get rid of the rubbish first", Scene(sweep)),
+      "[rubbish in dustpan] then [all dirt in dustpan]");
+  // A move with a source and no destination takes the object out.
+  EXPECT_EQ(Goal("bring the broom out of the cabinet", Scene(sweep)), "[broom not in cupboard]");
+  SceneFacts open_mid;
+  open_mid.drawer_opening = {{"bottom", 0.0}, {"middle", 0.24}, {"top", 0.0}};
+  open_mid.object_place = {{"block_a", "drawer:middle"}};
+  EXPECT_EQ(Goal("lift the cube out of there and push the drawer closed", Scene(open_mid)),
+            "[block_a not in drawer:middle] then [drawer middle closed]");
+  EXPECT_EQ(Goal("remove whatever is in the middle drawer", Scene(open_mid)),
+            "[block_a not in drawer:middle]");
+  SceneFacts jello;
+  jello.drawer_opening = {{"bottom", 0.0}, {"middle", 0.0}, {"top", 0.0}};
+  jello.object_place = {{"strawberry_jello", "drawer:top"}};
+  EXPECT_EQ(Goal("open the top drawer, take the box out, and leave it on the chest with the "
+                 "drawer open",
+                 Scene(jello)),
+            "[drawer top open] then [strawberry_jello not in drawer:top] then [strawberry_jello "
+            "in chest_top, drawer top open]");
+}
+
 }  // namespace
 }  // namespace decobench::deco

@@ -74,9 +74,10 @@ struct EntityPhrase {
   Quantity quantity = Quantity::kDefinite;
   int count = 0;  // kCount, and kAll with "both"/"the two" (0: any number)
   bool plural = false;
-  bool distributive = false;  // "each block": "it" afterwards means every one of them
-  std::string words;          // the phrase as written
-  std::vector<int> tokens;    // its word positions in InstructionParse::tokens
+  bool distributive = false;           // "each block": "it" afterwards means every one of them
+  std::string words;                   // the phrase as written
+  std::vector<int> tokens;             // its word positions in InstructionParse::tokens
+  std::vector<EntityPhrase> excluded;  // "every box except the sugar": the sugar
 };
 
 // A location phrase: a preposition and what it points at.
@@ -106,10 +107,16 @@ struct ClauseParse {
   bool elided = false;      // "... and the other block into the top drawer": verb carried over
   bool after_next = false;  // "A after B" / "A once B": this clause (B) is reached before A
   bool one_by_one = false;  // "one after the other": each object or drawer its own milestone
-  bool shares_next_objects = false;  // "open and close the drawer": the next clause's objects
-  std::string text;                  // the clause's words
-  std::vector<int> verb_tokens;      // word positions of the verb (none when elided)
-  std::vector<int> state_tokens;     // word positions of the state word
+  bool shares_next_objects = false;   // "open and close the drawer": the next clause's objects
+  std::string text;                   // the clause's words
+  std::vector<EntityPhrase> leading;  // "..., starting with the sugar": handled first
+  bool stay = false;                  // "leave the dirt where it is": nothing moves
+  std::vector<int> stay_tokens;       // the words of "where it is"
+  // "with the drawer open": drawers whose state the clause also asks for, and that state.
+  std::vector<EntityPhrase> with_drawers;
+  std::optional<DrawerState> with_state;
+  std::vector<int> verb_tokens;   // word positions of the verb (none when elided)
+  std::vector<int> state_tokens;  // word positions of the state word
 };
 
 struct InstructionParse {
