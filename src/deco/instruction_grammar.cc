@@ -1034,8 +1034,8 @@ class Parser {
           r.location = ParseNp();
           if (r.location.kind == EntityPhrase::Kind::kPlace && r.location.place == "chest") {
             r.location.place = "chest_top";
-          } else if (r.location.kind == EntityPhrase::Kind::kDrawer ||
-                     r.location.kind == EntityPhrase::Kind::kIt) {
+          } else if (r.location.kind == EntityPhrase::Kind::kDrawer) {
+            // "on top of the drawer": the chest's top ("on top of it" is resolved in context)
             r.location = EntityPhrase{};
             r.location.kind = EntityPhrase::Kind::kPlace;
             r.location.place = "chest_top";

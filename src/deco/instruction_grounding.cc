@@ -337,6 +337,19 @@ class Grounder {
       }
       case EntityPhrase::Kind::kIt:
       case EntityPhrase::Kind::kImplicit: {
+        if (r.preposition == "on top of") {
+          // "on top of it": of the chest when only a drawer can be meant; with an object named
+          // too, "it" may be that object, and the skills do not stack objects.
+          if (LastMention({Mention::Kind::kObject})) {
+            Unparsable(fmt::format(
+                "'{} it' may mean on top of an object, which the skills cannot do; say 'on top "
+                "of the chest' or another place",
+                r.preposition));
+          }
+          Location loc;
+          loc.places = {kPlaceIdChestTop};
+          return loc;
+        }
         if (const Mention* m = LastMention({Mention::Kind::kDrawer, Mention::Kind::kPlace})) {
           return m->location;
         }
@@ -1006,6 +1019,17 @@ class Grounder {
               c.objects[0].kind == EntityPhrase::Kind::kIt) {
             place = m->default_destination;
           }
+          const bool back = c.direction_in && c.relations.empty() && verb == VerbClass::kMove;
+          if (back) {
+            // "put the broom back": each object where it is when the instruction is given.
+            for (const Objects& o : objects) {
+              for (const ObjectTerm& t : o.terms) {
+                if (t.object < 0 || o.dirt) Unparsable(fmt::format("'{}': back where?", c.text));
+                literals.push_back(InLiteral(t, {state_.places[t.object]}));
+              }
+            }
+            return;
+          }
           if (!place.empty() && verb != VerbClass::kLeave) {  // "leave the dirt": not swept
             destination = PlacesOf(place);
           } else if (const Mention* m =
@@ -1110,6 +1134,12 @@ class Grounder {
             NoPlan(fmt::format("'{}': where {} is now is not known", c.text,
                                world_.objects()[t.object]));
           }
+        }
+        if (state_.places[terms[0].object] == state_.places[terms[1].object]) {
+          Unparsable(fmt::format("'{}': {} and {} are both at {} now; there is nothing to exchange",
+                                 c.text, world_.objects()[terms[0].object],
+                                 world_.objects()[terms[1].object],
+                                 world_.places()[state_.places[terms[0].object]]));
         }
         // What is inside a container comes out first, making room (mention order breaks ties).
         const bool second_first = IsContainer(state_.places[terms[1].object]) &&

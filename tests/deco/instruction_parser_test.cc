@@ -402,5 +402,25 @@ TEST(InstructionGroundingTest, ClausesPeopleWriteThatTheGrammarTakes) {
             "in chest_top, drawer top open]");
 }
 
+// Readings that used to give a plan the words do not ask for now give the intended goal or a
+// typed error.
+TEST(InstructionGroundingTest, NoPlanOtherThanTheWordsAskFor) {
+  const Scene two = DrawerScene({{"block_a", "chest_top"}, {"block_b", "chest_top"}});
+  EXPECT_THAT(Goal("put a block in the middle drawer and then put another one on top of it", two),
+              HasSubstr("unparsable: 'on top of it' may mean on top of an object"));
+  EXPECT_EQ(Goal("open the top drawer and put the block on top of it",
+                 DrawerScene({{"block_a", "drawer:top"}})),
+            "[drawer top open] then [block_a in chest_top]");
+  SceneFacts kitchen;
+  kitchen.object_place = {{"spam", "table"}, {"sugar", "table"}};
+  EXPECT_THAT(Goal("put the spam in the cupboard, then swap it with the sugar", Scene(kitchen)),
+              HasSubstr("both at table now; there is nothing to exchange"));
+  SceneFacts sweep;
+  sweep.object_place = {{"broom", "holder"}, {"rubbish", "table"}};
+  sweep.dirt_total = 3;
+  EXPECT_EQ(Goal("sweep the dirt into the dustpan and then put the broom back", Scene(sweep)),
+            "[all dirt in dustpan] then [broom in holder]");
+}
+
 }  // namespace
 }  // namespace decobench::deco
