@@ -420,10 +420,19 @@ SceneFacts ScenePerception::Update(const policy::Observation& observation) {
       lo = lo.cwiseMin(p);
       hi = hi.cwiseMax(p);
     }
+    // Its lowest height, ignoring the lowest `low_outlier_fraction` of its points: a pixel at an
+    // object's silhouette can carry the depth of the surface behind it (a broom standing in its
+    // holder had one point 2 cm below the holder's base).
+    std::vector<double> heights;
+    heights.reserve(points.size());
+    for (const Eigen::Vector3d& p : points) heights.push_back(p.z());
+    const size_t k = static_cast<size_t>(options_.low_outlier_fraction * heights.size());
+    std::nth_element(heights.begin(), heights.begin() + k, heights.end());
+    const double low = heights[k];
     // Where it stands: the middle of its lowest part (a broom's head, not its leaning handle).
     Eigen::Vector2d foot_lo(hi.x(), hi.y()), foot_hi(lo.x(), lo.y());
     for (const Eigen::Vector3d& p : points) {
-      if (p.z() <= lo.z() + options_.foot_height) {
+      if (p.z() >= low && p.z() <= low + options_.foot_height) {
         foot_lo = foot_lo.cwiseMin(p.head<2>());
         foot_hi = foot_hi.cwiseMax(p.head<2>());
       }
@@ -434,8 +443,7 @@ SceneFacts ScenePerception::Update(const policy::Observation& observation) {
     }
     Track& track = tracks_[object];
     const Eigen::Vector2d foot = 0.5 * (foot_lo + foot_hi);
-    track.rest = {foot.x(), foot.y(),
-                  std::min(0.5 * (lo.z() + hi.z()), lo.z() + options_.rest_height)};
+    track.rest = {foot.x(), foot.y(), std::min(0.5 * (low + hi.z()), low + options_.rest_height)};
     track.source = FactSource::kSeen;
     track.place = PlaceOf(track.rest);
     if (closed_on_something && !IsDirt(object) && between >= options_.held_min_points &&

@@ -9,9 +9,11 @@
 #include <decobench/deco/scene_perception.h>
 #include <decobench/deco/skill_model.h>
 #include <decobench/demo/primitives.h>
+#include <decobench/eval/episode_runner.h>
 #include <decobench/motion/keyframe_executor.h>
 #include <decobench/policy/observation.h>
 #include <decobench/render/renderer.h>
+#include <decobench/robot/controller.h>
 #include <decobench/task/task_spec.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -93,6 +95,22 @@ TEST(ScenePerceptionTest, InitialStateOfEveryTaskVariationIsPerceivedAsTheSimula
   EXPECT_GT(states, 50);
   EXPECT_GT(facts, 300);
   EXPECT_LE(instance_swaps, 6);  // take_item_out_of_drawer's three blue variations x two seeds
+}
+
+// A broom standing in its holder is perceived there although one pixel at its silhouette carries
+// the depth of the table behind it (rubbish_in_dustpan seed 1006: one point 1 cm below the head;
+// the lowest point before the outlier rule said "on the table").
+TEST(ScenePerceptionTest, SilhouetteDepthOutliersDoNotMoveAnObject) {
+  const task::TaskSpec& spec = Registry().Get("rubbish_in_dustpan");
+  Scene scene(spec);
+  scene.bound.ApplyInitialState(scene.sim, 0, 1006);
+  robot::Controller controller(scene.sim);  // settled as the evaluator does
+  for (int k = 0; k < eval::RunnerOptions{}.settle_steps; ++k) controller.Step();
+  ASSERT_EQ(SceneFactsFromSimulation(scene.sim).object_place.at("broom"), "holder");
+  scene.perception.Reset();
+  const SceneFacts perceived = scene.perception.Update(scene.Observe());
+  ASSERT_TRUE(perceived.object_place.count("broom"));
+  EXPECT_EQ(perceived.object_place.at("broom"), "holder");
 }
 
 // The map (given as data) describes the shipped assets: every part and region of every fixture of

@@ -70,6 +70,9 @@ struct PerceptionOptions {
   double rest_height = 0.01;
   // Its horizontal position: the middle of its points up to this height above its lowest one.
   double foot_height = 0.025;
+  // The lowest point is taken above this fraction of an object's points (depth outliers at its
+  // silhouette); 0.01 changes nothing for objects with fewer than 100 points.
+  double low_outlier_fraction = 0.01;
   // Objects whose resting point is this far below the fixtures' table height are not on the
   // workspace (parked or fallen to the floor).
   double absent_below_table = 0.1;
