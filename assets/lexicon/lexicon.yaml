@@ -38,10 +38,10 @@ verbs:
 objects:
   block: {class: block, seeds: [block, cube, brick]}
   strawberry jello: {class: jello, seeds: [jello, jell-o]}
-  spam: {class: spam, seeds: [spam]}
-  sugar: {class: sugar, seeds: [sugar]}
+  spam: {class: spam, seeds: [spam], default_destination: cupboard}
+  sugar: {class: sugar, seeds: [sugar], default_destination: cupboard}
   box: {class: box, seeds: [box, package, carton, packet]}
-  grocery: {class: grocery, seeds: [grocery, groceries, foodstuff]}
+  grocery: {class: grocery, seeds: [grocery, groceries, foodstuff], default_destination: cupboard}
   broom: {class: broom, seeds: [broom, brush]}
   rubbish: {class: rubbish, seeds: [rubbish, trash, garbage, litter, waste, refuse, junk],
             default_destination: dustpan}

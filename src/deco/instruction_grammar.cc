@@ -804,8 +804,11 @@ class Parser {
         np.quantity = EntityPhrase::Quantity::kAll;
       }
       // "every grocery except the sugar", "all the boxes apart from the spam".
-      if (np.quantity == EntityPhrase::Quantity::kAll &&
-          (At("except") || (At("apart") && At("from", 1)))) {
+      if (At("except") || (At("apart") && At("from", 1))) {
+        // An exclusion makes the phrase a set ("the groceries except the spam").
+        if (np.quantity == EntityPhrase::Quantity::kDefinite)
+          np.quantity = EntityPhrase::Quantity::kAll;
+        np.plural = true;
         Advance(At("apart") ? 2 : 1);
         if (At("for")) Advance();
         np.excluded.push_back(ParseNp());

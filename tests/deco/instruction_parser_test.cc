@@ -364,6 +364,9 @@ TEST(InstructionGroundingTest, ClausesPeopleWriteThatTheGrammarTakes) {
   kitchen.object_place = {{"spam", "table"}, {"sugar", "table"}, {"strawberry_jello", "table"}};
   EXPECT_EQ(Goal("put every grocery except the sugar into the cupboard", Scene(kitchen)),
             "[spam in cupboard, strawberry_jello in cupboard]");
+  // An exclusion makes a set of any phrase; groceries are put away into the cupboard.
+  EXPECT_EQ(Goal("put away the groceries except the spam and the jello", Scene(kitchen)),
+            "[sugar in cupboard]");
   const Scene k(kitchen);
   const GroundedGoal lead = GroundInstruction(
       ParseInstruction("put all three boxes away in the cabinet, starting with the sugar"), k.world,
