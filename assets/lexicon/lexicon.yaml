@@ -20,7 +20,7 @@ wordnet:
 verbs:
   move: [put, place, move, drop, store, set, stand, transfer, insert, lay, bring, deposit, throw,
          toss, dump, carry, relocate, return, pack, go, belong, stack, load, position,
-         end up, wind up]
+         end up, wind up, get rid]
   take: [take, remove, get, lift, pick, grab, retrieve, fetch, extract, withdraw, collect]
   open: [open, unclose]
   close: [close, shut]
@@ -38,15 +38,21 @@ verbs:
 objects:
   block: {class: block, seeds: [block, cube, brick]}
   strawberry jello: {class: jello, seeds: [jello, jell-o]}
-  spam: {class: spam, seeds: [spam]}
-  sugar: {class: sugar, seeds: [sugar]}
+  spam: {class: spam, seeds: [spam], default_destination: cupboard}
+  sugar: {class: sugar, seeds: [sugar], default_destination: cupboard}
   box: {class: box, seeds: [box, package, carton, packet]}
-  grocery: {class: grocery, seeds: [grocery, groceries, foodstuff]}
+  grocery: {class: grocery, seeds: [grocery, groceries, foodstuff], default_destination: cupboard}
   broom: {class: broom, seeds: [broom, brush]}
   rubbish: {class: rubbish, seeds: [rubbish, trash, garbage, litter, waste, refuse, junk],
             default_destination: dustpan}
   dirt: {class: dirt, seeds: [dirt, dust, debris, crumb, crumbs, grime, speck], plural: true,
          default_destination: dustpan}
+  # Generic nouns: any movable object of the scene, resolved by the context (what the named
+  # drawer holds, the only object on the table); an ambiguous one is an error naming the
+  # candidates. `generic: true` keeps WordNet from leading other nouns here ("toy" -> object).
+  thing: {class: any, seeds: [item, thing, object, stuff, article, belonging, something,
+                                    anything, everything, whatever],
+          generic: true}
 
 # Attributes (colours of the shipped bodies, assets/objects/*.xml rgba): "the red block" is a
 # block among `bodies`.

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <functional>
 #include <map>
 #include <set>
 
@@ -42,7 +43,49 @@ bool ClassMatches(const std::string& cls, const std::string& body) {
   if (cls == "grocery") return IsGrocery(body);
   if (cls == "broom") return IsBroom(body);
   if (cls == "rubbish") return IsRubbish(body);
-  return cls == body;  // spam, sugar
+  if (cls == "any") return true;  // "the item", "the thing": any movable object
+  return cls == body;             // spam, sugar
+}
+
+// Whether some skill, applied regardless of its precondition, puts object `o` at one of
+// `places`: what a generic noun ("put the item in the cupboard") can mean there.
+bool SomeSkillPuts(const World& world, const SymbolicState& state, int o,
+                   const std::vector<int>& places) {
+  for (const SkillSchema& skill : BuiltInSkills()) {
+    // A skill without an object argument acts on its implicit object only (the broom, the
+    // rubbish); applying it to a scene without one would be meaningless.
+    const bool object_arg =
+        std::any_of(skill.args.begin(), skill.args.end(),
+                    [](const SkillArg& a) { return a.kind == SkillArg::Kind::kObject; });
+    if (!object_arg && !(skill.implicit_object && skill.implicit_object(world.objects()[o])))
+      continue;
+    std::vector<std::vector<int>> choices;
+    for (const SkillArg& arg : skill.args) {
+      std::vector<int> values;
+      if (arg.kind == SkillArg::Kind::kDrawer) {
+        for (size_t d = 0; d < world.drawers().size(); ++d) values.push_back(static_cast<int>(d));
+      } else if (!arg.accepts || arg.accepts(world.objects()[o])) {
+        values.push_back(o);
+      }
+      choices.push_back(std::move(values));
+    }
+    std::vector<int> args(choices.size(), 0);
+    std::function<bool(size_t)> any = [&](size_t k) {
+      if (k == choices.size()) {
+        SymbolicState next = state;
+        skill.apply(world, next, args);
+        return next.places[o] != state.places[o] &&
+               std::find(places.begin(), places.end(), next.places[o]) != places.end();
+      }
+      for (int v : choices[k]) {
+        args[k] = v;
+        if (any(k + 1)) return true;
+      }
+      return false;
+    };
+    if (any(0)) return true;
+  }
+  return false;
 }
 
 // A resolved location phrase.
@@ -81,11 +124,23 @@ class Grounder {
       goal_.object_rank.push_back(kUnmentioned + o);
   }
 
-  Goal Run(const std::vector<ClauseParse>& clauses) {
+  Goal Run(const std::vector<ClauseParse>& clauses, const std::vector<std::string>& tokens) {
     for (const ClauseParse& clause : clauses) {
       GoalClause out;
       out.text = clause.text;
+      Consume(clause.verb_tokens);
       Ground(clause, out.literals);
+      // "... and leave it on the chest with the drawer open": the drawer's state too.
+      for (const EntityPhrase& p : clause.with_drawers) {
+        const Objects d = ResolveObject(p, VerbClass::kClose, {});
+        for (int drawer : d.drawers) {
+          GoalLiteral l;
+          l.kind = GoalLiteral::Kind::kDrawerIs;
+          l.drawer = drawer;
+          l.drawer_state = *clause.with_state;
+          out.literals.push_back(l);
+        }
+      }
       if (clause.one_by_one && out.literals.size() > 1) {
         // "one after the other": every literal its own milestone, in the order named.
         for (const GoalLiteral& l : out.literals) clauses_.push_back({{l}, clause.text});
@@ -108,6 +163,7 @@ class Grounder {
                                 }),
                  lits.end());
     }
+    RequireEveryWordUsed(clauses, tokens);
     for (GoalClause& c : clauses_) {
       if (!c.literals.empty()) goal_.clauses.push_back(std::move(c));
     }
@@ -117,6 +173,54 @@ class Grounder {
 
  private:
   static constexpr int kUnmentioned = 1000;
+
+  void Consume(const std::vector<int>& tokens) { consumed_.insert(tokens.begin(), tokens.end()); }
+  void Consume(const RelationPhrase& r) {
+    Consume(r.tokens);
+    Consume(r.location.tokens);
+  }
+
+  // The structural guard: every word of a phrase, verb or state the grammar found must have
+  // been used by the grounding; a part of the instruction left over is an error naming it, never
+  // a plan that silently ignores it.
+  void RequireEveryWordUsed(const std::vector<ClauseParse>& clauses,
+                            const std::vector<std::string>& tokens) const {
+    std::set<int> content;
+    for (const ClauseParse& c : clauses) {
+      content.insert(c.verb_tokens.begin(), c.verb_tokens.end());
+      content.insert(c.state_tokens.begin(), c.state_tokens.end());
+      content.insert(c.stay_tokens.begin(), c.stay_tokens.end());
+      for (const EntityPhrase& p : c.leading) content.insert(p.tokens.begin(), p.tokens.end());
+      for (const EntityPhrase& p : c.with_drawers) content.insert(p.tokens.begin(), p.tokens.end());
+      for (const EntityPhrase& p : c.objects) {
+        content.insert(p.tokens.begin(), p.tokens.end());
+        for (const EntityPhrase& x : p.excluded) content.insert(x.tokens.begin(), x.tokens.end());
+      }
+      for (const RelationPhrase& r : c.relations) {
+        content.insert(r.tokens.begin(), r.tokens.end());
+        content.insert(r.location.tokens.begin(), r.location.tokens.end());
+      }
+    }
+    // Runs of consecutive unused words, each "'words' (word n)".
+    std::vector<std::pair<int, std::string>> runs;
+    int previous = -2;
+    for (int t : content) {
+      if (consumed_.count(t) || t < 0 || t >= static_cast<int>(tokens.size())) continue;
+      if (t == previous + 1 && !runs.empty()) {
+        runs.back().second += " " + tokens[t];
+      } else {
+        runs.push_back({t, tokens[t]});
+      }
+      previous = t;
+    }
+    if (runs.empty()) return;
+    std::string list;
+    for (size_t i = 0; i < runs.size(); ++i) {
+      list += fmt::format("{}'{}' (word {})", i ? ", " : "", runs[i].second, runs[i].first + 1);
+    }
+    Unparsable(
+        fmt::format("the planner could not use {} of the instruction; rephrase that part", list));
+  }
 
   bool MentionedAfter(size_t clause, const ObjectTerm& term) const {
     for (size_t j = clause + 1; j < clauses_.size(); ++j) {
@@ -233,6 +337,19 @@ class Grounder {
       }
       case EntityPhrase::Kind::kIt:
       case EntityPhrase::Kind::kImplicit: {
+        if (r.preposition == "on top of") {
+          // "on top of it": of the chest when only a drawer can be meant; with an object named
+          // too, "it" may be that object, and the skills do not stack objects.
+          if (LastMention({Mention::Kind::kObject})) {
+            Unparsable(fmt::format(
+                "'{} it' may mean on top of an object, which the skills cannot do; say 'on top "
+                "of the chest' or another place",
+                r.preposition));
+          }
+          Location loc;
+          loc.places = {kPlaceIdChestTop};
+          return loc;
+        }
         if (const Mention* m = LastMention({Mention::Kind::kDrawer, Mention::Kind::kPlace})) {
           return m->location;
         }
@@ -296,9 +413,18 @@ class Grounder {
 
   // Earlier references to objects of `noun`: fixed objects and variables.
   void EarlierOfNoun(const std::string& noun, std::vector<int>& objects,
-                     std::vector<int>& variables) const {
-    for (const Mention& m : mentions_) {
+                     std::vector<int>& variables, bool partitioned = false) const {
+    for (size_t i = 0; i < mentions_.size(); ++i) {
+      const Mention& m = mentions_[i];
       if (m.kind != Mention::Kind::kObject || m.noun != noun) continue;
+      // "both blocks ..., put one on the chest and the other in the top drawer": once one of a
+      // group is picked, "the other" is the rest of the group, not outside it.
+      if (partitioned && m.terms.size() > 1 &&
+          std::any_of(mentions_.begin() + i + 1, mentions_.end(), [&](const Mention& later) {
+            return later.kind == Mention::Kind::kObject && later.noun == noun &&
+                   later.terms.size() == 1;
+          }))
+        continue;
       for (const ObjectTerm& t : m.terms) {
         if (t.object >= 0 && std::find(objects.begin(), objects.end(), t.object) == objects.end()) {
           objects.push_back(t.object);
@@ -309,6 +435,15 @@ class Grounder {
         }
       }
     }
+  }
+
+  std::string NamesOf(const std::vector<int>& objects, const char* last = " and ") const {
+    std::string out;
+    for (size_t i = 0; i < objects.size(); ++i) {
+      if (i) out += i + 1 == objects.size() ? last : ", ";
+      out += world_.objects()[objects[i]];
+    }
+    return out.empty() ? "none" : out;
   }
 
   std::string Candidates(const std::string& noun) const {
@@ -362,6 +497,7 @@ class Grounder {
   Objects ResolveObject(const EntityPhrase& phrase, VerbClass verb,
                         const std::vector<Location>& selectors, bool objects_only = false) {
     using Q = EntityPhrase::Quantity;
+    Consume(phrase.tokens);
     const bool drawer_verb = verb == VerbClass::kOpen || verb == VerbClass::kClose;
     // "shut that one", "closing each one": with a drawer verb a bare "one" is a drawer.
     EntityPhrase bare = phrase;
@@ -467,9 +603,21 @@ class Grounder {
       mentions_.push_back(m);
       return out;
     }
-    const std::vector<int> candidates = RawCandidates(p);
+    std::vector<int> candidates = RawCandidates(p);
     if (candidates.empty())
       UnknownObject(Candidates((p.attribute.empty() ? "" : p.attribute + " ") + p.noun));
+    // "every box except the sugar".
+    for (const EntityPhrase& x : p.excluded) {
+      Consume(x.tokens);
+      const std::vector<int> out_of = RawCandidates(WithNoun(x));
+      if (out_of.empty()) UnknownObject(Candidates(x.noun));
+      candidates.erase(
+          std::remove_if(
+              candidates.begin(), candidates.end(),
+              [&](int o) { return std::find(out_of.begin(), out_of.end(), o) != out_of.end(); }),
+          candidates.end());
+    }
+    if (candidates.empty()) UnknownObject(fmt::format("'{}': nothing is left", p.words));
     // Descriptions ("the block in the top drawer") narrow the candidates; when none fits, the
     // description may be stale (the goal may hold already), so it is dropped.
     std::vector<int> fitting;
@@ -477,6 +625,34 @@ class Grounder {
       bool ok = true;
       for (const Location& s : selectors) ok = ok && (s.current || ObjectAt(o, s));
       if (ok) fitting.push_back(o);
+    }
+    const bool generic = p.noun_class == "any";
+    if (generic) {
+      // A generic noun is only what the context makes it: the descriptions, then what the
+      // skills can bring to the destination; never a stale description dropped.
+      if (fitting.empty()) {
+        UnknownObject(fmt::format("'{}': no object of the scene fits (objects: {})", p.words,
+                                  NamesOf(candidates)));
+      }
+      if (!clause_destination_.empty()) {
+        std::vector<int> movable;
+        for (int o : fitting) {
+          if (SomeSkillPuts(world_, state_, o, clause_destination_)) movable.push_back(o);
+        }
+        if (movable.empty()) {
+          NoPlan(fmt::format("'{}': no skill puts any of {} there", p.words, NamesOf(fitting)));
+        }
+        // "everything" is every object that fits: one no skill can bring there is an error,
+        // not left out.
+        if ((p.quantity == Q::kAll || p.quantity == Q::kCount) && movable.size() < fitting.size()) {
+          std::vector<int> stuck;
+          for (int o : fitting) {
+            if (std::find(movable.begin(), movable.end(), o) == movable.end()) stuck.push_back(o);
+          }
+          NoPlan(fmt::format("'{}': no skill puts {} there", p.words, NamesOf(stuck)));
+        }
+        fitting = movable;
+      }
     }
     if (fitting.empty()) fitting = candidates;
 
@@ -489,12 +665,16 @@ class Grounder {
       if (static_cast<int>(fitting.size()) < n) fitting = candidates;
     };
     std::vector<int> earlier_objects, earlier_variables;
-    EarlierOfNoun(p.noun, earlier_objects, earlier_variables);
+    EarlierOfNoun(p.noun, earlier_objects, earlier_variables, p.quantity == Q::kOther);
     switch (p.quantity) {
       case Q::kDefinite: {
         if (fitting.size() == 1) {
           terms.push_back({fitting[0], -1});
           break;
+        }
+        if (generic && earlier_objects.empty() && earlier_variables.empty()) {
+          Unparsable(fmt::format("'{}' is ambiguous: it could be {}; name the object", p.words,
+                                 NamesOf(fitting, " or ")));
         }
         // "the block" again: the block mentioned before.
         const Mention* before = nullptr;
@@ -735,6 +915,14 @@ class Grounder {
       if (const Mention* m = LastMention({Mention::Kind::kDrawer, Mention::Kind::kPlace}))
         implicit_source = m->location;
     }
+    // Where the clause puts things, for generic nouns ("put the item in the cupboard").
+    clause_destination_.clear();
+    for (size_t i = 0; i < c.relations.size(); ++i) {
+      if (roles[i] != Role::kDestination) continue;
+      clause_destination_ = clause_destination_.empty()
+                                ? locations[i].places
+                                : Intersect(clause_destination_, locations[i].places);
+    }
     // Objects, each with the descriptions that apply to it.
     std::vector<Objects> objects;
     for (size_t k = 0; k < c.objects.size(); ++k) {
@@ -745,6 +933,7 @@ class Grounder {
             c.relations[i].after_object != static_cast<int>(k) + 1)
           continue;
         selectors.push_back(locations[i]);
+        Consume(c.relations[i]);
       }
       if (implicit_source) selectors.push_back(*implicit_source);
       objects.push_back(ResolveObject(c.objects[k], verb, selectors, /*objects_only=*/true));
@@ -753,12 +942,22 @@ class Grounder {
       }
     }
     for (size_t i = 0; i < c.relations.size(); ++i) MentionLocation(locations[i]);
+    // "..., starting with the sugar": that object comes before everything else.
+    for (const EntityPhrase& p : c.leading) {
+      const std::vector<int> first = RawCandidates(WithNoun(p));
+      if (first.size() != 1) Unparsable(fmt::format("'starting with {}': which one?", p.words));
+      Consume(p.tokens);
+      goal_.object_rank[first[0]] = --leading_rank_;
+    }
 
     // Destination: the intersection of the destination phrases.
     std::optional<std::vector<int>> destination;
     bool into_chest = false;
     for (size_t i = 0; i < c.relations.size(); ++i) {
       if (roles[i] != Role::kDestination) continue;
+      // An exchange or a replacement puts things where the other one was: a destination
+      // beside it has no meaning and stays unused (the guard names it).
+      if (verb != VerbClass::kExchange && verb != VerbClass::kReplace) Consume(c.relations[i]);
       const std::string& prep = c.relations[i].preposition;
       if (locations[i].chest && prep != "on" && prep != "onto" && prep != "upon" &&
           prep != "on top of") {
@@ -774,6 +973,7 @@ class Grounder {
     }
 
     if (verb == VerbClass::kSweep) {
+      for (const RelationPhrase& r : c.relations) Consume(r);  // "the dirt on the table"
       if (objects.empty()) {
         if (world_.dirt_total() == 0) UnknownObject("the scene has no dirt to sweep");
         Rank(goal_.dirt_rank);
@@ -785,7 +985,8 @@ class Grounder {
     }
 
     // "I need the block out of the bottom drawer": a state with only a source is a take.
-    if (verb == VerbClass::kLeave && !destination &&
+    // So is "bring the broom out of the cabinet": a move with a source and no destination.
+    if ((verb == VerbClass::kLeave || verb == VerbClass::kMove) && !destination &&
         std::any_of(roles.begin(), roles.end(), [](Role r) { return r == Role::kSource; })) {
       verb = VerbClass::kTake;
     }
@@ -794,6 +995,17 @@ class Grounder {
       case VerbClass::kSweep:
       case VerbClass::kLeave: {
         if (objects.empty()) Unparsable(fmt::format("'{}': {} what?", c.text, c.verb_word));
+        if (!destination && c.stay && verb == VerbClass::kLeave) {
+          // "leave the dirt where it is": each object stays at its place (dirt needs nothing).
+          Consume(c.stay_tokens);
+          for (const Objects& o : objects) {
+            for (const ObjectTerm& t : o.terms) {
+              if (t.object < 0) Unparsable(fmt::format("'{}': which one stays?", c.text));
+              literals.push_back(InLiteral(t, {state_.places[t.object]}));
+            }
+          }
+          return;
+        }
         if (!destination) {
           // "throw away the rubbish": where the lexicon says it goes.
           std::string place;
@@ -807,7 +1019,18 @@ class Grounder {
               c.objects[0].kind == EntityPhrase::Kind::kIt) {
             place = m->default_destination;
           }
-          if (!place.empty()) {
+          const bool back = c.direction_in && c.relations.empty() && verb == VerbClass::kMove;
+          if (back) {
+            // "put the broom back": each object where it is when the instruction is given.
+            for (const Objects& o : objects) {
+              for (const ObjectTerm& t : o.terms) {
+                if (t.object < 0 || o.dirt) Unparsable(fmt::format("'{}': back where?", c.text));
+                literals.push_back(InLiteral(t, {state_.places[t.object]}));
+              }
+            }
+            return;
+          }
+          if (!place.empty() && verb != VerbClass::kLeave) {  // "leave the dirt": not swept
             destination = PlacesOf(place);
           } else if (const Mention* m =
                          LastMention({Mention::Kind::kDrawer, Mention::Kind::kPlace});
@@ -912,6 +1135,12 @@ class Grounder {
                                world_.objects()[t.object]));
           }
         }
+        if (state_.places[terms[0].object] == state_.places[terms[1].object]) {
+          Unparsable(fmt::format("'{}': {} and {} are both at {} now; there is nothing to exchange",
+                                 c.text, world_.objects()[terms[0].object],
+                                 world_.objects()[terms[1].object],
+                                 world_.places()[state_.places[terms[0].object]]));
+        }
         // What is inside a container comes out first, making room (mention order breaks ties).
         const bool second_first = IsContainer(state_.places[terms[1].object]) &&
                                   !IsContainer(state_.places[terms[0].object]);
@@ -960,6 +1189,7 @@ class Grounder {
     std::vector<int> places;
     for (const EntityPhrase& p : c.objects) {
       if (p.kind == EntityPhrase::Kind::kPlace) {
+        Consume(p.tokens);
         Location loc;
         loc.places = PlacesOf(p.place);
         MentionLocation(loc);
@@ -970,6 +1200,20 @@ class Grounder {
       if (!o.is_drawer) Unparsable(fmt::format("'{}': empty what?", c.text));
       for (int d : o.drawers) places.push_back(world_.DrawerPlaceIndex(d));
     }
+    // "empty the middle drawer onto the chest", "... into the cupboard": where the contents go.
+    std::optional<std::vector<int>> destination;
+    for (const RelationPhrase& r : c.relations) {
+      if (r.role == RelationPhrase::Role::kSource) continue;
+      const Location loc = ResolveLocation(r);
+      if (loc.chest && r.preposition != "on" && r.preposition != "onto" &&
+          r.preposition != "upon" && r.preposition != "on top of")
+        Unparsable(fmt::format("'{}': name the drawer (bottom, middle or top)", c.text));
+      destination = destination ? Intersect(*destination, loc.places) : loc.places;
+      Consume(r);
+      MentionLocation(loc);
+    }
+    if (destination && destination->empty())
+      Unparsable(fmt::format("'{}': the places named do not overlap", c.text));
     Mention m;
     m.kind = Mention::Kind::kObject;
     m.plural = true;
@@ -978,9 +1222,9 @@ class Grounder {
         if (state_.places[o] != place) continue;
         const ObjectTerm t{static_cast<int>(o), -1};
         GoalLiteral l;
-        l.kind = GoalLiteral::Kind::kObjectNotIn;
+        l.kind = destination ? GoalLiteral::Kind::kObjectIn : GoalLiteral::Kind::kObjectNotIn;
         l.term = t;
-        l.places = {place};
+        l.places = destination ? *destination : std::vector<int>{place};
         literals.push_back(l);
         RankTerm(t);
         m.terms.push_back(t);
@@ -1032,6 +1276,13 @@ class Grounder {
       for (int d : o.drawers) drawers.push_back(d);
     }
     std::optional<DrawerState> target = c.state;
+    Consume(c.state_tokens);
+    // A drawer clause uses "into the chest" and bare particles ("push it in"); any other place
+    // ("... and the other one in the middle drawer" carried over to "close") stays unused.
+    for (size_t i = 0; i < c.relations.size(); ++i) {
+      if (locations[i].chest || c.relations[i].location.kind == EntityPhrase::Kind::kImplicit)
+        Consume(c.relations[i]);
+    }
     if (!target) {
       bool into = false;
       for (size_t i = 0; i < c.relations.size(); ++i) {
@@ -1083,7 +1334,10 @@ class Grounder {
   std::vector<GoalClause> clauses_;
   std::vector<Mention> mentions_;
   std::map<int, std::vector<int>> destination_of_;  // object → where the goal puts it
-  std::vector<int> clause_objects_;  // candidates of the clause being grounded (named objects)
+  std::set<int> consumed_;                          // word positions the grounding used
+  int leading_rank_ = 0;                 // ranks below every mention, for "starting with ..."
+  std::vector<int> clause_objects_;      // candidates of the clause being grounded (named objects)
+  std::vector<int> clause_destination_;  // places the clause's destination phrases name
   int next_rank_ = 0;
 };
 
@@ -1098,7 +1352,7 @@ GroundedGoal GroundInstruction(const InstructionParse& parse, const World& world
     return out;
   }
   try {
-    out.goal = Grounder(world, state).Run(parse.clauses);
+    out.goal = Grounder(world, state).Run(parse.clauses, parse.tokens);
   } catch (const GroundFailure& f) {
     out.status = f.status;
     out.detail = f.detail;

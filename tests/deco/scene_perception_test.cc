@@ -9,9 +9,11 @@
 #include <decobench/deco/scene_perception.h>
 #include <decobench/deco/skill_model.h>
 #include <decobench/demo/primitives.h>
+#include <decobench/eval/episode_runner.h>
 #include <decobench/motion/keyframe_executor.h>
 #include <decobench/policy/observation.h>
 #include <decobench/render/renderer.h>
+#include <decobench/robot/controller.h>
 #include <decobench/task/task_spec.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -53,7 +55,7 @@ std::string Describe(const FactsComparison& c) {
 }
 
 TEST(ScenePerceptionTest, InitialStateOfEveryTaskVariationIsPerceivedAsTheSimulatorHasIt) {
-  int states = 0, facts = 0, hidden_unparsed = 0;
+  int states = 0, facts = 0, instance_swaps = 0;
   for (const task::TaskSpec& spec : Registry().tasks()) {
     Scene scene(spec);
     for (int v = 0; v < spec.num_variations(); ++v) {
@@ -61,18 +63,26 @@ TEST(ScenePerceptionTest, InitialStateOfEveryTaskVariationIsPerceivedAsTheSimula
         SCOPED_TRACE(fmt::format("{}/{} seed {}", spec.id, spec.variations[v].name, seed));
         scene.bound.ApplyInitialState(scene.sim, v, seed);
         const policy::Observation obs = scene.Observe();
-        scene.perception.Reset(spec.Instructions(v).front());
+        const std::string instruction = spec.Instructions(v).front();
+        EXPECT_TRUE(ParseInstruction(instruction).ok) << instruction;
+        scene.perception.Reset(instruction);
         const SceneFacts perceived = scene.perception.Update(obs);
         const SceneFacts truth = SceneFactsFromSimulation(scene.sim);
         FactsComparison c = CompareFacts(perceived, truth);
-        // The one documented exception: a block hidden in a closed drawer that the instruction
-        // cannot presuppose because the planner's parser does not understand it (the source
-        // task's "take the item out of ..."): perception reports it not seen.
-        if (!ParseInstruction(spec.Instructions(v).front()).ok) {
-          hidden_unparsed += std::erase_if(c.disagreements, [&](const FactDisagreement& d) {
-            return d.category.rfind("place drawer:", 0) == 0 &&
-                   d.category.find("-> not perceived") != std::string::npos;
-          });
+        // The one documented exception: which of two blocks hides in a closed drawer cannot be
+        // seen, and an instruction that names no colour cannot tell (the source task's blue
+        // variations): the presupposed block is in the right drawer but may be the other one.
+        for (const auto& [hidden, place] : truth.object_place) {
+          for (const auto& [named, presupposed] : perceived.object_place) {
+            if (named == hidden || presupposed != place || !IsBlock(named) || !IsBlock(hidden) ||
+                truth.object_place.count(named) || perceived.object_place.count(hidden) ||
+                place.rfind("drawer:", 0) != 0)
+              continue;
+            ++instance_swaps;
+            std::erase_if(c.disagreements, [&](const FactDisagreement& d) {
+              return d.detail.rfind(named + ":", 0) == 0 || d.detail.rfind(hidden + ":", 0) == 0;
+            });
+          }
         }
         EXPECT_TRUE(c.disagreements.empty())
             << "perceived: " << DescribeFacts(perceived) << "\ntruth:     " << DescribeFacts(truth)
@@ -84,7 +94,23 @@ TEST(ScenePerceptionTest, InitialStateOfEveryTaskVariationIsPerceivedAsTheSimula
   }
   EXPECT_GT(states, 50);
   EXPECT_GT(facts, 300);
-  EXPECT_LE(hidden_unparsed, 12);  // take_item_out_of_drawer's six variations x two seeds
+  EXPECT_LE(instance_swaps, 6);  // take_item_out_of_drawer's three blue variations x two seeds
+}
+
+// A broom standing in its holder is perceived there although one pixel at its silhouette carries
+// the depth of the table behind it (rubbish_in_dustpan seed 1006: one point 1 cm below the head;
+// the lowest point before the outlier rule said "on the table").
+TEST(ScenePerceptionTest, SilhouetteDepthOutliersDoNotMoveAnObject) {
+  const task::TaskSpec& spec = Registry().Get("rubbish_in_dustpan");
+  Scene scene(spec);
+  scene.bound.ApplyInitialState(scene.sim, 0, 1006);
+  robot::Controller controller(scene.sim);  // settled as the evaluator does
+  for (int k = 0; k < eval::RunnerOptions{}.settle_steps; ++k) controller.Step();
+  ASSERT_EQ(SceneFactsFromSimulation(scene.sim).object_place.at("broom"), "holder");
+  scene.perception.Reset();
+  const SceneFacts perceived = scene.perception.Update(scene.Observe());
+  ASSERT_TRUE(perceived.object_place.count("broom"));
+  EXPECT_EQ(perceived.object_place.at("broom"), "holder");
 }
 
 // The map (given as data) describes the shipped assets: every part and region of every fixture of
@@ -237,6 +263,19 @@ TEST(PresupposedPlacesTest, ObjectPhrasesReferToSeenObjectsFirstThenToHiddenOnes
                   .empty());
   EXPECT_TRUE(
       PresupposedPlaces("sweep the dirt into the dustpan", {"broom"}, {}, {"cupboard"}).empty());
+  // Generic nouns presuppose any object ("the item" of the source task take_item_out_of_drawer).
+  EXPECT_EQ(PresupposedPlaces("take the item out of the bottom drawer and close it", none, blocks),
+            (std::map<std::string, std::string>{{"block_a", "drawer:bottom"}}));
+  // "empty the drawer" presupposes something in it when no camera sees into it.
+  const std::vector<std::string> closed = {"drawer:bottom", "drawer:middle", "drawer:top"};
+  EXPECT_EQ(PresupposedPlaces("empty the middle drawer onto the chest and close it", none,
+                              {"block_a", "block_b", "jello"}, closed),
+            (std::map<std::string, std::string>{{"block_a", "drawer:middle"}}));
+  EXPECT_TRUE(PresupposedPlaces("empty the middle drawer", none, blocks, {"drawer:top"}).empty());
+  // A block said to come out of a closed drawer is not the one in view on the chest.
+  EXPECT_EQ(
+      PresupposedPlaces("take the block out of the top drawer", {"block_b"}, {"block_a"}, closed),
+      (std::map<std::string, std::string>{{"block_a", "drawer:top"}}));
 }
 
 // After a scripted top-down grasp and lift, the rubbish between the closed fingers is held; with
