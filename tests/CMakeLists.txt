@@ -38,3 +38,14 @@ foreach(case train:TrainTest checkpoint:CheckpointTest dataset:DatasetTest serve
   set_tests_properties(python.rvt2mini_${name} PROPERTIES TIMEOUT 300
     ENVIRONMENT "DECOBENCH_CLI=$<TARGET_FILE:decobench>;OMP_NUM_THREADS=1")
 endforeach()
+# Its geometry conventions, sample cache and offline evaluation (tests/python/test_rvt2mini_tools.py).
+foreach(case geometry:GeometryTest cache:CacheTest offline:OfflineEvalTest)
+  string(REPLACE ":" ";" parts ${case})
+  list(GET parts 0 name)
+  list(GET parts 1 class)
+  add_test(NAME python.rvt2mini_${name}
+           COMMAND /usr/bin/python3 -m unittest -v test_rvt2mini_tools.${class}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.rvt2mini_${name} PROPERTIES TIMEOUT 300
+    ENVIRONMENT "OMP_NUM_THREADS=1")
+endforeach()

@@ -22,6 +22,7 @@ import numpy as np
 import torch
 
 from . import core, serve
+from .runtime import set_threads
 
 import dataset_reader  # noqa: E402
 import policy_server  # noqa: E402
@@ -89,7 +90,7 @@ def main(argv=None) -> int:
     p.add_argument("--threads", type=int, default=1)
     p.add_argument("--out", default="", help="markdown file to write")
     args = p.parse_args(argv)
-    torch.set_num_threads(args.threads)
+    set_threads(args.threads)
     obs_list = observations(args.data, args.acts)
     engine = serve.Engine(args.checkpoint, args.threads)
     keys = engine.observation_keys()

@@ -2,7 +2,7 @@
 
 import io
 import os
-from typing import Dict, List, Optional
+from typing import Dict, List
 
 import numpy as np
 import torch
@@ -33,6 +33,7 @@ class Context:
         self.half = float(half)
         self.cfg = cfg
         self.centre_t = torch.tensor(self.centre, dtype=torch.float32)
+        self.rot_frame = geometry.rotation_frame(cfg.rot_axis)
 
 
 def proprio(gripper_open: float, keyframe_index: int) -> List[float]:
@@ -75,8 +76,9 @@ def make_batch(ctx: Context, samples: List[Sample], rng: np.random.Generator,
     pos = torch.tensor(np.stack([targets, goals], axis=1), dtype=torch.float32)  # (B, 2, 3)
     uv, _ = world_to_pixels(pos, ctx.centre_t, ctx.half, ctx.cfg.resolution)      # (B, 2, V, 2)
     n = ctx.cfg.rot_bins
-    rot = torch.tensor(np.stack([[geometry.quat_to_bins(q[0], n), geometry.quat_to_bins(q[1], n)]
-                                 for q in quats]))                               # (B, 2, 3)
+    f = ctx.rot_frame
+    rot = torch.tensor(np.stack([[geometry.quat_to_bins(q[0], n, f),      # (B, 2, 3)
+                                  geometry.quat_to_bins(q[1], n, f)] for q in quats]))
     return {"views": views, "words": words, "proprio": prop, "uv": uv, "rot": rot,
             "grip": torch.tensor([int(s.target[7] > 0.5) for s in samples]),
             "ignore": torch.tensor([int(s.ignore_collisions) for s in samples])}
@@ -144,8 +146,8 @@ def predict(model: RVT2Mini, ctx: Context, views, words, prop) -> List[Dict]:
     n = ctx.cfg.rot_bins
     out = []
     for i in range(b):
-        q = geometry.bins_to_quat(rot[i].argmax(-1).numpy(), n)
-        gq = geometry.bins_to_quat(goal_rot[i].argmax(-1).numpy(), n)
+        q = geometry.bins_to_quat(rot[i].argmax(-1).numpy(), n, ctx.rot_frame)
+        gq = geometry.bins_to_quat(goal_rot[i].argmax(-1).numpy(), n, ctx.rot_frame)
         out.append({"position": positions[i, 0], "quaternion": q,
                     "gripper_open": bool(grip[i].argmax() == 1),
                     "ignore_collisions": bool(ign[i].argmax() == 1),

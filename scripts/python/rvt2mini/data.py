@@ -68,8 +68,10 @@ def subsample(points, colours, rng: np.random.Generator, limit: int = MAX_POINTS
     return points[keep], colours[keep]
 
 
-def read_file(path: str, rng: np.random.Generator, max_demos: int = 0) -> List[Sample]:
-    """The samples of one atomic dataset file."""
+def read_file(path: str, rng: np.random.Generator, max_demos: int = 0,
+              first_demo: int = 0) -> List[Sample]:
+    """The samples of one atomic dataset file: of its successful demonstrations (in demo order)
+    the ones from the `first_demo`-th on, at most `max_demos` of them (0: all)."""
     try:
         f = h5py.File(path, "r")
     except OSError as e:
@@ -85,10 +87,13 @@ def read_file(path: str, rng: np.random.Generator, max_demos: int = 0) -> List[S
                        for k in ("intrinsics", "near", "far")}
         data = _get(f, "data", path)
         demos = sorted(int(k[5:]) for k in data if k.startswith("demo_") and k[5:].isdigit())
-        used = 0
+        used, skipped = 0, 0
         for i in demos:
             d = data[f"demo_{i}"]
             if not bool(_attr(d, "success", path)):
+                continue
+            if skipped < first_demo:
+                skipped += 1
                 continue
             if max_demos and used >= max_demos:
                 break
@@ -131,17 +136,25 @@ def read_file(path: str, rng: np.random.Generator, max_demos: int = 0) -> List[S
     return samples
 
 
-def read_folder(folder: str, seed: int = 0, max_demos: int = 0, log=print) -> List[Sample]:
-    """The samples of every <task>.hdf5 directly in `folder` (sorted by name)."""
+def dataset_files(folder: str) -> List[str]:
+    """The <task>.hdf5 files directly in `folder`, sorted by name (DatasetError if none)."""
     if not os.path.isdir(folder):
         raise DatasetError(f"{folder}: no such folder (--data wants the atomic datasets' folder)")
     names = sorted(n for n in os.listdir(folder) if n.endswith(".hdf5"))
     if not names:
         raise DatasetError(f"{folder}: no *.hdf5 dataset in it")
+    return names
+
+
+def read_folder(folder: str, seed: int = 0, max_demos: int = 0, log=print,
+                first_demo: int = 0) -> List[Sample]:
+    """The samples of every <task>.hdf5 directly in `folder` (sorted by name); per file the
+    successful demonstrations from the `first_demo`-th on, at most `max_demos` (0: all)."""
+    names = dataset_files(folder)
     rng = np.random.default_rng(seed)
     samples: List[Sample] = []
     for n in names:
-        got = read_file(os.path.join(folder, n), rng, max_demos)
+        got = read_file(os.path.join(folder, n), rng, max_demos, first_demo)
         log(f"rvt2mini: {n}: {len(got)} samples")
         samples.extend(got)
     if not samples:
@@ -151,8 +164,12 @@ def read_folder(folder: str, seed: int = 0, max_demos: int = 0, log=print) -> Li
 
 def workspace(samples: List[Sample], margin: float = 0.12):
     """The cube the views cover: around every target and goal position, plus `margin`."""
-    pos = np.concatenate([np.stack([s.target[:3] for s in samples]),
-                          np.stack([s.goal[:3] for s in samples])])
+    return workspace_of(np.concatenate([np.stack([s.target[:3] for s in samples]),
+                                        np.stack([s.goal[:3] for s in samples])]), margin)
+
+
+def workspace_of(pos: np.ndarray, margin: float = 0.12):
+    """The cube around positions (N, 3), plus `margin`: (centre, half side)."""
     lo, hi = pos.min(0) - margin, pos.max(0) + margin
     centre = (lo + hi) / 2
     half = float((hi - lo).max() / 2)

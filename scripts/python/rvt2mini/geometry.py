@@ -79,18 +79,53 @@ def euler_xyz_to_matrix(e: np.ndarray) -> np.ndarray:
     return rz @ ry @ rx
 
 
-def quat_to_bins(q: np.ndarray, num_bins: int) -> np.ndarray:
-    """The three Euler-angle bin indices of quaternion `q` (x y z w)."""
-    e = matrix_to_euler_xyz(quat_to_matrix(q))
+def rotation_frame(axis) -> np.ndarray:
+    """The 3 x 3 rotation C whose first column is the unit vector `axis` (TCP frame): the Euler
+    angles are those of R C. x-y-z Euler angles are singular (b = +-90 deg: a and c only
+    determined together) where R C's x axis is vertical, i.e. where the TCP direction `axis`
+    points up or down. `axis` (1, 0, 0) gives the identity (the plain TCP frame)."""
+    a = np.asarray(axis, np.float64)
+    a = a / np.linalg.norm(a)
+    hint = np.array([0.0, 0.0, 1.0]) if abs(a[2]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    b = np.cross(hint, a)
+    b /= np.linalg.norm(b)
+    return np.stack([a, b, np.cross(a, b)], axis=1)
+
+
+def farthest_from_vertical_axis(quats: np.ndarray, candidates: int = 4000) -> np.ndarray:
+    """The TCP-frame direction u (unit, from a fixed Fibonacci grid over a hemisphere) whose
+    world direction R u stays farthest from vertical over every orientation in `quats` (N, 4
+    x y z w): with rotation_frame(u), none of them is near the Euler singularity."""
+    i = np.arange(candidates) + 0.5
+    z = i / candidates                     # upper hemisphere (u and -u are equivalent)
+    phi = np.pi * (1 + 5 ** 0.5) * i
+    r = np.sqrt(1 - z * z)
+    grid = np.stack([r * np.cos(phi), r * np.sin(phi), z], axis=1)
+    vertical = quat_to_matrix(np.asarray(quats, np.float64).reshape(-1, 4))[:, 2, :]  # (N, 3)
+    worst = np.abs(vertical @ grid.T).max(axis=0)
+    return grid[int(np.argmin(worst))]
+
+
+def quat_to_bins(q: np.ndarray, num_bins: int, frame: np.ndarray = None) -> np.ndarray:
+    """The three Euler-angle bin indices of quaternion `q` (x y z w), of R C when `frame` C is
+    given (rotation_frame)."""
+    m = quat_to_matrix(q)
+    if frame is not None:
+        m = m @ frame
+    e = matrix_to_euler_xyz(m)
     width = 2 * np.pi / num_bins
     return (np.floor((e + np.pi) / width).astype(np.int64)) % num_bins
 
 
-def bins_to_quat(bins: np.ndarray, num_bins: int) -> np.ndarray:
-    """The quaternion (x y z w) at the centres of three Euler-angle bins."""
+def bins_to_quat(bins: np.ndarray, num_bins: int, frame: np.ndarray = None) -> np.ndarray:
+    """The quaternion (x y z w) at the centres of three Euler-angle bins (of R C when `frame`
+    C is given: R = (R C) C^T)."""
     width = 2 * np.pi / num_bins
     e = -np.pi + (np.asarray(bins, np.float64) + 0.5) * width
-    return matrix_to_quat(euler_xyz_to_matrix(e))
+    m = euler_xyz_to_matrix(e)
+    if frame is not None:
+        m = m @ frame.T
+    return matrix_to_quat(m)
 
 
 def rot_z(angle: float) -> np.ndarray:

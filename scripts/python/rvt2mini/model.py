@@ -8,6 +8,7 @@ open, ignore collisions (next keyframe) and Euler-angle bins of the goal.
 """
 
 from dataclasses import asdict, dataclass
+from typing import Tuple
 
 import torch
 import torch.nn as nn
@@ -29,9 +30,14 @@ class ModelConfig:
     max_words: int = 24
     rot_bins: int = 72
     proprio: int = 3
+    # The TCP-frame direction that is the Euler angles' x axis (geometry.rotation_frame); the
+    # default (1, 0, 0) is the plain TCP frame (checkpoints before this field).
+    rot_axis: Tuple[float, float, float] = (1.0, 0.0, 0.0)
 
     def to_dict(self):
-        return asdict(self)
+        d = asdict(self)
+        d["rot_axis"] = [float(v) for v in self.rot_axis]
+        return d
 
 
 def _layer(dim: int, heads: int) -> nn.TransformerEncoderLayer:

@@ -19,10 +19,10 @@ from concurrent.futures import ThreadPoolExecutor
 from typing import Dict, List
 
 import numpy as np
-import torch
 
 from . import core
 from .data import fuse_cameras, subsample
+from .runtime import set_threads
 
 import policy_server  # noqa: E402  (scripts/python, put on sys.path by the package)
 
@@ -51,7 +51,7 @@ class Engine:
     """The one model in memory and the batcher of the requests of every connection."""
 
     def __init__(self, checkpoint: str, threads: int = 1, max_batch: int = 8):
-        torch.set_num_threads(threads)
+        set_threads(threads)
         self.model, self.ctx, state = core.load_checkpoint(checkpoint)
         self.cameras = list(state.get("camera_names") or
                             ["front", "left_shoulder", "right_shoulder", "wrist"])

@@ -18,10 +18,12 @@ import time
 import numpy as np
 import torch
 
-from . import core
-from .data import DatasetError, camera_names, read_folder, workspace
+from . import cache, core
+from .data import DatasetError, camera_names, read_folder, workspace_of
+from .geometry import farthest_from_vertical_axis
 from .language import Vocabulary
 from .model import ModelConfig, RVT2Mini
+from .runtime import set_threads
 
 
 def progress(step: int, total: int, loss: float, start: float, first: int) -> None:
@@ -85,23 +87,31 @@ def parse(argv=None):
     p.add_argument("--threads", type=int, default=1, help="torch threads")
     p.add_argument("--save-every", type=int, default=200)
     p.add_argument("--max-demos", type=int, default=0, help="demos per dataset file (0: all)")
+    p.add_argument("--cache", default="",
+                   help="folder of the samples' cache (rvt2mini/cache.py), built on first use")
     p.add_argument("--resolution", type=int, default=96, help="virtual view size, pixels")
     p.add_argument("--patch", type=int, default=12, help="patch side, pixels (divides the views)")
     p.add_argument("--dim", type=int, default=128, help="transformer width")
     p.add_argument("--view-layers", type=int, default=2, help="within-view attention layers")
     p.add_argument("--joint-layers", type=int, default=2, help="joint attention layers")
+    p.add_argument("--rot-frame", choices=("auto", "tcp"), default="auto",
+                   help="Euler angles of the TCP frame turned so that no training orientation is "
+                        "near their singularity (auto), or of the plain TCP frame (tcp)")
     p.add_argument("--no-augment", action="store_true", help="no SE(3) augmentation")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     return p.parse_args(argv)
 
 
 def train(args) -> dict:
-    torch.set_num_threads(args.threads)
+    set_threads(args.threads)
     torch.manual_seed(args.seed)
     os.makedirs(args.out, exist_ok=True)
     ckpt = os.path.join(args.out, "last.pt")
-    samples = read_folder(args.data, seed=args.seed, max_demos=args.max_demos,
-                          log=lambda m: print(m, file=sys.stderr))
+    log = lambda m: print(m, file=sys.stderr)  # noqa: E731
+    if args.cache:
+        samples = cache.load_or_build(args.data, args.cache, args.seed, args.max_demos, log=log)
+    else:
+        samples = read_folder(args.data, seed=args.seed, max_demos=args.max_demos, log=log)
     if os.path.exists(ckpt):
         model, ctx, state = core.load_checkpoint(ckpt)
         for field in ("step", "optimizer", "history", "args"):
@@ -112,14 +122,23 @@ def train(args) -> dict:
         previous_seconds = float(state.get("train_seconds", 0.0))
         print(f"rvt2mini: resuming {ckpt} at step {step}", file=sys.stderr)
     else:
-        vocab = Vocabulary.build(s.instruction for s in samples)
-        centre, half = workspace(samples)
+        if isinstance(samples, cache.CachedSamples):  # without loading every point cloud
+            vocab = Vocabulary.build(samples.instructions)
+            poses = np.concatenate([samples.scalars["target"][:, :7], samples.scalars["goal"]])
+        else:
+            vocab = Vocabulary.build(s.instruction for s in samples)
+            poses = np.concatenate([np.stack([s.target[:7] for s in samples]),
+                                    np.stack([s.goal for s in samples])])
+        centre, half = workspace_of(poses[:, :3])
+        rot_axis = (1.0, 0.0, 0.0)
+        if args.rot_frame == "auto":
+            rot_axis = tuple(float(v) for v in farthest_from_vertical_axis(poses[:, 3:7]))
         if args.resolution % args.patch:
             raise ValueError(f"--resolution {args.resolution} is not a multiple of --patch "
                              f"{args.patch}")
         cfg = ModelConfig(vocab_size=len(vocab), resolution=args.resolution, patch=args.patch,
                           dim=args.dim, view_layers=args.view_layers,
-                          joint_layers=args.joint_layers)
+                          joint_layers=args.joint_layers, rot_axis=rot_axis)
         ctx = core.Context(vocab, centre, half, cfg)
         model = RVT2Mini(cfg)
         state, step, history, previous_seconds = None, 0, [], 0.0
@@ -136,7 +155,8 @@ def train(args) -> dict:
     params = sum(p.numel() for p in model.parameters())
     print(f"rvt2mini: {len(samples)} samples, vocabulary {len(ctx.vocab)} words, workspace "
           f"centre {np.round(ctx.centre, 3).tolist()} half side {ctx.half:.3f} m, "
-          f"{params / 1e6:.2f} M parameters", file=sys.stderr)
+          f"{params / 1e6:.2f} M parameters, Euler frame axis "
+          f"{np.round(ctx.cfg.rot_axis, 3).tolist()}", file=sys.stderr)
 
     def save():
         core.save_checkpoint(ckpt, model, ctx, {
