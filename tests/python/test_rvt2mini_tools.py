@@ -197,6 +197,12 @@ class OfflineEvalTest(unittest.TestCase):
             axis_angle_quat([0, 0, 1], 30), -axis_angle_quat([0, 0, 1], 30)), 0.0, places=5)
         self.assertAlmostEqual(offline_eval.rotation_error_deg(
             axis_angle_quat([0, 1, 0], 0), axis_angle_quat([0, 1, 0], 90)), 90.0, places=5)
+        down = axis_angle_quat([1, 0, 0], 180)
+        turned = compose(down, axis_angle_quat([0, 0, 1], 170))   # 170 deg about the TCP z
+        self.assertAlmostEqual(offline_eval.rotation_error_deg(turned, down), 170.0, places=4)
+        self.assertAlmostEqual(offline_eval.symmetric_error_deg(turned, down), 10.0, places=4)
+        tilted = compose(down, axis_angle_quat([1, 0, 0], 170))   # about x: no symmetry
+        self.assertAlmostEqual(offline_eval.symmetric_error_deg(tilted, down), 170.0, places=4)
         with tempfile.TemporaryDirectory() as tmp:
             data = os.path.join(tmp, "atomic")
             synthetic_dataset.write(data)
@@ -212,7 +218,8 @@ class OfflineEvalTest(unittest.TestCase):
             rows = offline_eval.metrics(ctx, samples, perfect)
             self.assertEqual([r["task"] for r in rows], ["pick_box", "all (mean over tasks)"])
             self.assertEqual(rows[0]["samples"], len(samples))
-            for key in ("trans_cm", "rot_deg", "goal_cm", "goal_deg"):
+            for key in ("trans_cm", "contact_cm", "rot_deg", "rot_sym_deg", "goal_cm", "goal_deg",
+                        "goal_sym_deg"):
                 self.assertAlmostEqual(rows[0][key], 0.0, places=4)
             for key in ("grip_acc", "ignore_acc", "within_3cm"):
                 self.assertEqual(rows[0][key], 1.0)
@@ -222,6 +229,7 @@ class OfflineEvalTest(unittest.TestCase):
                         p["gripper_open"]) for p in perfect]
             rows = offline_eval.metrics(ctx, samples, off)
             self.assertAlmostEqual(rows[0]["trans_cm"], 5.0, places=4)
+            self.assertAlmostEqual(rows[0]["contact_cm"], 5.0, places=4)
             self.assertEqual(rows[0]["grip_acc"], 0.0)
             self.assertEqual(rows[0]["within_3cm"], 0.0)
 

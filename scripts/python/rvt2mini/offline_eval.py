@@ -9,10 +9,15 @@ checkpoint's `--max-demos`) the model predicts the next keyframe and the skill's
 observation, without augmentation, exactly as the server does. Reported per task:
 
   trans_cm     distance of the predicted next keyframe position to the demonstration's (cm)
+  contact_cm   the same over the keyframes that ignore collisions (grasps, pulls, pushes: the
+               moves that must be precise; the others include the corners of planned paths)
   rot_deg      angle between the predicted and the true orientation (degrees)
+  rot_sym_deg  the same, up to the parallel gripper's symmetry (a half turn about the TCP's
+               approach axis z gives the same grasp; demonstrations use either)
   grip_acc     gripper open/closed right (fraction)
   ignore_acc   ignore-collisions flag right (fraction)
-  goal_cm      goal position error (cm), goal_deg its orientation error
+  goal_cm      goal position error (cm), goal_deg its orientation error, goal_sym_deg up to
+               the gripper's symmetry
   within_3cm   fraction of next keyframes within 3 cm and 15 degrees
   const_cm     the error of always answering the task's mean next-keyframe position (a
                yardstick: a model that does not beat it has learned no scene dependence)
@@ -36,8 +41,9 @@ from . import core, geometry
 from .data import DatasetError, Sample, read_folder
 from .runtime import set_threads
 
-COLUMNS = ("task", "samples", "trans_cm", "rot_deg", "grip_acc", "ignore_acc", "goal_cm",
-           "goal_deg", "within_3cm", "const_cm", "floor_cm", "floor_deg")
+COLUMNS = ("task", "samples", "trans_cm", "contact_cm", "rot_deg", "rot_sym_deg", "grip_acc",
+           "ignore_acc", "goal_cm", "goal_deg", "goal_sym_deg", "within_3cm", "const_cm",
+           "floor_cm", "floor_deg")
 
 
 def rotation_error_deg(q1: np.ndarray, q2: np.ndarray) -> float:
@@ -45,6 +51,17 @@ def rotation_error_deg(q1: np.ndarray, q2: np.ndarray) -> float:
     a = np.asarray(q1, np.float64) / np.linalg.norm(q1)
     b = np.asarray(q2, np.float64) / np.linalg.norm(q2)
     return float(np.degrees(2 * np.arccos(np.clip(abs(float(a @ b)), 0.0, 1.0))))
+
+
+HALF_TURN_Z = np.array([0.0, 0.0, 1.0, 0.0])  # x y z w
+
+
+def symmetric_error_deg(q1: np.ndarray, q2: np.ndarray) -> float:
+    """rotation_error_deg up to a half turn of q2 about its own z axis (the parallel gripper's
+    symmetry: R(q2) Rz(pi) holds the same grasp)."""
+    flipped = geometry.matrix_to_quat(geometry.quat_to_matrix(q2) @
+                                      geometry.quat_to_matrix(HALF_TURN_Z))
+    return min(rotation_error_deg(q1, q2), rotation_error_deg(q1, flipped))
 
 
 def task_of(sample: Sample) -> str:
@@ -92,7 +109,13 @@ def metrics(ctx: core.Context, samples: Sequence[Sample], preds: Sequence[Dict])
         floors = np.array([floor_errors(ctx, samples[i]) for i in idx])
         rows.append({
             "task": task, "samples": len(idx),
-            "trans_cm": float(np.mean(t)), "rot_deg": float(np.mean(r)),
+            "trans_cm": float(np.mean(t)),
+            "contact_cm": float(np.mean([t[j] for j, i in enumerate(idx)
+                                         if samples[i].ignore_collisions] or [np.nan])),
+            "rot_deg": float(np.mean(r)),
+            "rot_sym_deg": float(np.mean([symmetric_error_deg(preds[i]["quaternion"],
+                                                              samples[i].target[3:7])
+                                          for i in idx])),
             "grip_acc": float(np.mean([preds[i]["gripper_open"] == (samples[i].target[7] > 0.5)
                                        for i in idx])),
             "ignore_acc": float(np.mean([preds[i]["ignore_collisions"] ==
@@ -101,6 +124,9 @@ def metrics(ctx: core.Context, samples: Sequence[Sample], preds: Sequence[Dict])
                                                      samples[i].goal[:3]) * 100 for i in idx])),
             "goal_deg": float(np.mean([rotation_error_deg(preds[i]["goal_quaternion"],
                                                           samples[i].goal[3:7]) for i in idx])),
+            "goal_sym_deg": float(np.mean([symmetric_error_deg(preds[i]["goal_quaternion"],
+                                                               samples[i].goal[3:7])
+                                           for i in idx])),
             "within_3cm": float(np.mean((t < 3.0) & (r < 15.0))),
             "const_cm": float(np.mean([np.linalg.norm(mean_target - samples[i].target[:3]) * 100
                                        for i in idx])),
@@ -108,7 +134,7 @@ def metrics(ctx: core.Context, samples: Sequence[Sample], preds: Sequence[Dict])
     if rows:
         total = {"task": "all (mean over tasks)", "samples": sum(r["samples"] for r in rows)}
         for c in COLUMNS[2:]:
-            total[c] = float(np.mean([r[c] for r in rows]))
+            total[c] = float(np.nanmean([r[c] for r in rows]))
         rows.append(total)
     return rows
 
