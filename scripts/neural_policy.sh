@@ -5,7 +5,7 @@
 #   bash scripts/neural_policy.sh DATA_DIR NAME [STEPS=300]
 #
 # DATA_DIR: the atomic datasets (e.g. out/trainset/atomic). Writes the checkpoint folder
-# out/rvt2mini_NAME/ (last.pt, loss.png; a re-run resumes it), the episode log
+# out/rvt2mini_NAME/ (last.pt, loss.png, the samples' cache; a re-run resumes it), the episode log
 # out/eval_NAME_rvt2mini/ and the tables results/eval_NAME_rvt2mini_{atomic,long_horizon}.*.
 # Environment: TASKS (atomic), DECO (both), EPISODES (1), SEEDS (1), FIRST_SEED (the evaluator's
 # default, 1: the paper's seeds; use >= 1000 while developing), WORKERS (2), THREADS (1: torch
@@ -24,7 +24,7 @@ first_seed=()
 
 start=$(date +%s)
 /usr/bin/python3 -m rvt2mini.train --data "$data" --out "$ckpt" --steps "$steps" \
-  --threads "${THREADS:-1}" --minutes "${MINUTES:-0}" --quiet
+  --cache "$ckpt/cache" --threads "${THREADS:-1}" --minutes "${MINUTES:-0}" --quiet
 trained=$(date +%s)
 
 log=$ckpt/serve.log
