@@ -175,7 +175,8 @@ def observation(data: str, demo: int = 0, row: int = 0):
         return {"cameras": ["front"], "front_rgb": d["front_rgb"][row], "front_depth": depth,
                 "front_intrinsics": np.asarray(cam["intrinsics"]),
                 "front_extrinsics": d["front_extrinsics"][row], "front_near": float(cam["near"]),
-                "front_far": float(cam["far"]), "gripper_open": True}
+                "front_far": float(cam["far"]), "gripper_open": True,
+                "tcp_pose": np.array([0.3, 0.0, 1.1, 1.0, 0.0, 0.0, 0.0])}
 
 
 class ServerTest(Fixture):

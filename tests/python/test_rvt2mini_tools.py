@@ -11,6 +11,7 @@ ctest:
 """
 
 import csv
+import dataclasses
 import os
 import subprocess
 import sys
@@ -130,6 +131,47 @@ class GeometryTest(unittest.TestCase):
             self.assertLess(offline_eval.rotation_error_deg(back, q), 6.0)
         self.assertGreater(plain_jumps, 5)   # near the singularity the plain bins jump
         self.assertLessEqual(framed_jumps, 2)
+
+    def test_half_turn_pairs_train_as_one_and_the_server_picks_the_nearer(self):
+        n = 72
+        down = axis_angle_quat([1, 0, 0], 180)
+        poses = [compose(axis_angle_quat([0, 0, 1], yaw), down) for yaw in (-80, -10, 30, 95)]
+        both = np.stack(poses + [geometry.half_turn(q) for q in poses])
+        ref = geometry.farthest_from_perpendicular_axis(both)
+        x_axes = geometry.quat_to_matrix(both)[:, :, 0]
+        self.assertGreater(np.abs(x_axes @ ref).min(), 0.3)
+        for q in poses:
+            flipped = geometry.half_turn(q)
+            self.assertAlmostEqual(offline_eval.rotation_error_deg(q, flipped), 180.0, places=4)
+            self.assertAlmostEqual(offline_eval.symmetric_error_deg(q, flipped), 0.0, places=4)
+            a = geometry.canonical_half_turn(q, ref)
+            b = geometry.canonical_half_turn(flipped, ref)
+            self.assertLess(offline_eval.rotation_error_deg(a, b), 1e-4)
+            self.assertGreaterEqual(geometry.quat_to_matrix(a)[:, 0] @ ref, 0)
+            # The server answers the representative nearer the current TCP orientation.
+            near = compose(axis_angle_quat([0, 1, 0], 10), flipped)
+            self.assertLess(offline_eval.rotation_error_deg(geometry.nearer_half_turn(a, near),
+                                                            flipped), 1e-4)
+        # In a batch, a target and its half turn get the same Euler bins.
+        cfg = ModelConfig(vocab_size=3, resolution=32, patch=8, half_turn_axis=tuple(ref))
+        ctx = core.Context(Vocabulary(["<pad>", "<unk>", "x"]), np.array([0.3, 0, 0.9]), 0.5,
+                           cfg)
+        with tempfile.TemporaryDirectory() as tmp:
+            synthetic_dataset.write(tmp)
+            s = read_folder(tmp, log=lambda m: None)[0]
+        t1 = np.r_[s.target[:3], poses[1], s.target[7]]
+        t2 = np.r_[s.target[:3], geometry.half_turn(poses[1]), s.target[7]]
+        batch = core.make_batch(ctx, [dataclasses.replace(s, target=t1),
+                                      dataclasses.replace(s, target=t2)],
+                                np.random.default_rng(0), augment=False)
+        self.assertTrue(torch.equal(batch["rot"][0, 0], batch["rot"][1, 0]))
+        plain = core.Context(ctx.vocab, ctx.centre, ctx.half, ModelConfig(vocab_size=3,
+                                                                           resolution=32,
+                                                                           patch=8))
+        batch = core.make_batch(plain, [dataclasses.replace(s, target=t1),
+                                        dataclasses.replace(s, target=t2)],
+                                np.random.default_rng(0), augment=False)
+        self.assertFalse(torch.equal(batch["rot"][0, 0], batch["rot"][1, 0]))
 
     def test_openblas_follows_the_thread_count(self):
         # setup.sh installs libopenblas0-pthread: its pool must follow --threads.

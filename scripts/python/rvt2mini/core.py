@@ -65,6 +65,8 @@ def make_batch(ctx: Context, samples: List[Sample], rng: np.random.Generator,
                 if np.all(np.abs(t2 - ctx.centre) < ctx.half * 0.98):
                     pts, tgt, q = p2, t2, q2
                     break
+        if len(ctx.cfg.half_turn_axis):
+            q = np.stack([geometry.canonical_half_turn(x, ctx.cfg.half_turn_axis) for x in q])
         clouds.append(pts)
         cols.append(s.colours)
         targets.append(tgt[0])

@@ -96,14 +96,47 @@ def farthest_from_vertical_axis(quats: np.ndarray, candidates: int = 4000) -> np
     """The TCP-frame direction u (unit, from a fixed Fibonacci grid over a hemisphere) whose
     world direction R u stays farthest from vertical over every orientation in `quats` (N, 4
     x y z w): with rotation_frame(u), none of them is near the Euler singularity."""
-    i = np.arange(candidates) + 0.5
-    z = i / candidates                     # upper hemisphere (u and -u are equivalent)
-    phi = np.pi * (1 + 5 ** 0.5) * i
-    r = np.sqrt(1 - z * z)
-    grid = np.stack([r * np.cos(phi), r * np.sin(phi), z], axis=1)
+    grid = _hemisphere(candidates)
     vertical = quat_to_matrix(np.asarray(quats, np.float64).reshape(-1, 4))[:, 2, :]  # (N, 3)
     worst = np.abs(vertical @ grid.T).max(axis=0)
     return grid[int(np.argmin(worst))]
+
+
+def _hemisphere(candidates: int) -> np.ndarray:
+    """A fixed Fibonacci grid of unit vectors over the upper hemisphere (u and -u equivalent)."""
+    i = np.arange(candidates) + 0.5
+    z = i / candidates
+    phi = np.pi * (1 + 5 ** 0.5) * i
+    r = np.sqrt(1 - z * z)
+    return np.stack([r * np.cos(phi), r * np.sin(phi), z], axis=1)
+
+
+def half_turn(q: np.ndarray) -> np.ndarray:
+    """q turned half a turn about its own z axis (the approach axis): R Rz(pi). A parallel gripper
+    holds the same grasp either way."""
+    return matrix_to_quat(quat_to_matrix(q) @ np.diag([-1.0, -1.0, 1.0]))
+
+
+def farthest_from_perpendicular_axis(quats: np.ndarray, candidates: int = 4000) -> np.ndarray:
+    """The world direction d (from a fixed grid) that is farthest from perpendicular to the TCP x
+    axis of every orientation in `quats` (N, 4): canonical_half_turn's choice is then clear-cut
+    for all of them (the x axis flips sign under a half turn)."""
+    grid = _hemisphere(candidates)
+    x_axes = quat_to_matrix(np.asarray(quats, np.float64).reshape(-1, 4))[:, :, 0]    # (N, 3)
+    worst = np.abs(x_axes @ grid.T).min(axis=0)
+    return grid[int(np.argmax(worst))]
+
+
+def canonical_half_turn(q: np.ndarray, reference: np.ndarray) -> np.ndarray:
+    """Of q and half_turn(q), the one whose TCP x axis points along `reference` (dot >= 0)."""
+    return q if quat_to_matrix(q)[:, 0] @ np.asarray(reference) >= 0 else half_turn(q)
+
+
+def nearer_half_turn(q: np.ndarray, current: np.ndarray) -> np.ndarray:
+    """Of q and half_turn(q), the one nearer the orientation `current` (the smaller wrist turn)."""
+    flipped = half_turn(q)
+    cq = np.asarray(current, np.float64) / np.linalg.norm(current)
+    return q if abs(float(q @ cq)) >= abs(float(flipped @ cq)) else flipped
 
 
 def quat_to_bins(q: np.ndarray, num_bins: int, frame: np.ndarray = None) -> np.ndarray:

@@ -33,10 +33,15 @@ class ModelConfig:
     # The TCP-frame direction that is the Euler angles' x axis (geometry.rotation_frame); the
     # default (1, 0, 0) is the plain TCP frame (checkpoints before this field).
     rot_axis: Tuple[float, float, float] = (1.0, 0.0, 0.0)
+    # Empty: targets as demonstrated. A world direction: every target orientation is replaced by
+    # the one of it and its half turn about the approach axis whose x axis points along it
+    # (geometry.canonical_half_turn); the server then answers the one nearer the current TCP.
+    half_turn_axis: Tuple[float, ...] = ()
 
     def to_dict(self):
         d = asdict(self)
         d["rot_axis"] = [float(v) for v in self.rot_axis]
+        d["half_turn_axis"] = [float(v) for v in self.half_turn_axis]
         return d
 
 

@@ -20,7 +20,7 @@ from typing import Dict, List
 
 import numpy as np
 
-from . import core
+from . import core, geometry
 from .data import fuse_cameras, subsample
 from .runtime import set_threads
 
@@ -62,8 +62,9 @@ class Engine:
         self.step = state.get("step")
 
     def observation_keys(self) -> List[str]:
-        return ["cameras", "gripper_open"] + [f"{c}_{k}" for c in self.cameras
-                                              for k in PER_CAMERA_KEYS]
+        extra = ["tcp_pose"] if len(self.ctx.cfg.half_turn_axis) else []
+        return ["cameras", "gripper_open"] + extra + [f"{c}_{k}" for c in self.cameras
+                                                      for k in PER_CAMERA_KEYS]
 
     async def infer(self, obs: Dict, instruction: str, keyframe_index: int) -> Dict:
         if self.queue is None:
@@ -143,8 +144,16 @@ class RVT2MiniPolicy:
         t0 = time.perf_counter()
         out = await self.engine.infer(observation, self.instruction, self.keyframes)
         self.keyframes += 1
-        pose = np.concatenate([out["position"], out["quaternion"]]).astype(np.float64)
-        goal = np.concatenate([out["goal_position"], out["goal_quaternion"]]).astype(np.float64)
+        q, gq = out["quaternion"], out["goal_quaternion"]
+        if len(self.engine.ctx.cfg.half_turn_axis):  # trained on one of each half-turn pair
+            if "tcp_pose" not in observation:
+                raise KeyError("observation field 'tcp_pose' missing (this checkpoint answers "
+                               "the half turn nearer the current TCP orientation)")
+            current = np.asarray(observation["tcp_pose"], np.float64)[3:7]
+            q = geometry.nearer_half_turn(q, current)
+            gq = geometry.nearer_half_turn(gq, current)
+        pose = np.concatenate([out["position"], q]).astype(np.float64)
+        goal = np.concatenate([out["goal_position"], gq]).astype(np.float64)
         return {"tcp_pose": pose, "gripper_open": out["gripper_open"],
                 "ignore_collisions": out["ignore_collisions"],
                 # The demonstrator's contact moves are straight lines; the rest may be planned.

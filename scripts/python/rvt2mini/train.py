@@ -20,7 +20,7 @@ import torch
 
 from . import cache, core
 from .data import DatasetError, camera_names, read_folder, workspace_of
-from .geometry import farthest_from_vertical_axis
+from .geometry import farthest_from_perpendicular_axis, farthest_from_vertical_axis
 from .language import Vocabulary
 from .model import ModelConfig, RVT2Mini
 from .runtime import set_threads
@@ -97,6 +97,10 @@ def parse(argv=None):
     p.add_argument("--rot-frame", choices=("auto", "tcp"), default="auto",
                    help="Euler angles of the TCP frame turned so that no training orientation is "
                         "near their singularity (auto), or of the plain TCP frame (tcp)")
+    p.add_argument("--half-turn", choices=("auto", "off"), default="auto",
+                   help="train on one orientation of each half-turn pair about the approach axis "
+                        "(auto; the server answers the one nearer the current TCP) or as "
+                        "demonstrated (off)")
     p.add_argument("--no-augment", action="store_true", help="no SE(3) augmentation")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     return p.parse_args(argv)
@@ -133,12 +137,17 @@ def train(args) -> dict:
         rot_axis = (1.0, 0.0, 0.0)
         if args.rot_frame == "auto":
             rot_axis = tuple(float(v) for v in farthest_from_vertical_axis(poses[:, 3:7]))
+        half_axis = ()
+        if args.half_turn == "auto":
+            half_axis = tuple(float(v) for v in
+                              farthest_from_perpendicular_axis(poses[:, 3:7]))
         if args.resolution % args.patch:
             raise ValueError(f"--resolution {args.resolution} is not a multiple of --patch "
                              f"{args.patch}")
         cfg = ModelConfig(vocab_size=len(vocab), resolution=args.resolution, patch=args.patch,
                           dim=args.dim, view_layers=args.view_layers,
-                          joint_layers=args.joint_layers, rot_axis=rot_axis)
+                          joint_layers=args.joint_layers, rot_axis=rot_axis,
+                          half_turn_axis=half_axis)
         ctx = core.Context(vocab, centre, half, cfg)
         model = RVT2Mini(cfg)
         state, step, history, previous_seconds = None, 0, [], 0.0
