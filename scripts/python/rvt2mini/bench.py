@@ -39,8 +39,10 @@ def observations(folder: str, count: int):
                 r = len(out) % max(d.num_image_rows(), 1)
                 if d.num_image_rows() == 0:
                     continue
+                frame = d.image_frame_index[r]
                 obs = {"cameras": ds.camera_names,
-                       "gripper_open": bool(d.obs("gripper_open")[d.image_frame_index[r]]),
+                       "gripper_open": bool(d.obs("gripper_open")[frame]),
+                       "tcp_pose": np.asarray(d.obs("tcp_pose")[frame], np.float64),
                        "instruction": d.instruction}
                 for name in ds.camera_names:
                     cam = ds.cameras[name]
