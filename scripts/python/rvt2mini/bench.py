@@ -22,6 +22,7 @@ import numpy as np
 import torch
 
 from . import core, serve
+from .runtime import set_threads
 
 import dataset_reader  # noqa: E402
 import policy_server  # noqa: E402
@@ -38,8 +39,10 @@ def observations(folder: str, count: int):
                 r = len(out) % max(d.num_image_rows(), 1)
                 if d.num_image_rows() == 0:
                     continue
+                frame = d.image_frame_index[r]
                 obs = {"cameras": ds.camera_names,
-                       "gripper_open": bool(d.obs("gripper_open")[d.image_frame_index[r]]),
+                       "gripper_open": bool(d.obs("gripper_open")[frame]),
+                       "tcp_pose": np.asarray(d.obs("tcp_pose")[frame], np.float64),
                        "instruction": d.instruction}
                 for name in ds.camera_names:
                     cam = ds.cameras[name]
@@ -89,7 +92,7 @@ def main(argv=None) -> int:
     p.add_argument("--threads", type=int, default=1)
     p.add_argument("--out", default="", help="markdown file to write")
     args = p.parse_args(argv)
-    torch.set_num_threads(args.threads)
+    set_threads(args.threads)
     obs_list = observations(args.data, args.acts)
     engine = serve.Engine(args.checkpoint, args.threads)
     keys = engine.observation_keys()
