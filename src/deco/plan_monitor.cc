@@ -1,6 +1,5 @@
 #include <decobench/deco/plan_monitor.h>
 #include <decobench/deco/skill_model.h>
-
 #include <fmt/format.h>
 
 namespace decobench::deco {
@@ -41,8 +40,7 @@ std::string Join(const std::vector<std::string>& parts) {
 }  // namespace
 
 PlanMonitor::PlanMonitor(const SceneFacts& start, const std::vector<PlannedStep>& steps,
-                         const InstructionLibrary& library,
-                         const std::vector<SkillSchema>& skills)
+                         const InstructionLibrary& library, const std::vector<SkillSchema>& skills)
     : world_(World::FromFacts(start)) {
   const std::vector<GroundedAction> actions = GroundActions(world_, library, skills);
   SymbolicState state = StateFromFacts(world_, start);
@@ -87,7 +85,8 @@ std::string PlanMonitor::Mismatch(int i, const SceneFacts& perceived) const {
     differences.push_back(
         fmt::format("gripper: expected to hold {}, holds {}", held_expected, held_seen));
   }
-  const bool dirt_in = perceived.dirt_total > 0 && perceived.dirt_in_dustpan >= perceived.dirt_total;
+  const bool dirt_in =
+      perceived.dirt_total > 0 && perceived.dirt_in_dustpan >= perceived.dirt_total;
   if (world_.dirt_total() > 0 && dirt_in != want.all_dirt_in_dustpan) {
     differences.push_back(fmt::format("dirt: expected {} in the dustpan, perceived {} of {}",
                                       want.all_dirt_in_dustpan ? "all" : "not all",

@@ -1,5 +1,4 @@
 #include <decobench/eval/perturbation.h>
-
 #include <fmt/format.h>
 
 #include <Eigen/Core>
@@ -13,9 +12,9 @@ namespace {
 // Attempts at a free spot for move_body, and the clearance kept from every other free body.
 constexpr int kSpotAttempts = 200;
 constexpr double kSpotClearance = 0.10;  // the tasks' own min_distance between objects
-constexpr double kSpotMargin = 0.02;  // from the region's sides
+constexpr double kSpotMargin = 0.02;     // from the region's sides
 // The pushing hand of set_joint: a PD pull towards the reference, bounded like a person's push.
-constexpr double kPushStiffness = 2000.0;  // N/m (N·m/rad × 10 for hinges, see SetJoint)
+constexpr double kPushStiffness = 2000.0;  // N/m for a slide; a hinge gets a tenth, in N·m/rad
 constexpr double kPushDamping = 100.0;
 constexpr double kPushForceNewtons = 40.0;
 constexpr double kPushTorqueNewtonMetres = 4.0;
@@ -45,8 +44,7 @@ std::string SetJoint(const task::BoundPerturbation& p, sim::Simulation& sim,
     // the way) stops it, as it would stop a person.
     const double phase = M_PI * std::min(1.0, 1.25 * i / n);
     const double reference = start + (target - start) * 0.5 * (1.0 - std::cos(phase));
-    const double push = kPushStiffness * (reference - d->qpos[qadr]) -
-                        kPushDamping * d->qvel[vadr];
+    const double push = kPushStiffness * (reference - d->qpos[qadr]) - kPushDamping * d->qvel[vadr];
     d->qfrc_applied[vadr] = std::clamp(push * (slide ? 1.0 : 0.1), -limit, limit);
     executor.Idle(1);
   }
@@ -55,8 +53,8 @@ std::string SetJoint(const task::BoundPerturbation& p, sim::Simulation& sim,
   const double reached = d->qpos[qadr];
   if (std::abs(reached - target) > kPushTolerance) {
     return fmt::format("{} stopped at {:.3f}, {:.3f} from its target {:.3f} (something blocks it)",
-                       sim.model().Name(mjOBJ_JOINT, p.joint), reached,
-                       std::abs(reached - target), target);
+                       sim.model().Name(mjOBJ_JOINT, p.joint), reached, std::abs(reached - target),
+                       target);
   }
   return "";
 }

@@ -60,7 +60,8 @@ TEST(PlanMonitorTest, NamesEveryFactThatDiffers) {
   SceneFacts lost = start;
   lost.drawer_opening["bottom"] = 0.2;
   lost.object_place.erase("block_a");
-  EXPECT_THAT(monitor.Mismatch(0, lost), HasSubstr("block_a: expected chest_top, perceived not perceived"));
+  EXPECT_THAT(monitor.Mismatch(0, lost),
+              HasSubstr("block_a: expected chest_top, perceived not perceived"));
 }
 
 TEST(PlanMonitorTest, AStepTheSkillModelDoesNotKnowEndsThePrediction) {

@@ -10,10 +10,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "../support/shipped.h"
-
 #include <filesystem>
 #include <fstream>
+
+#include "../support/shipped.h"
 
 namespace decobench::eval {
 namespace {
@@ -33,8 +33,8 @@ EpisodeRecord RunOracle(const task::TaskRegistry& registry, const std::string& t
   options.max_replans = closed_loop ? 3 : 0;
   const task::TaskSpec& spec = registry.Get(task);
   const deco::InstructionLibrary library = deco::LibraryFromRegistry(registry);
-  EpisodeRunner runner(registry, spec, library,
-                       MakePolicyFactory("oracle", registry, library), &planner, options);
+  EpisodeRunner runner(registry, spec, library, MakePolicyFactory("oracle", registry, library),
+                       &planner, options);
   const demo::EpisodePlan plan = demo::PlanEpisode(spec, episode, 1000);
   return runner.Run(plan.variation, plan.init_seed,
                     spec.Instructions(plan.variation).at(plan.instruction_index));
@@ -68,7 +68,8 @@ TEST(ClosedLoopTest, AnObjectPutBackIsTakenAgain) {
   const EpisodeRecord closed = RunOracle(Registry(), "take_out_and_close_block_returned", true);
   EXPECT_TRUE(closed.success) << closed.failure_reason;
   ASSERT_EQ(closed.replan_reasons.size(), 1u);
-  EXPECT_THAT(closed.replan_reasons[0], HasSubstr("block_a: expected chest_top, perceived drawer:"));
+  EXPECT_THAT(closed.replan_reasons[0],
+              HasSubstr("block_a: expected chest_top, perceived drawer:"));
   EXPECT_FALSE(RunOracle(Registry(), "take_out_and_close_block_returned", false).success);
 }
 
@@ -114,8 +115,9 @@ TEST(ClosedLoopTest, ATimedPerturbationFiresOnceAtTheFirstKeyframeAfterItsTime) 
 }
 
 TEST(ClosedLoopTest, AnUnknownPerturbationJointFailsWhenTheRegistryLoads) {
-  const fs::path file = PerturbedTask(
-      "bad_joint_test", "  - after_skill: 1\n    set_joint: {joint: drawer_side_joint, value: 0}\n");
+  const fs::path file =
+      PerturbedTask("bad_joint_test",
+                    "  - after_skill: 1\n    set_joint: {joint: drawer_side_joint, value: 0}\n");
   try {
     task::TaskRegistry::Load({fs::path(kTaskDir), file});
     FAIL() << "loaded";

@@ -4,9 +4,9 @@
 #include <decobench/motion/keyframe_executor.h>
 #include <gtest/gtest.h>
 
-#include "../support/shipped.h"
-
 #include <set>
+
+#include "../support/shipped.h"
 
 namespace decobench::eval {
 namespace {
@@ -50,8 +50,8 @@ TEST(PerturbationTest, APushOpensAndClosesADrawerAndAnObstacleStopsIt) {
             "");
   EXPECT_NEAR(scene.Joint("drawer_top_joint"), 0.0, 0.01);
   // Past the end stop the push is held back, and says so.
-  const std::string blocked = ApplyPerturbation(
-      Push(scene.sim.model(), "drawer_top_joint", -0.05), scene.sim, scene.executor, rng);
+  const std::string blocked = ApplyPerturbation(Push(scene.sim.model(), "drawer_top_joint", -0.05),
+                                                scene.sim, scene.executor, rng);
   EXPECT_NE(blocked.find("stopped at"), std::string::npos) << blocked;
 }
 
