@@ -20,11 +20,6 @@ constexpr double kPushForceNewtons = 40.0;
 constexpr double kPushTorqueNewtonMetres = 4.0;
 constexpr double kPushTolerance = 0.01;  // metres or radians from the target: reached
 
-double Uniform(std::mt19937_64& rng, double lo, double hi) {
-  if (lo == hi) return lo;
-  return lo + (hi - lo) * (static_cast<double>(rng() >> 11) * 0x1.0p-53);
-}
-
 int Steps(const sim::Simulation& sim, double seconds) {
   return std::max(1, static_cast<int>(std::lround(seconds / sim.timestep())));
 }
@@ -34,7 +29,7 @@ std::string SetJoint(const task::BoundPerturbation& p, sim::Simulation& sim,
   const mjModel* m = sim.m();
   mjData* d = sim.d();
   const int qadr = m->jnt_qposadr[p.joint], vadr = m->jnt_dofadr[p.joint];
-  const double start = d->qpos[qadr], target = Uniform(rng, p.value.min, p.value.max);
+  const double start = d->qpos[qadr], target = task::UniformDraw(rng, p.value.min, p.value.max);
   const int n = Steps(sim, kPerturbationDriveSeconds);
   const bool slide = m->jnt_type[p.joint] == mjJNT_SLIDE;
   const double limit = slide ? kPushForceNewtons : kPushTorqueNewtonMetres;
@@ -64,36 +59,25 @@ std::string MoveBody(const task::BoundPerturbation& p, sim::Simulation& sim,
   const mjModel* m = sim.m();
   mjData* d = sim.d();
   const double* size = m->site_size + 3 * p.region;
-  const double* site_pos = d->site_xpos + 3 * p.region;
-  const double* site_mat = d->site_xmat + 9 * p.region;
   std::vector<Eigen::Vector3d> others;
   for (int b = 1; b < m->nbody; ++b) {
-    if (b == p.body || m->body_jntnum[b] != 1 || m->jnt_type[m->body_jntadr[b]] != mjJNT_FREE) {
-      continue;
+    if (b != p.body && task::IsFreeBody(m, b)) {
+      others.emplace_back(d->xpos[3 * b], d->xpos[3 * b + 1], d->xpos[3 * b + 2]);
     }
-    others.emplace_back(d->xpos[3 * b], d->xpos[3 * b + 1], d->xpos[3 * b + 2]);
   }
   const double u = std::max(0.0, size[0] - kSpotMargin), v = std::max(0.0, size[1] - kSpotMargin);
   for (int attempt = 0; attempt < kSpotAttempts; ++attempt) {
-    const double local[3] = {Uniform(rng, -u, u), Uniform(rng, -v, v),
-                             -size[2] + p.bottom_offset + task::kDropClearance};
-    Eigen::Vector3d pos;
-    for (int r = 0; r < 3; ++r) {
-      pos[r] = site_pos[r] + site_mat[3 * r] * local[0] + site_mat[3 * r + 1] * local[1] +
-               site_mat[3 * r + 2] * local[2];
-    }
+    const double x = task::UniformDraw(rng, -u, u);
+    const Eigen::Vector3d pos = task::RegionPoint(d, m, p.region, x, task::UniformDraw(rng, -v, v),
+                                                  p.bottom_offset + task::kDropClearance);
     const bool clear = std::all_of(others.begin(), others.end(), [&](const Eigen::Vector3d& o) {
       return (o - pos).norm() >= kSpotClearance;
     });
     if (!clear) continue;
     // Upright in the region's frame, as the initial states place objects.
     double quat[4];
-    mju_mat2Quat(quat, site_mat);
-    const int joint = m->body_jntadr[p.body];
-    double* qpos = d->qpos + m->jnt_qposadr[joint];
-    std::copy(pos.data(), pos.data() + 3, qpos);
-    std::copy(quat, quat + 4, qpos + 3);
-    std::fill(d->qvel + m->jnt_dofadr[joint], d->qvel + m->jnt_dofadr[joint] + 6, 0.0);
+    mju_mat2Quat(quat, d->site_xmat + 9 * p.region);
+    task::SetFreePose(m, d, p.body, pos.data(), quat);
     sim.Forward();
     executor.Idle(Steps(sim, kPerturbationSettleSeconds));
     return "";

@@ -15,21 +15,37 @@ namespace {
 constexpr int kPlacementAttempts = 50;
 constexpr int kPlacementRounds = 40;
 
-// Uniform in [lo, hi) from the raw 64-bit stream (std::uniform_real_distribution is
-// implementation-defined, so it could differ between standard libraries).
 double Uniform(std::mt19937_64& rng, const BoundInitialState::Range& range) {
-  if (range.min == range.max) return range.min;
-  double unit = static_cast<double>(rng() >> 11) * 0x1.0p-53;
-  return range.min + (range.max - range.min) * unit;
+  return UniformDraw(rng, range.min, range.max);
 }
 
 BoundInitialState::Range ToRange(const RangeSpec& r) { return {r.min, r.max}; }
+
+// Fails at `spec` when `value` leaves the limited joint's range.
+void CheckJointRange(const BindContext& ctx, const sim::Model& model, int joint,
+                     const BoundInitialState::Range& value, const RangeSpec& spec) {
+  const mjModel* m = model.get();
+  if (!m->jnt_limited[joint]) return;
+  const double lo = m->jnt_range[2 * joint], hi = m->jnt_range[2 * joint + 1];
+  if (value.min < lo - 1e-12 || value.max > hi + 1e-12) {
+    ctx.Fail(spec.mark, spec.path,
+             fmt::format("[{}, {}] lies outside joint {}'s range [{}, {}]", value.min, value.max,
+                         model.Name(mjOBJ_JOINT, joint), lo, hi));
+  }
+}
+
+}  // namespace
+
+double UniformDraw(std::mt19937_64& rng, double lo, double hi) {
+  if (lo == hi) return lo;
+  const double unit = static_cast<double>(rng() >> 11) * 0x1.0p-53;
+  return lo + (hi - lo) * unit;
+}
 
 bool IsFreeBody(const mjModel* m, int body) {
   return body > 0 && m->body_jntnum[body] == 1 && m->jnt_type[m->body_jntadr[body]] == mjJNT_FREE;
 }
 
-// Writes a free body's pose (position, wxyz quaternion) and zeroes its velocity.
 void SetFreePose(const mjModel* m, mjData* d, int body, const double pos[3], const double quat[4]) {
   int joint = m->body_jntadr[body];
   double* qpos = d->qpos + m->jnt_qposadr[joint];
@@ -38,7 +54,19 @@ void SetFreePose(const mjModel* m, mjData* d, int body, const double pos[3], con
   std::fill(d->qvel + m->jnt_dofadr[joint], d->qvel + m->jnt_dofadr[joint] + 6, 0.0);
 }
 
-}  // namespace
+Eigen::Vector3d RegionPoint(const mjData* d, const mjModel* m, int site, double u, double v,
+                            double height) {
+  const double* size = m->site_size + 3 * site;
+  const double* site_pos = d->site_xpos + 3 * site;
+  const double* site_mat = d->site_xmat + 9 * site;
+  const double local[3] = {u, v, -size[2] + height};
+  Eigen::Vector3d pos;
+  for (int r = 0; r < 3; ++r) {
+    pos[r] = site_pos[r] + site_mat[3 * r] * local[0] + site_mat[3 * r + 1] * local[1] +
+             site_mat[3 * r + 2] * local[2];
+  }
+  return pos;
+}
 
 struct BoundTask::Impl {
   sim::ModelPtr model;
@@ -74,14 +102,7 @@ struct BoundTask::Impl {
           b.joint = ctx.ScalarJoint(p.joint);
           b.value = ToRange(p.value);
           const std::string name = model->Name(mjOBJ_JOINT, b.joint);
-          if (m->jnt_limited[b.joint]) {
-            const double lo = m->jnt_range[2 * b.joint], hi = m->jnt_range[2 * b.joint + 1];
-            if (b.value.min < lo - 1e-12 || b.value.max > hi + 1e-12) {
-              ctx.Fail(p.value.mark, p.value.path,
-                       fmt::format("[{}, {}] lies outside joint {}'s range [{}, {}]", b.value.min,
-                                   b.value.max, name, lo, hi));
-            }
-          }
+          CheckJointRange(ctx, *model, b.joint, b.value, p.value);
           what = b.value.min == b.value.max
                      ? fmt::format("set {} to {}", name, b.value.min)
                      : fmt::format("set {} to [{}, {}]", name, b.value.min, b.value.max);
@@ -153,14 +174,7 @@ struct BoundTask::Impl {
           ctx.Fail(j.joint.mark, j.joint.path, fmt::format("joint '{}' is set twice", name));
         }
       }
-      if (m->jnt_limited[joint.joint]) {
-        const double lo = m->jnt_range[2 * joint.joint], hi = m->jnt_range[2 * joint.joint + 1];
-        if (joint.value.min < lo - 1e-12 || joint.value.max > hi + 1e-12) {
-          ctx.Fail(j.value.mark, j.value.path,
-                   fmt::format("[{}, {}] lies outside joint {}'s range [{}, {}]", joint.value.min,
-                               joint.value.max, name, lo, hi));
-        }
-      }
+      CheckJointRange(ctx, *model, joint.joint, joint.value, j.value);
       out.joints.push_back(joint);
     }
     auto check_free = [&](const LocatedString& s, int body, const char* what) {
@@ -407,20 +421,14 @@ void BoundTask::ApplyInitialState(sim::Simulation& sim, int v, std::uint64_t see
       const auto& object = init.objects[i];
       const int site = object.region;
       const double* size = m->site_size + 3 * site;
-      const double* site_pos = d->site_xpos + 3 * site;
       const double* site_mat = d->site_xmat + 9 * site;
       const BoundInitialState::Range u_range{-(size[0] - object.margin), size[0] - object.margin};
       const BoundInitialState::Range v_range{-(size[1] - object.margin), size[1] - object.margin};
       bool done = false;
       for (int attempt = 0; attempt < kPlacementAttempts && !done; ++attempt) {
-        const double local[3] = {Uniform(rng, u_range), Uniform(rng, v_range),
-                                 -size[2] + object.bottom_offset + kDropClearance};
-        double pos[3];
-        for (int r = 0; r < 3; ++r) {
-          pos[r] = site_pos[r] + site_mat[3 * r] * local[0] + site_mat[3 * r + 1] * local[1] +
-                   site_mat[3 * r + 2] * local[2];
-        }
-        const Eigen::Vector3d xyz(pos[0], pos[1], pos[2]);
+        const double u = Uniform(rng, u_range);
+        const Eigen::Vector3d xyz = RegionPoint(d, m, site, u, Uniform(rng, v_range),
+                                                object.bottom_offset + kDropClearance);
         bool clear = std::all_of(placed.begin(), placed.end(), [&](const Eigen::Vector3d& other) {
           return (other - xyz).norm() >= object.min_distance;
         });
@@ -430,7 +438,7 @@ void BoundTask::ApplyInitialState(sim::Simulation& sim, int v, std::uint64_t see
         mju_mat2Quat(site_quat, site_mat);
         mju_mulQuat(quat, site_quat, yaw_quat);
         mju_normalize4(quat);
-        SetFreePose(m, d, object.body, pos, quat);
+        SetFreePose(m, d, object.body, xyz.data(), quat);
         placed.push_back(xyz);
         done = true;
       }

@@ -16,6 +16,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -202,6 +203,18 @@ struct BoundPerturbation {
 // Placed and parked bodies start this far above their supporting face and settle onto it (a
 // box exactly touching a box makes MuJoCo 2.2's box-box collider report spurious deep contacts).
 inline constexpr double kDropClearance = 0.001;
+
+// A uniform draw in [lo, hi) from the raw 64-bit stream (std::uniform_real_distribution is
+// implementation-defined, so it could differ between standard libraries); lo when lo == hi.
+double UniformDraw(std::mt19937_64& rng, double lo, double hi);
+// True for a body with exactly one joint, a free joint.
+bool IsFreeBody(const mjModel* m, int body);
+// Writes a free body's pose (position, wxyz quaternion) and zeroes its velocity.
+void SetFreePose(const mjModel* m, mjData* d, int body, const double pos[3], const double quat[4]);
+// The world point at (u, v) in the box site's frame, `height` above its bottom face (mjData's
+// current site pose).
+Eigen::Vector3d RegionPoint(const mjData* d, const mjModel* m, int site, double u, double v,
+                            double height);
 
 // Where parked body number k (in park order) is put: on the floor, out of the cameras' view.
 Eigen::Vector2d ParkingSpot(int k);
