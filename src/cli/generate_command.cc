@@ -359,16 +359,18 @@ void AddGenerateCommands(CLI::App& app, int& exit_code) {
   });
 
   auto dir = std::make_shared<std::filesystem::path>();
-  CLI::App* tasks = app.add_subcommand("tasks", "List every task: domain, variations, instruction");
+  CLI::App* tasks = app.add_subcommand("tasks", "List every task: kind, suite, domain, variations, instruction");
   tasks->add_option("--tasks-dir", *dir, "Task folder (default: the shipped tasks/)");
   tasks->callback([dir, &exit_code] {
     auto registry = task::TaskRegistry::Load(dir->empty() ? std::filesystem::path(kTaskDir) : *dir);
-    std::cout << fmt::format("{:<28} {:<13} {:<9} {:>4}  {}\n", "task", "kind", "domain", "vars",
-                             "instruction (first variation)");
+    std::cout << fmt::format("{:<36} {:<13} {:<11} {:<9} {:>4}  {}\n", "task", "kind", "suite",
+                             "domain", "vars", "instruction (first variation)");
     for (const auto& t : registry.tasks()) {
       auto instructions = t.num_variations() > 0 ? t.Instructions(0) : std::vector<std::string>{};
-      std::cout << fmt::format("{:<28} {:<13} {:<9} {:>4}  {}\n", t.id, task::TaskKindName(t.kind),
-                               t.domain, t.num_variations(), instructions.empty() ? "" : instructions[0]);
+      std::cout << fmt::format("{:<36} {:<13} {:<11} {:<9} {:>4}  {}\n", t.id,
+                               task::TaskKindName(t.kind), t.suite.empty() ? "-" : t.suite,
+                               t.domain, t.num_variations(),
+                               instructions.empty() ? "" : instructions[0]);
     }
     exit_code = 0;
   });
