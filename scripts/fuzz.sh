@@ -4,11 +4,15 @@
 # from its seed corpus fuzz/corpus/<target>/. Fails if any target crashes, leaks, times out on an
 # input or breaks a sanitizer check; the input is left in build-fuzz/crashes/<target>/.
 #
-#   bash scripts/fuzz.sh [SECONDS_PER_TARGET] [--record] [--no-build] [TARGET ...]
+#   bash scripts/fuzz.sh [SECONDS_PER_TARGET] [--runs N] [--seed S] [--record] [--no-build]
+#                        [TARGET ...]
 #
 # SECONDS_PER_TARGET defaults to 60. Targets: remote_codec websocket task_yaml episode_log
 # learned_model dataset_reader (default: all). New inputs found are kept in build-fuzz/corpus/
-# (not in git) and reused by the next run. --record appends each run (target, seconds,
+# (not in git) and reused by the next run. --runs N stops each target after N inputs (or the
+# seconds, whichever comes first) and --seed S fixes libFuzzer's random seed: with both and an
+# empty build-fuzz/corpus/ (a fresh clone, as in CI) every machine tries the same inputs in the
+# same order, so a CI failure reproduces. --record appends each run (target, seconds,
 # executions, crashes) to results/fuzzing.md and updates its cumulative table. --no-build runs
 # the targets already in build-fuzz/ as they are.
 set -euo pipefail
@@ -19,10 +23,23 @@ seconds=60
 record=0
 build=1
 targets=()
+limits=()
+expect=""
 for arg in "$@"; do
+  if [ -n "$expect" ]; then
+    if [[ "$arg" == '' || "$arg" == *[!0-9]* ]]; then
+      echo "fuzz.sh: --$expect needs a non-negative integer, got '$arg'" >&2
+      exit 2
+    fi
+    limits+=("-$expect=$arg")
+    expect=""
+    continue
+  fi
   case "$arg" in
     --record) record=1 ;;
     --no-build) build=0 ;;
+    --runs) expect=runs ;;
+    --seed) expect=seed ;;
     '' | *[!0-9]*)
       if [[ " ${all_targets[*]} " == *" $arg "* ]]; then
         targets+=("$arg")
@@ -34,6 +51,10 @@ for arg in "$@"; do
     *) seconds=$arg ;;
   esac
 done
+if [ -n "$expect" ]; then
+  echo "fuzz.sh: --$expect needs a value" >&2
+  exit 2
+fi
 [ ${#targets[@]} -eq 0 ] && targets=("${all_targets[@]}")
 if [ "$seconds" -lt 1 ]; then
   echo "fuzz.sh: SECONDS_PER_TARGET must be at least 1" >&2
@@ -91,7 +112,7 @@ for t in "${targets[@]}"; do
   rc=0
   run_start=$(date +%s)
   # The first folder collects new inputs; the seeds in git are read only.
-  "$dir/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  "$dir/fuzz/fuzz_$t" -max_total_time="$seconds" "${limits[@]}" -timeout=10 -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$crashes/" "$corpus" "fuzz/corpus/$t" > "$log" 2>&1 ||
     rc=$?
   elapsed=$(($(date +%s) - run_start))

@@ -103,6 +103,11 @@ def check_file(path, expect_demos=None):
     except OSError as e:
         c.fail("/", f"cannot open ({e})")
         return c.errors, None
+    with open(path, "rb") as raw:
+        head = raw.read(9)
+    if len(head) == 9 and head[8] < 2:
+        c.fail("/", f"HDF5 superblock version {head[8]}: metadata without checksums "
+               "(DeCoBench writes and reads version 2 or later)")
     with f:
         version = c.attr(f, "format_version", "int")
         if version is not None and version not in FORMAT_VERSIONS:
@@ -317,7 +322,10 @@ def main():
         return 0
     status = 0
     for path in args.files:
-        errors, summary = check_file(path, args.expect_demos)
+        try:
+            errors, summary = check_file(path, args.expect_demos)
+        except (OSError, KeyError, ValueError, RuntimeError) as e:  # h5py on a corrupt file
+            errors, summary = [f"{path}: unreadable ({e})"], None
         if errors:
             status = 1
             for e in errors:

@@ -338,7 +338,7 @@ DatasetReader::DatasetReader(const fs::path& path) : impl_(std::make_unique<Impl
                         ? "not an HDF5 file (corrupt or truncated)"
                         : fmt::format("not an HDF5 file (corrupt or truncated): {}", cause));
   }
-  h5::CheckGlobalHeaps(path.string());  // before HDF5 parses them (it can loop forever)
+  h5::CheckBeforeOpen(path.string());  // what HDF5 would decode unchecked
   impl_->file = h5::CheckId(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), path.string(), "",
                             "cannot open (corrupt or truncated file?)");
   Loc root{impl_->file.get(), name, "/"};

@@ -29,10 +29,14 @@ constexpr const char* kLockName = ".lock";
 std::string Name(const fs::path& p) { return p.string(); }
 
 // File access properties: H5F_CLOSE_SEMI makes H5Fclose fail (instead of silently deferring the
-// close and the final flush) if any object of the file were still open.
+// close and the final flush) if any object of the file were still open. The latest file format
+// (superblock 3, object headers 2) checksums all metadata, which the reader requires
+// (h5::CheckBeforeOpen): a corrupt byte there is then an error, not something HDF5 decodes.
 Handle FileAccessProps(const std::string& file) {
   Handle fapl = h5::CheckId(H5Pcreate(H5P_FILE_ACCESS), file, "", "H5Pcreate failed");
   h5::Check(H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_SEMI), file, "", "H5Pset_fclose_degree");
+  h5::Check(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_LATEST, H5F_LIBVER_LATEST), file, "",
+            "H5Pset_libver_bounds");
   return fapl;
 }
 
@@ -40,7 +44,7 @@ Handle CreateFile(const fs::path& path) {
   const std::string file = path.string();
   Handle fcpl = h5::CheckId(H5Pcreate(H5P_FILE_CREATE), file, "", "H5Pcreate failed");
   // The root group is created from the file creation properties: no timestamps there either.
-  h5::Check(H5Pset_obj_track_times(fcpl.get(), false), file, "/", "cannot disable times");
+  h5::SetObjectCreationProps(fcpl.get(), file, "/");
   Handle fapl = FileAccessProps(file);
   return h5::CheckId(H5Fcreate(file.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get()), file, "",
                      "cannot create file");

@@ -39,6 +39,8 @@ herr_t CollectError(unsigned /*n*/, const H5E_error2_t* err, void* client) {
 
 }  // namespace
 
+void SkipLibraryCloseAtExit() { H5dont_atexit(); }
+
 std::string TakeErrorStack() {
   std::vector<std::string> messages;
   H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, CollectError, &messages);
@@ -50,10 +52,33 @@ std::string TakeErrorStack() {
   return messages.front() + ": " + messages.back();
 }
 
-void CheckGlobalHeaps(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error(file, "", "cannot open");
-  const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+namespace {
+
+// Throws unless `bytes` start with an HDF5 superblock of version 2 or later: the versions whose
+// metadata (superblock, object headers, B-trees, heaps of links) carry checksums that HDF5
+// verifies before it decodes them.
+void CheckSuperblock(const std::string& file, const std::string& bytes) {
+  static const std::string kSignature = "\x89HDF\r\n\x1a\n";
+  if (bytes.compare(0, kSignature.size(), kSignature) != 0 || bytes.size() <= kSignature.size()) {
+    throw Error(file, "",
+                "not an HDF5 file written by DeCoBench (no HDF5 signature at byte 0; corrupt, "
+                "truncated, or with a user block)");
+  }
+  const int version = static_cast<std::uint8_t>(bytes[kSignature.size()]);
+  if (version < 2) {
+    throw Error(
+        file, "",
+        fmt::format("HDF5 superblock version {}: the file was written in HDF5's earliest "
+                    "format, whose metadata has no checksums (an older DeCoBench or another "
+                    "tool); DeCoBench reads only checksummed files (superblock version 2 "
+                    "or later): regenerate it with this version of decobench, or convert "
+                    "it with `h5repack --latest IN OUT`",
+                    version));
+  }
+}
+
+// Throws when a global heap collection's object walk does not end at the collection's end.
+void CheckGlobalHeaps(const std::string& file, const std::string& bytes) {
   auto u64 = [&](std::size_t at) {
     std::uint64_t v = 0;
     for (int i = 7; i >= 0; --i) v = (v << 8) | static_cast<std::uint8_t>(bytes[at + i]);
@@ -91,6 +116,16 @@ void CheckGlobalHeaps(const std::string& file) {
   }
 }
 
+}  // namespace
+
+void CheckBeforeOpen(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw Error(file, "", "cannot open");
+  const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  CheckSuperblock(file, bytes);
+  CheckGlobalHeaps(file, bytes);
+}
+
 Error::Error(const std::string& file, const std::string& path, const std::string& what)
     : std::runtime_error(path.empty() ? fmt::format("{}: {}", file, what)
                                       : fmt::format("{}: {}: {}", file, path, what)) {}
@@ -115,10 +150,15 @@ std::string Loc::Child(const std::string& name) const {
   return path + "/" + name;
 }
 
+void SetObjectCreationProps(hid_t plist, const std::string& file, const std::string& path) {
+  Check(H5Pset_obj_track_times(plist, false), file, path, "cannot disable time tracking");
+  // Compact up to HDF5's limit (65535 attributes); an object header holds them however many.
+  Check(H5Pset_attr_phase_change(plist, 65535, 0), file, path, "cannot keep attributes compact");
+}
+
 Handle GroupCreationProps(const Loc& loc) {
   Handle gcpl = CheckId(H5Pcreate(H5P_GROUP_CREATE), loc.file, loc.path, "H5Pcreate failed");
-  Check(H5Pset_obj_track_times(gcpl.get(), false), loc.file, loc.path,
-        "cannot disable time tracking");
+  SetObjectCreationProps(gcpl.get(), loc.file, loc.path);
   return gcpl;
 }
 
@@ -129,9 +169,9 @@ Handle CreateGroup(const Loc& loc, const std::string& name) {
 }
 
 bool Exists(const Loc& loc, const std::string& name) {
-  htri_t r = H5Lexists(loc.id, name.c_str(), H5P_DEFAULT);
-  if (r < 0) TakeErrorStack();
-  return r > 0;
+  // A failed lookup (e.g. a group whose header fails its checksum) is an error, not "missing".
+  return Check(H5Lexists(loc.id, name.c_str(), H5P_DEFAULT), loc.file, loc.Child(name),
+               "cannot look the object up") > 0;
 }
 
 Handle OpenGroup(const Loc& loc, const std::string& name) {
@@ -203,11 +243,8 @@ void WriteAttrRaw(const Loc& loc, const std::string& name, hid_t file_type, hid_
 
 Handle OpenAttr(const Loc& loc, const std::string& name) {
   const std::string where = loc.path.empty() ? "/" : loc.path;
-  htri_t exists = H5Aexists(loc.id, name.c_str());
-  if (exists <= 0) {
-    TakeErrorStack();
+  if (!HasAttr(loc, name))
     throw Error(loc.file, where, fmt::format("attribute '{}' missing", name));
-  }
   return CheckId(H5Aopen(loc.id, name.c_str(), H5P_DEFAULT), loc.file, where,
                  fmt::format("cannot open attribute '{}'", name));
 }
@@ -265,9 +302,9 @@ void WriteDoubleArrayAttr(const Loc& loc, const std::string& name, const std::ve
 }
 
 bool HasAttr(const Loc& loc, const std::string& name) {
-  htri_t r = H5Aexists(loc.id, name.c_str());
-  if (r < 0) TakeErrorStack();
-  return r > 0;
+  // A failed lookup (e.g. an object header that fails its checksum) is an error, not "missing".
+  return Check(H5Aexists(loc.id, name.c_str()), loc.file, loc.path.empty() ? "/" : loc.path,
+               fmt::format("cannot look attribute '{}' up", name)) > 0;
 }
 
 std::vector<std::string> ListAttrs(const Loc& loc) {
@@ -411,24 +448,37 @@ std::vector<double> ReadDoubleArrayAttr(const Loc& loc, const std::string& name,
 
 namespace {
 
-Handle DatasetCreationProps(const Loc& loc, const std::string& name,
+// Rows per chunk of a dataset that is chunked only to carry checksums: up to 256 KiB per chunk,
+// so that reading a row range touches few chunks and a chunk fits HDF5's 1 MiB chunk cache.
+hsize_t ChecksumChunkRows(const std::vector<hsize_t>& dims, hid_t file_type) {
+  constexpr hsize_t kChunkBytes = 256 * 1024;
+  const hsize_t row_bytes = std::max<hsize_t>(1, Product(dims, 1) * H5Tget_size(file_type));
+  return std::clamp<hsize_t>(kChunkBytes / row_bytes, 1, dims[0]);
+}
+
+Handle DatasetCreationProps(const Loc& loc, const std::string& name, hid_t file_type,
                             const std::vector<hsize_t>& dims, const Layout& layout) {
   const std::string path = loc.Child(name);
   Handle dcpl = CheckId(H5Pcreate(H5P_DATASET_CREATE), loc.file, path, "H5Pcreate failed");
-  Check(H5Pset_obj_track_times(dcpl.get(), false), loc.file, path, "cannot disable time tracking");
+  SetObjectCreationProps(dcpl.get(), loc.file, path);
   Check(H5Pset_fill_time(dcpl.get(), H5D_FILL_TIME_NEVER), loc.file, path, "cannot set fill time");
-  // Chunking needs a non-empty extent (chunk dims may not exceed fixed dims).
-  const bool chunk = layout.chunk_rows && !dims.empty() && Product(dims) > 0;
-  if (chunk) {
-    std::vector<hsize_t> chunk_dims = dims;
-    chunk_dims[0] = 1;
-    Check(H5Pset_chunk(dcpl.get(), static_cast<int>(chunk_dims.size()), chunk_dims.data()),
-          loc.file, path, "cannot set chunking");
-    if (layout.deflate_level > 0) {
-      Check(H5Pset_shuffle(dcpl.get()), loc.file, path, "cannot set the shuffle filter");
-      Check(H5Pset_deflate(dcpl.get(), static_cast<unsigned>(layout.deflate_level)), loc.file, path,
-            "cannot set the deflate filter");
-    }
+  // Chunking needs a non-empty extent (chunk dims may not exceed fixed dims). Contiguous storage
+  // has no checksum, so a checksummed dataset is chunked even when not row by row.
+  const bool non_empty = !dims.empty() && Product(dims) > 0;
+  if (!non_empty || (!layout.chunk_rows && !layout.fletcher32)) return dcpl;
+  std::vector<hsize_t> chunk_dims = dims;
+  chunk_dims[0] = layout.chunk_rows ? 1 : ChecksumChunkRows(dims, file_type);
+  Check(H5Pset_chunk(dcpl.get(), static_cast<int>(chunk_dims.size()), chunk_dims.data()), loc.file,
+        path, "cannot set chunking");
+  if (layout.deflate_level > 0) {
+    Check(H5Pset_shuffle(dcpl.get()), loc.file, path, "cannot set the shuffle filter");
+    Check(H5Pset_deflate(dcpl.get(), static_cast<unsigned>(layout.deflate_level)), loc.file, path,
+          "cannot set the deflate filter");
+  }
+  if (layout.fletcher32) {
+    // Last in the pipeline: every stored chunk carries a Fletcher-32 checksum that HDF5 verifies
+    // before it decompresses or returns the chunk.
+    Check(H5Pset_fletcher32(dcpl.get()), loc.file, path, "cannot set the Fletcher-32 filter");
   }
   return dcpl;
 }
@@ -437,7 +487,7 @@ Handle CreateDataset(const Loc& loc, const std::string& name, hid_t file_type,
                      const std::vector<hsize_t>& dims, const Layout& layout) {
   Handle space = CheckId(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
                          loc.file, loc.Child(name), "cannot create dataspace");
-  Handle dcpl = DatasetCreationProps(loc, name, dims, layout);
+  Handle dcpl = DatasetCreationProps(loc, name, file_type, dims, layout);
   return CheckId(H5Dcreate2(loc.id, name.c_str(), file_type, space.get(), H5P_DEFAULT, dcpl.get(),
                             H5P_DEFAULT),
                  loc.file, loc.Child(name), "cannot create dataset");
@@ -482,7 +532,11 @@ ChunkWriter::ChunkWriter(const Loc& loc, const std::string& name, hid_t file_typ
                          const std::vector<hsize_t>& dims, const Layout& layout)
     : file_(loc.file), path_(loc.Child(name)), dims_(dims) {
   if (!layout.chunk_rows) throw Error(file_, path_, "ChunkWriter needs a row-chunked layout");
-  dataset_ = CreateDataset(loc, name, file_type, dims, layout);
+  // Chunks written whole bypass HDF5's filters, which would add the Fletcher-32 checksum; they
+  // are zlib streams (image_codec), whose Adler-32 inflate verifies instead.
+  Layout whole = layout;
+  whole.fletcher32 = false;
+  dataset_ = CreateDataset(loc, name, file_type, dims, whole);
 }
 
 void ChunkWriter::Write(hsize_t row, const void* chunk, size_t size) {

@@ -49,7 +49,7 @@ def write(folder: str, task: str = "pick_box", demos: int = 6, size: int = 32, s
     path = os.path.join(folder, f"{task}.hdf5")
     rng = np.random.default_rng(seed)
     k, e = _camera(size)
-    with h5py.File(path, "w") as f:
+    with h5py.File(path, "w", libver="latest") as f:  # as the C++ writer: checksummed
         f.attrs["format_version"] = np.int32(2)
         f.attrs["task_id"] = task
         f.attrs["camera_names"] = ["front"]

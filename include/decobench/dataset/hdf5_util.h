@@ -51,16 +51,25 @@ class QuietErrors {
   void* data_ = nullptr;
 };
 
+// Keeps HDF5 from closing itself at process exit; call first thing in main(), before any other
+// HDF5 call. Every file is closed by its owner before exit anyway; but after reading a corrupt
+// file HDF5 1.10.8 keeps internal objects it cannot release, and its exit-time close prints
+// "HDF5: infinite loop closing library" and a line of names, which reads like a crash.
+void SkipLibraryCloseAtExit();
+
 // The innermost messages of the current HDF5 error stack ("" when empty), then clears it.
 std::string TakeErrorStack();
 
-// A dataset error: "<file>: <hdf5 path>: <what>" (std::runtime_error).
-// Throws Error "corrupt file: global heap collection at byte N: ..." when a global heap
-// collection (the storage of variable-length strings) in `file` has an object walk that does not
-// end exactly at the collection's end. HDF5 1.10.8 loops forever on a free-space entry of size 0
-// (found by fuzz/dataset_reader_fuzzer.cc); reads the whole file once.
-void CheckGlobalHeaps(const std::string& file);
+// Checks what HDF5 1.10.8 would decode without checking, before it opens `file` (reads the whole
+// file once; fuzz/dataset_reader_fuzzer.cc found both). Throws Error when
+//  * the superblock is older than version 2: then no metadata is checksummed, and a corrupt
+//    attribute name makes HDF5 read past a heap buffer ("HDF5 superblock version N: ...");
+//  * a global heap collection (the storage of variable-length strings, never checksummed) has an
+//    object walk that does not end exactly at the collection's end: HDF5 loops forever on a
+//    free-space entry of size 0 ("corrupt file: global heap collection at byte N: ...").
+void CheckBeforeOpen(const std::string& file);
 
+// A dataset error: "<file>: <hdf5 path>: <what>" (std::runtime_error).
 class Error : public std::runtime_error {
  public:
   Error(const std::string& file, const std::string& path, const std::string& what);
@@ -82,7 +91,12 @@ struct Loc {
   std::string Child(const std::string& name) const;
 };
 
-// Creation property lists without modification times (so identical writes give identical bytes).
+// Sets what every object's creation properties share (`plist` is a file, group or dataset
+// creation list): no timestamps, so that the same content gives the same bytes, and attributes
+// always in the object header (HDF5 1.10.8's H5Ocopy crashes copying "dense" attribute storage,
+// which the latest format otherwise uses from 9 attributes on).
+void SetObjectCreationProps(hid_t plist, const std::string& file, const std::string& path);
+// Group creation properties as SetObjectCreationProps sets them.
 Handle GroupCreationProps(const Loc& loc);
 
 // Creates a child group.
@@ -139,7 +153,10 @@ std::vector<double> ReadDoubleArrayAttr(const Loc& loc, const std::string& name,
 // How a dataset is laid out on disk.
 struct Layout {
   bool chunk_rows = false;  // chunked with one row (first dimension) per chunk
-  int deflate_level = 0;    // 0 = no compression; > 0 = shuffle + deflate(level)
+  int deflate_level = 0;    // 0 = no compression; > 0 = shuffle + deflate(level); chunked only
+  // A Fletcher-32 checksum per chunk, verified on read; a dataset that is not chunked by rows is
+  // then chunked in blocks of rows up to 256 KiB (contiguous storage carries no checksum).
+  bool fletcher32 = true;
 };
 
 // Creates a dataset of shape `dims` and writes all of `data` (may be null for zero elements).
