@@ -1,4 +1,5 @@
 // Perceived versus ground-truth scene facts, and the time of planning including perception.
+// Over the main benchmark's tasks (not suites such as robustness):
 //  1. The seeded initial state of every task variation x N seeds (from 1000): the perceived facts
 //     of the first observation (with the variation's instructions in turn, for presuppositions)
 //     against the simulator's.
@@ -42,6 +43,7 @@ using Clock = std::chrono::steady_clock;
 
 struct Tally {
   int states = 0, facts = 0, agreed = 0;
+  int determinable = 0, determinable_agreed = 0;  // facts an observation can determine
   struct Category {
     int count = 0;
     std::string example;
@@ -51,15 +53,22 @@ struct Tally {
     ++states;
     facts += c.facts;
     agreed += c.agreed();
+    determinable += c.determinable_facts();
+    determinable_agreed += c.determinable_agreed();
     for (const deco::FactDisagreement& d : c.disagreements) {
       Category& cat = categories[d.category];
       if (cat.count++ == 0) cat.example = where + ": " + d.detail;
     }
   }
   std::string Markdown(const std::string& heading) const {
-    std::string out =
-        fmt::format("## {}\n\n{} states, {} facts, {} agree: **{:.2f} %**\n\n", heading, states,
-                    facts, agreed, facts ? 100.0 * agreed / facts : 0.0);
+    std::string out = fmt::format("## {}\n\n{} states, {} facts, {} agree: **{:.2f} %**", heading,
+                                  states, facts, agreed, facts ? 100.0 * agreed / facts : 0.0);
+    if (determinable < facts) {
+      out += fmt::format("; of the {} facts an observation can determine, {} agree: {:.2f} %",
+                         determinable, determinable_agreed,
+                         determinable ? 100.0 * determinable_agreed / determinable : 0.0);
+    }
+    out += "\n\n";
     if (categories.empty()) return out + "No disagreement.\n\n";
     out += "| disagreement (truth -> perceived) | count | example |\n|---|---|---|\n";
     for (const auto& [name, cat] : categories)
@@ -117,8 +126,13 @@ int main(int argc, char** argv) {
   std::map<std::string, Tally> by_kind;  // initial states by task kind
   std::vector<double> plan_ms, perceive_ms;
 
+  // The main benchmark's tasks (suites, such as the perturbed robustness variants, are not).
+  std::vector<const task::TaskSpec*> benchmark;
+  for (const std::string& id : registry.Select({"all"})) benchmark.push_back(&registry.Get(id));
+
   // 1 and 3: initial states.
-  for (const task::TaskSpec& spec : registry.tasks()) {
+  for (const task::TaskSpec* task : benchmark) {
+    const task::TaskSpec& spec = *task;
     sim::ModelPtr model = task::LoadSceneModel(spec, kAssetDir);
     task::BoundTask bound(spec, model);
     sim::Simulation sim(model);
@@ -146,7 +160,8 @@ int main(int argc, char** argv) {
           plan_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t0).count());
         }
         const deco::FactsComparison comparison =
-            deco::CompareFacts(planner_observation.facts, deco::SceneFactsFromSimulation(sim));
+            deco::CompareFacts(planner_observation.facts, deco::SceneFactsFromSimulation(sim),
+                               perception.undetermined());
         const std::string where =
             fmt::format("{}/{} seed {}", spec.id, spec.variations[v].name, seed);
         initial.Add(comparison, where);
@@ -162,7 +177,8 @@ int main(int argc, char** argv) {
   int successes = 0, ran = 0;
   policy::OracleOptions oracle;
   const eval::PolicyFactory factory = eval::MakePolicyFactory("oracle", registry, library, oracle);
-  for (const task::TaskSpec& spec : registry.tasks()) {
+  for (const task::TaskSpec* task : benchmark) {
+    const task::TaskSpec& spec = *task;
     if (spec.kind != task::TaskKind::kLongHorizon || episodes == 0) continue;
     eval::RunnerOptions options;
     eval::EpisodeRunner runner(registry, spec, library, factory, &planner, options);
@@ -189,6 +205,9 @@ int main(int argc, char** argv) {
 
   const int facts = initial.facts + after_skills.facts;
   const int agreed = initial.agreed + after_skills.agreed;
+  const int determinable = initial.determinable + after_skills.determinable;
+  const int determinable_agreed = initial.determinable_agreed + after_skills.determinable_agreed;
+  const int undetermined = facts - determinable;
   std::string report = "# Perceived versus ground-truth scene facts\n\n";
   report += fmt::format("Produced by `{}`.\n\n", command);
   report += fmt::format(
@@ -198,6 +217,17 @@ int main(int argc, char** argv) {
       "the held object, the dirt in the dustpan and the dirt total.\n\n"
       "**Overall: {} of {} facts agree, {:.2f} %** (target >= 99 %).\n\n",
       agreed, facts, facts ? 100.0 * agreed / facts : 0.0);
+  report += fmt::format(
+      "**Facts an observation can determine: {} of {} agree, {:.2f} %.** The other {} facts "
+      "({} of them agree) are the places of objects whose identity nothing observable settles "
+      "(ScenePerception::undetermined()): never seen by any camera, and presupposed by an "
+      "instruction phrase that fits several of them, e.g. \"take the item out of the top "
+      "drawer\" with the red and the blue block both out of view (one in the closed drawer, one "
+      "parked). There perception can only guess which is which, and no guess is right for "
+      "every variation.\n\n",
+      determinable_agreed, determinable,
+      determinable ? 100.0 * determinable_agreed / determinable : 0.0, undetermined,
+      agreed - determinable_agreed);
   report += initial.Markdown(fmt::format(
       "Initial states: every task variation x {} seeds (1000-{}), settled as the evaluator does",
       seeds, 999 + seeds));
@@ -219,8 +249,11 @@ int main(int argc, char** argv) {
       "observation's, not counted).\n",
       plan_ms.size(), Median(perceive_ms), Median(plan_ms));
   std::cout << report;
-  std::cout << fmt::format("Summary: agreement {:.2f} %, perception + plan median {:.2f} ms\n",
-                           facts ? 100.0 * agreed / facts : 0.0, Median(plan_ms));
+  std::cout << fmt::format(
+      "Summary: agreement {:.2f} % (determinable facts {:.2f} %), perception + plan median "
+      "{:.2f} ms\n",
+      facts ? 100.0 * agreed / facts : 0.0,
+      determinable ? 100.0 * determinable_agreed / determinable : 0.0, Median(plan_ms));
   if (!out.empty()) {
     const std::filesystem::path tmp = out.string() + ".tmp";
     {

@@ -6,10 +6,17 @@
 
 namespace decobench::deco {
 
-FactsComparison CompareFacts(const SceneFacts& perceived, const SceneFacts& truth) {
+int FactsComparison::determinable_agreed() const {
+  int disagreed = 0;
+  for (const FactDisagreement& d : disagreements) disagreed += d.determinable ? 1 : 0;
+  return determinable_facts() - disagreed;
+}
+
+FactsComparison CompareFacts(const SceneFacts& perceived, const SceneFacts& truth,
+                             const std::set<std::string>& undetermined) {
   FactsComparison out;
-  auto disagree = [&out](std::string category, std::string detail) {
-    out.disagreements.push_back({std::move(category), std::move(detail)});
+  auto disagree = [&out](std::string category, std::string detail, bool determinable = true) {
+    out.disagreements.push_back({std::move(category), std::move(detail), determinable});
   };
   std::set<std::string> drawers;
   for (const auto& [d, q] : truth.drawer_opening) drawers.insert(d);
@@ -38,8 +45,12 @@ FactsComparison CompareFacts(const SceneFacts& perceived, const SceneFacts& trut
     auto p = perceived.object_place.find(o);
     const std::string tp = t == truth.object_place.end() ? "absent" : t->second;
     const std::string pp = p == perceived.object_place.end() ? "not perceived" : p->second;
-    if (tp != pp)
-      disagree(fmt::format("place {} -> {}", tp, pp), fmt::format("{}: {} vs {}", o, tp, pp));
+    const bool determinable = undetermined.count(o) == 0;
+    if (!determinable) ++out.undetermined_facts;
+    if (tp != pp) {
+      disagree(fmt::format("place {} -> {}{}", tp, pp, determinable ? "" : " (undetermined)"),
+               fmt::format("{}: {} vs {}", o, tp, pp), determinable);
+    }
   }
   ++out.facts;
   if (truth.held_object != perceived.held_object) {

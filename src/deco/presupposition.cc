@@ -20,6 +20,14 @@ bool NounFits(const std::string& noun, const std::string& body) {
   return noun == body;               // spam, sugar
 }
 
+// The noun and its attribute: "the blue block" fits the blue block only.
+bool PhraseFits(const EntityPhrase& phrase, const std::string& body) {
+  if (!NounFits(phrase.noun, body)) return false;
+  return phrase.attribute.empty() ||
+         std::find(phrase.attribute_bodies.begin(), phrase.attribute_bodies.end(), body) !=
+             phrase.attribute_bodies.end();
+}
+
 // The places a location phrase names; "it" is the drawer mentioned last.
 std::vector<std::string> PlacesOf(const EntityPhrase& location, const std::string& last_drawer) {
   std::vector<std::string> places;
@@ -52,7 +60,8 @@ int CountOf(const EntityPhrase& phrase) {
 std::map<std::string, std::string> PresupposedPlaces(const std::string& instruction,
                                                      const std::vector<std::string>& seen,
                                                      const std::vector<std::string>& unseen,
-                                                     const std::vector<std::string>& hiding) {
+                                                     const std::vector<std::string>& hiding,
+                                                     std::set<std::string>* undetermined) {
   std::map<std::string, std::string> result;
   const InstructionParse parse = ParseInstruction(instruction);
   if (!parse.ok) return result;
@@ -101,7 +110,7 @@ std::map<std::string, std::string> PresupposedPlaces(const std::string& instruct
             return std::find(hiding.begin(), hiding.end(), w) != hiding.end();
           });
       for (auto it = from_hidden ? visible.end() : visible.begin(); it != visible.end();) {
-        if (!NounFits(phrase.noun, *it)) {
+        if (!PhraseFits(phrase, *it)) {
           ++it;
           continue;
         }
@@ -114,10 +123,19 @@ std::map<std::string, std::string> PresupposedPlaces(const std::string& instruct
       if (where.empty() && !last_drawer.empty()) where = {last_drawer};
       if (where.empty() && hiding.size() == 1) where = hiding;
       if (where.empty()) continue;
+      if (undetermined != nullptr && count > 0) {
+        const auto fits = std::count_if(remaining.begin(), remaining.end(),
+                                        [&](const auto& o) { return PhraseFits(phrase, o); });
+        if (fits > count) {
+          for (const std::string& o : remaining) {
+            if (PhraseFits(phrase, o)) undetermined->insert(o);
+          }
+        }
+      }
       int assigned = 0;
       for (auto it = remaining.begin();
            it != remaining.end() && (count == 0 || assigned < count);) {
-        if (!NounFits(phrase.noun, *it)) {
+        if (!PhraseFits(phrase, *it)) {
           ++it;
           continue;
         }

@@ -335,6 +335,7 @@ void ScenePerception::Reset(const std::string& instruction) {
   held_.clear();
   facts_ = {};
   sources_.clear();
+  undetermined_.clear();
 }
 
 std::string ScenePerception::PlaceOf(const Eigen::Vector3d& rest) const {
@@ -490,7 +491,8 @@ SceneFacts ScenePerception::Update(const policy::Observation& observation) {
         if (has && fixtures_.count(name)) hiding.push_back(place);
       }
     }
-    for (const auto& [object, place] : PresupposedPlaces(instruction_, seen, unseen, hiding)) {
+    for (const auto& [object, place] :
+         PresupposedPlaces(instruction_, seen, unseen, hiding, &undetermined_)) {
       Track& track = tracks_[object];
       track.place = place;
       track.rest = Eigen::Vector3d(0, 0, z0);  // unknown point; only the place is presupposed
@@ -502,6 +504,7 @@ SceneFacts ScenePerception::Update(const policy::Observation& observation) {
     if (!grouped.object.count(object) && object != held_ && track.source == FactSource::kSeen)
       track.source = FactSource::kRemembered;
   }
+  for (const auto& [object, points] : grouped.object) undetermined_.erase(object);
 
   SceneFacts facts;
   facts.drawer_opening = openings_;

@@ -16,11 +16,13 @@
 #include <decobench/robot/controller.h>
 #include <decobench/task/task_spec.h>
 #include <fmt/format.h>
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 
 #include "../support/shipped.h"
 
@@ -233,6 +235,36 @@ TEST(ScenePerceptionTest, HiddenBlockIsPlacedByTheInstructionsPresupposition) {
   EXPECT_EQ(facts.object_place.at("block_a"), "drawer:middle");
   EXPECT_EQ(scene.perception.sources().at("block_a"), FactSource::kPresupposed);
   EXPECT_FALSE(facts.object_place.count("block_b"));  // parked and not presupposed
+  // "the block" with both blocks out of view: which one is in the drawer is a guess.
+  EXPECT_EQ(scene.perception.undetermined(), (std::set<std::string>{"block_a", "block_b"}));
+  // Named by its colour, it is determined.
+  scene.perception.Reset("get the red block out of the middle drawer");
+  EXPECT_EQ(scene.perception.Update(obs).object_place.at("block_a"), "drawer:middle");
+  EXPECT_TRUE(scene.perception.undetermined().empty());
+}
+
+TEST(CompareFactsTest, PlacesOfUndeterminedObjectsAreCountedApart) {
+  SceneFacts truth, perceived;
+  truth.drawer_opening = perceived.drawer_opening = {{"top", 0.0}};
+  truth.object_place = {{"block_b", "drawer:top"}, {"jello", "table"}};
+  perceived.object_place = {{"block_a", "drawer:top"}, {"jello", "table"}};
+  // Facts: the drawer, block_a, block_b, jello, the held object.
+  const FactsComparison all = CompareFacts(perceived, truth);
+  EXPECT_EQ(all.facts, 5);
+  EXPECT_EQ(all.agreed(), 3);
+  EXPECT_EQ(all.determinable_facts(), 5);
+  EXPECT_EQ(all.determinable_agreed(), 3);
+  const FactsComparison split = CompareFacts(perceived, truth, {"block_a", "block_b"});
+  EXPECT_EQ(split.facts, 5);
+  EXPECT_EQ(split.agreed(), 3);
+  EXPECT_EQ(split.undetermined_facts, 2);
+  EXPECT_EQ(split.determinable_facts(), 3);
+  EXPECT_EQ(split.determinable_agreed(), 3);
+  ASSERT_EQ(split.disagreements.size(), 2u);
+  for (const FactDisagreement& d : split.disagreements) {
+    EXPECT_FALSE(d.determinable) << d.detail;
+    EXPECT_THAT(d.category, testing::HasSubstr("(undetermined)"));
+  }
 }
 
 TEST(PresupposedPlacesTest, ObjectPhrasesReferToSeenObjectsFirstThenToHiddenOnes) {
@@ -263,9 +295,18 @@ TEST(PresupposedPlacesTest, ObjectPhrasesReferToSeenObjectsFirstThenToHiddenOnes
                   .empty());
   EXPECT_TRUE(
       PresupposedPlaces("sweep the dirt into the dustpan", {"broom"}, {}, {"cupboard"}).empty());
-  // Generic nouns presuppose any object ("the item" of the source task take_item_out_of_drawer).
-  EXPECT_EQ(PresupposedPlaces("take the item out of the bottom drawer and close it", none, blocks),
+  // Generic nouns presuppose any object ("the item" of the source task take_item_out_of_drawer);
+  // which of the unseen objects it is, is a guess: both are undetermined.
+  std::set<std::string> undetermined;
+  EXPECT_EQ(PresupposedPlaces("take the item out of the bottom drawer and close it", none, blocks,
+                              {}, &undetermined),
             (std::map<std::string, std::string>{{"block_a", "drawer:bottom"}}));
+  EXPECT_EQ(undetermined, (std::set<std::string>{"block_a", "block_b"}));
+  // Two blocks of two: no choice, nothing undetermined; the blue block: determined.
+  undetermined.clear();
+  PresupposedPlaces("take two blocks out of the top drawer", none, blocks, {}, &undetermined);
+  PresupposedPlaces("take the blue block out of the top drawer", none, blocks, {}, &undetermined);
+  EXPECT_TRUE(undetermined.empty());
   // "empty the drawer" presupposes something in it when no camera sees into it.
   const std::vector<std::string> closed = {"drawer:bottom", "drawer:middle", "drawer:top"};
   EXPECT_EQ(PresupposedPlaces("empty the middle drawer onto the chest and close it", none,

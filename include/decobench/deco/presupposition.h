@@ -4,6 +4,7 @@
 #pragma once
 
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -16,10 +17,14 @@ namespace decobench::deco {
 // destination), else at the drawer mentioned last ("open the top drawer, take the block out"),
 // else, when the scene has exactly one place that could hide it (`hiding`: closed drawers, the
 // cupboard's unseen inside), there. Sweeping needs a broom: an unseen one goes to the one hiding
-// place too. Returns object → place; empty when the instruction does not parse.
+// place too. Returns object → place; empty when the instruction does not parse. When a phrase
+// fits more unseen objects than it asks for ("the item" with a red and a blue block out of view),
+// the first are chosen and all that fit are added to `undetermined` (when given): which of them
+// is where, neither the cameras nor the instruction can tell.
 std::map<std::string, std::string> PresupposedPlaces(const std::string& instruction,
                                                      const std::vector<std::string>& seen,
                                                      const std::vector<std::string>& unseen,
-                                                     const std::vector<std::string>& hiding = {});
+                                                     const std::vector<std::string>& hiding = {},
+                                                     std::set<std::string>* undetermined = nullptr);
 
 }  // namespace decobench::deco

@@ -106,6 +106,10 @@ class ScenePerception {
   const SceneFacts& facts() const { return facts_; }
   // How each object's place of the last Update was obtained.
   const std::map<std::string, FactSource>& sources() const { return sources_; }
+  // Objects whose identity the episode has not settled: never seen, and presupposed by a phrase
+  // that fits several of them ("the item" with a red and a blue block out of view), so which of
+  // them is where is a guess. An object leaves the set when a camera sees it.
+  const std::set<std::string>& undetermined() const { return undetermined_; }
   // The fixtures localised so far (e.g. "chest" → its pose).
   const std::map<std::string, PlanarPose>& fixtures() const { return fixtures_; }
   const SegmentationLabels& labels() const { return labels_; }
@@ -132,6 +136,7 @@ class ScenePerception {
   Eigen::Vector3d held_offset_ = Eigen::Vector3d::Zero();  // resting point in the TCP frame
   SceneFacts facts_;
   std::map<std::string, FactSource> sources_;
+  std::set<std::string> undetermined_;
 };
 
 // The facts of one observation alone (no memory, no presupposition): objects it does not show
