@@ -193,7 +193,7 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
       exit_code = 0;
       return;
     }
-    eval::ResolveEvalTasks(registry, o.tasks);  // a bad --tasks fails before anything is written
+    registry.Select(o.tasks, "--tasks");  // a bad --tasks fails before anything is written
     o.created_by = Reproduce(*args, *cmd);
     if (o.runner.closed_loop && cmd->count("--replan") == 0) {
       o.runner.max_replans = kClosedLoopDefaultReplans;

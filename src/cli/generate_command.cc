@@ -2,11 +2,11 @@
 #include <decobench/cli/generate_command.h>
 #include <decobench/cli/options_config.h>
 #include <decobench/config.h>
-#include <decobench/provenance/output_lock.h>
 #include <decobench/dataset/dataset_writer.h>
+#include <decobench/debug_switches.h>
 #include <decobench/demo/generator.h>
 #include <decobench/parallel/worker_pool.h>
-
+#include <decobench/provenance/output_lock.h>
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -117,8 +117,7 @@ std::vector<WorkerFailure> MakeJobs(const GenerateArgs& args, const task::TaskRe
   // Worker state, made after the fork: each process has its own GL context and writer.
   std::optional<demo::DemoGenerator> gen;
   std::optional<dataset::DatasetWriter> own_writer;
-  std::optional<int> crash_after;  // fault injection for the tests
-  if (const char* v = std::getenv("DECOBENCH_GENERATE_CRASH_AFTER")) crash_after = std::atoi(v);
+  const std::optional<int> crash_after = debug::GenerateCrashAfter();  // fault injection (tests)
   parallel::WorkerBody body;
   body.setup = [&] {
     if (lock) lock->CloseInChild();  // the folder's lock ends with the parent, not a worker
@@ -280,41 +279,9 @@ int RunDatasets(const GenerateArgs& args, const task::TaskRegistry& registry,
 
 }  // namespace
 
-std::vector<std::string> ResolveTasks(const std::vector<std::string>& names,
-                                      const std::vector<std::string>& known_ids,
-                                      const std::vector<std::string>& known_kinds) {
-  std::vector<std::string> out;
-  for (const std::string& name : names) {
-    bool matched = false;
-    for (size_t i = 0; i < known_ids.size(); ++i) {
-      // "all" is the main benchmark: a suite's tasks (their "kind" is the suite's name) are
-      // selected by id or by the suite's name.
-      const bool main = known_kinds[i] == "atomic" || known_kinds[i] == "source" ||
-                        known_kinds[i] == "long_horizon";
-      if (name == known_ids[i] || (name == "all" && main) || name == known_kinds[i]) {
-        out.push_back(known_ids[i]);
-        matched = true;
-      }
-    }
-    if (!matched) {
-      std::string known;
-      for (const auto& id : known_ids) known += " " + id;
-      throw std::invalid_argument(fmt::format(
-          "--task '{}': no such task or kind (kinds: all atomic source long_horizon; tasks:{})",
-          name, known));
-    }
-  }
-  return out;
-}
-
 int RunGenerate(const GenerateArgs& args) {
   task::TaskRegistry registry = LoadRegistry(args);
-  std::vector<std::string> ids, kinds;
-  for (const auto& t : registry.tasks()) {
-    ids.push_back(t.id);
-    kinds.push_back(t.suite.empty() ? task::TaskKindName(t.kind) : t.suite);
-  }
-  std::vector<std::string> selected = ResolveTasks(args.tasks, ids, kinds);
+  std::vector<std::string> selected = registry.Select(args.tasks, "--task");
   demo::ParseImageMode(args.images);  // fail before any work on a bad value
   parallel::ResolveWorkers(args.workers, 1);
   return args.check ? RunCheck(args, registry, selected) : RunDatasets(args, registry, selected);

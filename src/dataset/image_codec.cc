@@ -1,12 +1,10 @@
 #include <decobench/dataset/image_codec.h>
-#include <dlfcn.h>
 #include <fmt/format.h>
 #include <zlib.h>
 
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
-#include <type_traits>
 
 namespace decobench::dataset {
 
@@ -31,40 +29,6 @@ float DecodeDepth(std::uint16_t value, double far) {
 }
 
 namespace {
-
-// zlib, bound at run time: the dataset room's link line (CMakeLists.txt) names HDF5 but not zlib,
-// and with --as-needed a direct reference would not link. libz.so.1 is always loaded here, as a
-// dependency of libhdf5 (whose deflate filter uses it).
-struct Zlib {
-  decltype(&::deflateInit_) deflateInit_ = nullptr;
-  decltype(&::deflateReset) deflateReset = nullptr;
-  decltype(&::deflate) deflate = nullptr;
-  decltype(&::deflateEnd) deflateEnd = nullptr;
-  decltype(&::deflateBound) deflateBound = nullptr;
-  decltype(&::uncompress) uncompress = nullptr;
-
-  static const Zlib& Get() {
-    static const Zlib zlib = [] {
-      Zlib z;
-      void* lib = dlopen("libz.so.1", RTLD_NOW | RTLD_GLOBAL);
-      if (lib == nullptr) {
-        throw std::runtime_error(fmt::format("cannot load zlib (libz.so.1): {}", dlerror()));
-      }
-      auto bind = [lib](auto& fn, const char* name) {
-        fn = reinterpret_cast<std::remove_reference_t<decltype(fn)>>(dlsym(lib, name));
-        if (fn == nullptr) throw std::runtime_error(fmt::format("zlib has no {}", name));
-      };
-      bind(z.deflateInit_, "deflateInit_");
-      bind(z.deflateReset, "deflateReset");
-      bind(z.deflate, "deflate");
-      bind(z.deflateEnd, "deflateEnd");
-      bind(z.deflateBound, "deflateBound");
-      bind(z.uncompress, "uncompress");
-      return z;
-    }();
-    return zlib;
-  }
-};
 
 // HDF5's shuffle filter: byte j of element i goes to position j * n + i. One pass over the
 // elements (the 2- and 4-byte cases are the depth and mask images).
@@ -122,8 +86,7 @@ void DecodeChunk(const std::vector<std::uint8_t>& chunk, int level, std::size_t 
   if (level > 0) {
     plain.resize(bytes);
     uLongf size = bytes;
-    if (Zlib::Get().uncompress(plain.data(), &size, chunk.data(), chunk.size()) != Z_OK ||
-        size != bytes) {
+    if (::uncompress(plain.data(), &size, chunk.data(), chunk.size()) != Z_OK || size != bytes) {
       throw std::runtime_error(fmt::format("{}: corrupt compressed chunk", what));
     }
     shuffled = plain.data();
@@ -143,22 +106,21 @@ void DecodeChunk(const std::vector<std::uint8_t>& chunk, int level, std::size_t 
 // Same parameters as compress2 (zlib format, 32 KiB window, memLevel 8), hence the same bytes
 // HDF5's deflate filter writes.
 struct ImageEncoder::Deflater {
-  const Zlib& z = Zlib::Get();
   z_stream stream{};
   explicit Deflater(int level) {
-    if (z.deflateInit_(&stream, level, ZLIB_VERSION, static_cast<int>(sizeof(z_stream))) != Z_OK) {
+    if (deflateInit(&stream, level) != Z_OK) {
       throw std::runtime_error("deflateInit failed");
     }
   }
-  ~Deflater() { z.deflateEnd(&stream); }
+  ~Deflater() { ::deflateEnd(&stream); }
   void Deflate(const std::uint8_t* in, std::size_t bytes, std::vector<std::uint8_t>& out) {
-    z.deflateReset(&stream);
-    out.resize(z.deflateBound(&stream, bytes));
+    ::deflateReset(&stream);
+    out.resize(::deflateBound(&stream, bytes));
     stream.next_in = const_cast<Bytef*>(in);
     stream.avail_in = static_cast<uInt>(bytes);
     stream.next_out = out.data();
     stream.avail_out = static_cast<uInt>(out.size());
-    if (z.deflate(&stream, Z_FINISH) != Z_STREAM_END) throw std::runtime_error("deflate failed");
+    if (::deflate(&stream, Z_FINISH) != Z_STREAM_END) throw std::runtime_error("deflate failed");
     out.resize(stream.total_out);
   }
 };

@@ -23,40 +23,6 @@ extern char** environ;
 
 namespace decobench::eval {
 
-std::vector<std::string> ResolveEvalTasks(const task::TaskRegistry& registry,
-                                          const std::vector<std::string>& names) {
-  std::vector<std::string> ids;
-  auto add = [&](const std::string& id) {
-    if (std::find(ids.begin(), ids.end(), id) == ids.end()) ids.push_back(id);
-  };
-  std::set<std::string> suites;
-  for (const task::TaskSpec& spec : registry.tasks()) {
-    if (!spec.suite.empty()) suites.insert(spec.suite);
-  }
-  for (const std::string& name : names) {
-    bool group = false;
-    for (const task::TaskSpec& spec : registry.tasks()) {
-      // A kind selects the main benchmark's tasks of that kind; a suite name, the suite's tasks.
-      const bool in_kind = spec.suite.empty() && name == task::TaskKindName(spec.kind);
-      if (in_kind || (!spec.suite.empty() && name == spec.suite)) {
-        add(spec.id);
-        group = true;
-      }
-    }
-    if (group) continue;
-    if (registry.Find(name) == nullptr) {
-      std::string known;
-      for (const std::string& s : suites) known += ", " + s;
-      throw std::invalid_argument(fmt::format(
-          "--tasks: '{}' is neither a task id, a kind (atomic, source, long_horizon) nor a "
-          "suite{}; `decobench tasks` lists the ids",
-          name, known.empty() ? "" : " (" + known.substr(2) + ")"));
-    }
-    add(name);
-  }
-  return ids;
-}
-
 PolicyFactory MakePolicyFactory(const std::string& name, const task::TaskRegistry& registry,
                                 const deco::InstructionLibrary& library,
                                 const policy::OracleOptions& oracle) {
@@ -261,7 +227,7 @@ EvalSummary RunEvaluation(const task::TaskRegistry& registry, const EvalOptions&
   const std::filesystem::path folder =
       options.log.has_parent_path() ? options.log.parent_path() : std::filesystem::path(".");
   provenance::OutputLock lock(folder, "decobench eval");
-  const std::vector<std::string> tasks = ResolveEvalTasks(registry, options.tasks);
+  const std::vector<std::string> tasks = registry.Select(options.tasks, "--tasks");
   const deco::InstructionLibrary library = deco::LibraryFromRegistry(registry);
   policy::OracleOptions oracle;
   oracle.executor = options.runner.executor;

@@ -1,3 +1,4 @@
+#include <decobench/debug_switches.h>
 #include <decobench/learn/learned_policy.h>
 #include <decobench/render/png_io.h>
 #include <decobench/robot/kinematics.h>
@@ -83,11 +84,11 @@ std::optional<Pose> ReachablePrediction(const PoseTarget& target,
   robot::IkOptions ik;  // as strict as the executor's goal solve
   ik.position_tolerance = 1e-3;
   ik.rotation_tolerance = 1e-2;
-  const bool debug = std::getenv("DECOBENCH_LEARN_DEBUG") != nullptr;
+  const bool verbose = debug::LearnDebug();
   std::optional<Pose> first;
   auto reachable = [&](const Pose& p, int r, const std::string& what) {
     const bool ok = kinematics.Solve(p, q0, ik).ok();
-    if (debug) {
+    if (verbose) {
       fmt::print(stderr, "reach check #{} ({}): {} -> {}\n", r, what, p.ToString(),
                  ok ? "reachable" : "unreachable");
     }
@@ -137,7 +138,7 @@ void LearnedPolicy::ResetEpisode() {
 void LearnedPolicy::ResetSkill(const std::string& instruction) {
   instruction_ = instruction;
   match_ = index_.Find(instruction);
-  if (std::getenv("DECOBENCH_LEARN_DEBUG") && match_.skill >= 0) {
+  if (debug::LearnDebug() && match_.skill >= 0) {
     const SkillModel& s = model_->skills[match_.skill];
     fmt::print(stderr, "skill '{}' -> {}/{} ({} steps; nearest '{}', score {:.2f})\n", instruction,
                s.dataset, s.variation_name, s.steps.size(), match_.nearest, match_.score);
@@ -170,7 +171,7 @@ policy::PolicyReply LearnedPolicy::Act(const policy::Observation& observation) {
     ++step_;
     return reply;
   }
-  if (const char* dir = std::getenv("DECOBENCH_LEARN_FRAMES")) {
+  if (const std::string& dir = debug::LearnFramesDir(); !dir.empty()) {
     // Debugging aid: the first camera's image before every action.
     static int frame_counter = 0;
     const render::CameraFrame& c = observation.cameras.front();
@@ -216,7 +217,7 @@ policy::PolicyReply LearnedPolicy::Act(const policy::Observation& observation) {
   }
   reply.action.goal_pose = *goal;
   last_goal_ = *goal;
-  if (std::getenv("DECOBENCH_LEARN_DEBUG")) {
+  if (debug::LearnDebug()) {
     if (const SegmentMatcher* key = step.action.KeyReference()) {
       double d = 0.0;
       const int b = key->Best(segments, &d);

@@ -1,4 +1,5 @@
 #include <decobench/dataset/dataset_reader.h>
+#include <decobench/debug_switches.h>
 #include <decobench/learn/trainer.h>
 #include <fmt/format.h>
 
@@ -719,7 +720,7 @@ SkillModel FitSkill(const std::vector<const Demo*>& demos, const TrainOptions& o
       if (leading) score = std::max(score, 1.0 + 2e-6);
       if (score > worst_score) worst_score = score, worst = static_cast<int>(j);
     }
-    if (std::getenv("DECOBENCH_LEARN_DEBUG")) {
+    if (debug::LearnDebug()) {
       std::string line = fmt::format("{}/{}:", skill.dataset, skill.variation_name);
       for (size_t j = 0, f = 0; j < steps; ++j) {
         if (!keep[j]) continue;

@@ -1,7 +1,6 @@
 // Strict loading of task files and the task registry.
 #include <decobench/config.h>
 #include <decobench/task/task_spec.h>
-
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -9,6 +8,7 @@
 #include <map>
 #include <numbers>
 #include <set>
+#include <stdexcept>
 #include <unordered_map>
 
 namespace decobench::task {
@@ -666,6 +666,43 @@ const TaskSpec& TaskRegistry::Get(const std::string& id) const {
                       fmt::format("no task '{}'{}; known tasks: {}", id,
                                   hint.empty() ? "" : fmt::format(" (did you mean '{}'?)", hint),
                                   JoinNames(ids, 100)));
+}
+
+std::vector<std::string> TaskRegistry::Select(const std::vector<std::string>& names,
+                                              const std::string& option) const {
+  std::vector<std::string> ids;
+  auto add = [&ids](const std::string& id) {
+    if (std::find(ids.begin(), ids.end(), id) == ids.end()) ids.push_back(id);
+  };
+  std::set<std::string> suites;
+  for (const TaskSpec& spec : tasks_) {
+    if (!spec.suite.empty()) suites.insert(spec.suite);
+  }
+  for (const std::string& name : names) {
+    if (Find(name) != nullptr) {
+      add(name);
+      continue;
+    }
+    bool group = false;
+    for (const TaskSpec& spec : tasks_) {
+      const bool main = spec.suite.empty();
+      if ((main && (name == "all" || name == TaskKindName(spec.kind))) ||
+          (!main && name == spec.suite)) {
+        add(spec.id);
+        group = true;
+      }
+    }
+    if (group) continue;
+    std::vector<std::string> known;
+    for (const TaskSpec& spec : tasks_) known.push_back(spec.id);
+    const std::string hint = ClosestMatch(name, known);
+    throw std::invalid_argument(fmt::format(
+        "{}: '{}' is neither a task id{}, a kind (atomic, source, long_horizon, all) nor a "
+        "suite{}; `decobench tasks` lists the ids",
+        option, name, hint.empty() ? "" : fmt::format(" (did you mean '{}'?)", hint),
+        suites.empty() ? "" : " (" + JoinNames({suites.begin(), suites.end()}, 20) + ")"));
+  }
+  return ids;
 }
 
 std::vector<AtomicStep> TaskRegistry::Steps(const TaskSpec& spec, int v) const {

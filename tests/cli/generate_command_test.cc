@@ -43,18 +43,6 @@ std::string ReadBytes(const fs::path& p) {
 // Low-dimensional episodes are enough to see the simulation, and fast.
 const char* kArgs = "generate --task open_drawer --images none --seed 5 ";
 
-TEST(ResolveTasksTest, AllIsTheMainBenchmarkAndASuiteIsSelectedByName) {
-  const std::vector<std::string> ids = {"open_drawer", "put_in_and_close", "pushed"};
-  const std::vector<std::string> kinds = {"atomic", "long_horizon", "robustness"};
-  EXPECT_EQ(ResolveTasks({"all"}, ids, kinds),
-            (std::vector<std::string>{"open_drawer", "put_in_and_close"}));
-  EXPECT_EQ(ResolveTasks({"long_horizon"}, ids, kinds),
-            (std::vector<std::string>{"put_in_and_close"}));
-  EXPECT_EQ(ResolveTasks({"robustness"}, ids, kinds), (std::vector<std::string>{"pushed"}));
-  EXPECT_EQ(ResolveTasks({"pushed"}, ids, kinds), (std::vector<std::string>{"pushed"}));
-  EXPECT_THROW(ResolveTasks({"robust"}, ids, kinds), std::invalid_argument);
-}
-
 TEST(GenerateWorkersTest, EpisodesAreIdenticalWhateverTheNumberOfWorkers) {
   const fs::path one = FreshDir("one"), two = FreshDir("two");
   CliRun a = Decobench(std::string(kArgs) + "--episodes 3 --workers 1 --out " + one.string());

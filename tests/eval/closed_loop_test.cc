@@ -129,14 +129,14 @@ TEST(ClosedLoopTest, AnUnknownPerturbationJointFailsWhenTheRegistryLoads) {
 }
 
 TEST(ClosedLoopTest, TheRobustnessSuiteIsSelectedByNameAndKindsLeaveItOut) {
-  const std::vector<std::string> suite = ResolveEvalTasks(Registry(), {"robustness"});
+  const std::vector<std::string> suite = Registry().Select({"robustness"});
   EXPECT_GE(suite.size(), 8u);
   for (const std::string& id : suite) EXPECT_EQ(Registry().Get(id).suite, "robustness");
-  for (const std::string& id : ResolveEvalTasks(Registry(), {"long_horizon"})) {
+  for (const std::string& id : Registry().Select({"long_horizon"})) {
     EXPECT_EQ(Registry().Get(id).suite, "") << id;
   }
   try {
-    ResolveEvalTasks(Registry(), {"robustnes"});
+    Registry().Select({"robustnes"});
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_THAT(e.what(), HasSubstr("(robustness)"));

@@ -140,8 +140,8 @@ TEST(EvaluatorTest, WorkersAndResumeGiveTheSameRecords) {
 }
 
 TEST(EvaluatorTest, UnknownTaskPolicyAndPlannerAreClearErrors) {
-  EXPECT_THROW(ResolveEvalTasks(Registry(), {"no_such_task"}), std::invalid_argument);
-  EXPECT_EQ(ResolveEvalTasks(Registry(), {"atomic"}).size(), 10u);
+  EXPECT_THROW(Registry().Select({"no_such_task"}), std::invalid_argument);
+  EXPECT_EQ(Registry().Select({"atomic"}).size(), 10u);
   const deco::InstructionLibrary library = deco::LibraryFromRegistry(Registry());
   EXPECT_THROW(MakePolicyFactory("nope", Registry(), library), std::invalid_argument);
   EXPECT_THROW(MakePlanner("nope"), std::invalid_argument);

@@ -3,15 +3,15 @@
 // scene. The tests loop over the registry, so a new task file is tested the day it is added.
 #include <decobench/config.h>
 #include <decobench/task/task_spec.h>
-
-#include "../support/shipped.h"
-
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <set>
+
+#include "../support/shipped.h"
 
 namespace decobench::task {
 namespace {
@@ -51,6 +51,34 @@ TEST(ShippedTasksTest, IdsAreUniqueAndMatchFileAndKindFolder) {
     // tasks/<kind>/ for the main benchmark, tasks/<suite>/ for a suite's tasks.
     const std::string folder = spec.suite.empty() ? TaskKindName(spec.kind) : spec.suite;
     EXPECT_EQ(spec.file.parent_path().filename().string(), folder) << spec.id;
+  }
+}
+
+TEST(ShippedTasksTest, SelectExpandsIdsKindsAllAndSuitesOnceEach) {
+  const TaskRegistry& registry = Registry();
+  std::vector<std::string> main, long_horizon, suite;
+  for (const TaskSpec& spec : registry.tasks()) {
+    (spec.suite.empty() ? main : suite).push_back(spec.id);
+    if (spec.suite.empty() && spec.kind == TaskKind::kLongHorizon) long_horizon.push_back(spec.id);
+  }
+  ASSERT_FALSE(suite.empty());
+  EXPECT_EQ(registry.Select({"all"}), main);  // the main benchmark: no suite's task
+  EXPECT_EQ(registry.Select({"long_horizon"}), long_horizon);
+  EXPECT_EQ(registry.Select({"robustness"}), suite);
+  EXPECT_EQ(registry.Select({suite.front()}), (std::vector<std::string>{suite.front()}));
+  // In the order given, each task once.
+  EXPECT_EQ(registry.Select({"close_drawer", "open_drawer", "close_drawer"}),
+            (std::vector<std::string>{"close_drawer", "open_drawer"}));
+  const std::vector<std::string> atomic = registry.Select({"open_drawer", "atomic"});
+  EXPECT_EQ(atomic.front(), "open_drawer");
+  EXPECT_EQ(std::count(atomic.begin(), atomic.end(), "open_drawer"), 1);
+  try {
+    registry.Select({"open_drawr"}, "--task");
+    FAIL() << "an unknown name was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), testing::HasSubstr("--task: 'open_drawr' is neither a task id (did you "
+                                             "mean 'open_drawer'?)"));
+    EXPECT_THAT(e.what(), testing::HasSubstr("(robustness)"));
   }
 }
 

@@ -35,13 +35,6 @@ struct GenerateArgs {
   std::string provenance;
 };
 
-// Expands task ids, kind names and suite names (`known_kinds[i]` is task i's kind, or its suite
-// for a suite's task) into registry task ids; "all" is every task of the main benchmark. Throws
-// std::invalid_argument for an unknown name, listing the known ones.
-std::vector<std::string> ResolveTasks(const std::vector<std::string>& names,
-                                      const std::vector<std::string>& known_ids,
-                                      const std::vector<std::string>& known_kinds);
-
 // Generates demonstrations (or checks success rates); returns the process exit code: non-zero
 // when a worker process crashed (its finished episodes are kept and merged, the rest are listed).
 //

@@ -74,11 +74,6 @@ struct EvalSummary {
   std::vector<std::filesystem::path> tables;  // written files
 };
 
-// Expands task ids and kinds into task ids in registry order; throws std::invalid_argument
-// naming an unknown entry and listing the kinds.
-std::vector<std::string> ResolveEvalTasks(const task::TaskRegistry& registry,
-                                          const std::vector<std::string>& names);
-
 // The kind of a policy spec: "learned" for "learned:MODEL", the spec itself when it has no ':'.
 std::string PolicyLabel(const std::string& policy);
 

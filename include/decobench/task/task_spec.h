@@ -287,6 +287,13 @@ class TaskRegistry {
   const TaskSpec& Get(const std::string& id) const;
   // The task with this id or nullptr.
   const TaskSpec* Find(const std::string& id) const;
+  // Expands the names a user gives (`option` names the option in errors, e.g. "--tasks") into
+  // task ids, each once, in the order given: a task id; a kind (atomic, source, long_horizon)
+  // or "all", the main benchmark's tasks of that kind or every one (suites' tasks excluded); a
+  // suite's name, its tasks. Throws std::invalid_argument for an unknown name, with the closest
+  // id and the kinds and suites.
+  std::vector<std::string> Select(const std::vector<std::string>& names,
+                                  const std::string& option = "--tasks") const;
   // The atomic steps of variation v of a source or long-horizon task (empty for atomic tasks).
   std::vector<AtomicStep> Steps(const TaskSpec& spec, int v) const;
   // Every loaded task, in load order.
