@@ -22,7 +22,6 @@ using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
 const task::TaskRegistry& Registry() { return test::ShippedRegistry(); }
-const deco::InstructionLibrary& Library() { return test::ShippedLibrary(); }
 
 EpisodeRecord RunOracle(const task::TaskRegistry& registry, const std::string& task,
                         bool closed_loop, int episode = 0) {
