@@ -1,6 +1,7 @@
 #include <decobench/deco/symbolic_planner.h>
 #include <decobench/deco/vlm_planner.h>
 #include <decobench/demo/generator.h>
+#include <decobench/eval/analysis.h>
 #include <decobench/eval/evaluator.h>
 #include <decobench/learn/learned_policy.h>
 #include <decobench/parallel/worker_pool.h>
@@ -104,6 +105,8 @@ std::vector<std::filesystem::path> WriteEvalTables(const task::TaskRegistry& reg
     file += "_" + table.name;
     WriteTables(aggregation, options, file);
     for (const char* ext : {".md", ".csv", ".tex", ".svg"}) written.push_back(file.string() + ext);
+    // Next to it: failures, partial progress, intervals, paired comparison (analysis.h).
+    for (const auto& f : WriteAnalysis(Analyse(shown), options, file)) written.push_back(f);
   }
   return written;
 }

@@ -1,4 +1,5 @@
 #include <decobench/eval/results.h>
+#include <decobench/eval/table_format.h>
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <sys/stat.h>
@@ -455,10 +456,7 @@ double PopulationStd(const std::vector<double>& v) {
   return std::sqrt(sum / v.size());
 }
 
-struct Average {
-  double mean = 0.0, std = 0.0;
-  int tasks = 0;  // tasks of `rows` the configuration has
-};
+}  // namespace
 
 // Mean of the task means over `rows`, and the std over seeds shared by all of them.
 Average AverageOver(const ConfigSummary& config, const std::vector<std::string>& rows) {
@@ -486,8 +484,6 @@ Average AverageOver(const ConfigSummary& config, const std::vector<std::string>&
   a.std = PopulationStd(per_seed);
   return a;
 }
-
-}  // namespace
 
 Aggregation Aggregate(const std::vector<EpisodeRecord>& records) {
   // Episode key -> index of its last result, or of its last record when it has no result.
@@ -557,12 +553,6 @@ std::string RowLabel(const TableOptions& options, const std::string& task) {
   return it == options.task_labels.end() ? task : it->second;
 }
 
-std::string OneLine(std::string text) {
-  std::replace(text.begin(), text.end(), '\n', ' ');
-  std::replace(text.begin(), text.end(), '\r', ' ');
-  return text;
-}
-
 // The task's summary when it has results (a task with only infrastructure failures has none).
 const TaskSummary* Find(const ConfigSummary& c, const std::string& task) {
   auto it = c.tasks.find(task);
@@ -603,73 +593,6 @@ std::string EpisodeNote(const ConfigSummary& c, const std::vector<std::string>& 
 
 std::string AverageSuffix(const Average& a, size_t rows) {
   return a.tasks == static_cast<int>(rows) ? "" : fmt::format(" ({} of {} tasks)", a.tasks, rows);
-}
-
-std::string MarkdownEscape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    if (c == '|') out += '\\';
-    out += c;
-  }
-  return out;
-}
-
-std::string CsvField(const std::string& text) {
-  if (text.find_first_of(",\"\n\r") == std::string::npos) return text;
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
-}
-
-std::string LatexEscape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-      case '%':
-      case '$':
-      case '#':
-      case '_':
-      case '{':
-      case '}':
-        out += '\\';
-        out += c;
-        break;
-      case '~':
-        out += "\\textasciitilde{}";
-        break;
-      case '^':
-        out += "\\textasciicircum{}";
-        break;
-      case '\\':
-        out += "\\textbackslash{}";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
-void WriteFileAtomically(const std::filesystem::path& path, const std::string& text) {
-  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-  std::filesystem::path temp = path;
-  temp += ".tmp";
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(fmt::format("cannot write {}", temp.string()));
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error(fmt::format("cannot write {}", temp.string()));
-  }
-  std::error_code ec;
-  std::filesystem::rename(temp, path, ec);
-  if (ec)
-    throw std::runtime_error(
-        fmt::format("cannot rename {} to {}: {}", temp.string(), path.string(), ec.message()));
 }
 
 }  // namespace

@@ -214,6 +214,15 @@ struct Aggregation {
 // TaskSummary::infrastructure and not in the rates.
 Aggregation Aggregate(const std::vector<EpisodeRecord>& records);
 
+// The average row of a configuration over some tasks.
+struct Average {
+  double mean = 0.0, std = 0.0;
+  int tasks = 0;  // tasks of `rows` the configuration has
+};
+// Mean of the task means over `rows` (tasks without a result left out), and the population std
+// over the seeds every one of them has of the per-seed average.
+Average AverageOver(const ConfigSummary& config, const std::vector<std::string>& rows);
+
 struct TableOptions {
   std::string title;       // e.g. "Table II: long-horizon tasks"
   std::string created_by;  // the command that produced the table, stated in every file
@@ -224,6 +233,12 @@ struct TableOptions {
   // average row over the paper's tasks alone follows the average (comparable with the paper).
   std::set<std::string> non_paper_tasks;
 };
+
+// The rows that are the paper's tasks (for a second average row); empty when every row is.
+std::vector<std::string> PaperRows(const std::vector<std::string>& rows,
+                                   const TableOptions& options);
+// "Average (the paper's N tasks)".
+std::string PaperAverageLabel(const std::vector<std::string>& paper_rows);
 
 // The tables: rows = tasks plus an "Average" row, columns = configurations (policy alone,
 // policy + DeCo). Cells "mean ± std" with two decimals; "–" where a configuration lacks a task.
