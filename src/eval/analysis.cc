@@ -171,9 +171,8 @@ std::vector<std::pair<std::string, std::vector<std::string>>> AverageRows(
 
 std::string BootstrapText(const BootstrapOptions& b) {
   return fmt::format(
-      "percentile bootstrap {:g} % interval of the mean over tasks of their success rate: {} "
-      "resamples, each drawing every task's episodes with replacement from that task alone, "
-      "std::mt19937_64 seeded {}",
+      "percentile bootstrap {:g} % interval ({} resamples, each drawing every task's episodes "
+      "with replacement from that task alone; std::mt19937_64 seeded {})",
       100 * b.level, b.resamples, b.seed);
 }
 
@@ -374,7 +373,7 @@ std::string AnalysisMarkdown(const Analysis& analysis, const TableOptions& optio
   out += fmt::format(
       "\n## Intervals\n\nPer task: the 95 % Wilson score interval of the success rate over all "
       "its episodes (seeds pooled), next to the paper's mean ± std over seeds. Average: the mean "
-      "over tasks of their pooled success rate with a {}. All in %.\n",
+      "over tasks of their pooled success rate, with a {}. All in %.\n",
       BootstrapText(bootstrap));
   for (const ConfigAnalysis* c : shown) {
     out += fmt::format(
