@@ -60,7 +60,6 @@ std::vector<std::filesystem::path> WriteEvalTables(const task::TaskRegistry& reg
                                                    const std::vector<EpisodeRecord>& records,
                                                    const std::filesystem::path& stem,
                                                    const std::string& created_by) {
-  const Aggregation aggregation = Aggregate(records);
   std::vector<std::filesystem::path> written;
   const std::pair<task::TaskKind, const char*> tables[] = {
       {task::TaskKind::kLongHorizon, "Table II: long-horizon tasks (success %, mean ± std over seeds)"},
@@ -103,7 +102,8 @@ std::vector<std::filesystem::path> WriteEvalTables(const task::TaskRegistry& reg
     options.created_by = ProducedBy(shown, created_by);
     std::filesystem::path file = stem;
     file += "_" + table.name;
-    WriteTables(aggregation, options, file);
+    // Columns: the configurations that ran this table's tasks (a log may hold other runs too).
+    WriteTables(Aggregate(shown), options, file);
     for (const char* ext : {".md", ".csv", ".tex", ".svg"}) written.push_back(file.string() + ext);
     // Next to it: failures, partial progress, intervals, paired comparison (analysis.h).
     for (const auto& f : WriteAnalysis(Analyse(shown), options, file)) written.push_back(f);
