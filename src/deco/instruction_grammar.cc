@@ -16,28 +16,29 @@ namespace {
 // the lexicon cannot place is an unknown word.
 const std::set<std::string>& FunctionWords() {
   static const std::set<std::string> words = {
-      "the",        "a",       "an",      "one",       "ones",      "both",     "all",
-      "two",        "three",   "each",    "every",     "another",   "its",      "their",
-      "this",       "that",    "these",   "those",     "some",      "other",    "second",
-      "first",      "2",       "3",       "remaining", "rest",      "same",     "it",
-      "them",       "they",    "of",      "in",        "into",      "inside",   "within",
-      "onto",       "on",      "upon",    "at",        "to",        "towards",  "toward",
-      "from",       "off",     "out",     "back",      "with",      "using",    "use",
-      "as",         "which",   "is",      "are",       "be",        "lies",     "sits",
-      "stands",     "open",    "opened",  "closed",    "shut",      "empty",    "drawer",
-      "drawers",    "handle",  "'s",      "pieces",    "positions", "position", "places",
-      "locations",  "spots",   "between", "next",      "beside",    "besides",  "alongside",
-      "near",       "there",   "here",    "after",     "before",    "once",     "when",
-      "by",         "you",     "could",   "can",       "would",     "will",     "mind",
-      "i",          "id",      "like",    "want",      "need",      "make",     "sure",
-      "no",         "dont",    "do",      "not",       "without",   "should",   "must",
-      "needs",      "has",     "have",    "for",       "me",        "way",      "time",
-      "stays",      "stay",    "remain",  "remains",   "left",      "done",     "finished",
-      "strawberry", "whole",   "entire",  "if",        "possible",  "thanks",   "thank",
-      "leaving",    "keeping", "top",     "lets",      "let",       "us",       "go",
-      "goes",       "belongs", "belong",  "am",        "were",      "was",      "so",
-      "instead",    "except",  "apart",   "third",     "where",     "starting", "beginning",
-      "rid"};
+      "the",        "a",         "an",       "one",       "ones",         "both",     "all",
+      "two",        "three",     "each",     "every",     "another",      "its",      "their",
+      "this",       "that",      "these",    "those",     "some",         "other",    "second",
+      "first",      "2",         "3",        "remaining", "rest",         "same",     "it",
+      "them",       "they",      "of",       "in",        "into",         "inside",   "within",
+      "onto",       "on",        "upon",     "at",        "to",           "towards",  "toward",
+      "from",       "off",       "out",      "back",      "with",         "using",    "use",
+      "as",         "which",     "is",       "are",       "be",           "lies",     "sits",
+      "stands",     "open",      "opened",   "closed",    "shut",         "empty",    "drawer",
+      "drawers",    "handle",    "'s",       "pieces",    "positions",    "position", "places",
+      "locations",  "spots",     "between",  "next",      "beside",       "besides",  "alongside",
+      "near",       "there",     "here",     "after",     "before",       "once",     "when",
+      "by",         "you",       "could",    "can",       "would",        "will",     "mind",
+      "i",          "id",        "like",     "want",      "need",         "make",     "sure",
+      "no",         "dont",      "do",       "not",       "without",      "should",   "must",
+      "needs",      "has",       "have",     "for",       "me",           "way",      "time",
+      "stays",      "stay",      "remain",   "remains",   "left",         "done",     "finished",
+      "strawberry", "whole",     "entire",   "if",        "possible",     "thanks",   "thank",
+      "leaving",    "keeping",   "top",      "lets",      "let",          "us",       "go",
+      "goes",       "belongs",   "belong",   "am",        "were",         "was",      "so",
+      "instead",    "except",    "apart",    "third",     "where",        "starting", "beginning",
+      "rid",        "different", "separate", "distinct",  "respectively", "twice",    "thrice",
+      "times",      "repeat",    "more",     "excluding", "than",         "single"};
   return words;
 }
 
@@ -94,6 +95,12 @@ class Parser {
         if (!IsVerbAt(pos_)) Fail("expected a verb after 'use ... to'");
       }
       ClauseParse clause;
+      if (RepeatClause(clause)) {  // "do it again", "repeat that"
+        if (negated) Fail("'not' before a repetition");
+        clause.text = Join(tokens_, start, pos_);
+        clauses.push_back(std::move(clause));
+        continue;
+      }
       if (IsVerbAt(pos_)) {
         TakeVerb(clause);
       } else if (StartsNp(pos_)) {
@@ -236,12 +243,14 @@ class Parser {
                        AtEnd() ? message + " at the end of the instruction"
                                : fmt::format("{} at word {} '{}'", message, pos_ + 1, word)};
   }
+  bool IsKnownWord(const std::string& w) const {
+    return IsListedNonVerb(w) || lex_.Verb(w) || lex_.Object(w) || lex_.Place(w) ||
+           lex_.DrawerName(w);
+  }
   [[noreturn]] void FailUnexpected(const std::string& context) const {
     if (AtEnd()) Fail(context);
     const std::string& w = Peek();
-    const bool known =
-        IsListedNonVerb(w) || lex_.Verb(w) || lex_.Object(w) || lex_.Place(w) || lex_.DrawerName(w);
-    if (known) Fail(fmt::format("unexpected word ({})", context));
+    if (IsKnownWord(w)) Fail(fmt::format("unexpected word ({})", context));
     ParseFailure f;
     f.status = PlanStatus::kUnknownWord;
     f.word = w;
@@ -360,6 +369,134 @@ class Parser {
           PlanStatus::kUnparsable, clause.verb_word,
           fmt::format("'not {}': only 'do not open/close' can be planned", clause.verb_word)};
     }
+  }
+
+  // "twice", "thrice", "two/three times", "once more" at `at`: how often in all (0: none), with
+  // how many words it spans. A bare "once" is one time (the default).
+  std::pair<int, int> RepetitionAt(size_t at) const {
+    const std::string& w = At_(at);
+    if (w == "twice") return {2, 1};
+    if (w == "thrice") return {3, 1};
+    if ((w == "two" || w == "2" || w == "three" || w == "3") && At_(at + 1) == "times")
+      return {w == "two" || w == "2" ? 2 : 3, 2};
+    if (w == "once" && At_(at + 1) == "more") return {2, 2};
+    if (w == "once" && (At_(at + 1).empty() || At_(at + 1) == "," || At_(at + 1) == "and" ||
+                        At_(at + 1) == "then"))
+      return {1, 1};
+    return {0, 0};
+  }
+
+  // "do it again", "do that twice", "do the same again", "repeat (that)": a clause that repeats
+  // what came before. True (and `clause` filled) when one starts here.
+  bool RepeatClause(ClauseParse& clause) {
+    const size_t start = pos_;
+    size_t k = 0;
+    if (auto [n, span] = RepetitionAt(pos_); n > 1) {
+      clause.repeat = n;  // "open the drawer and shut it, two times"
+      k = span;
+    } else if (At("do")) {
+      k = 1;
+      if (At("it", 1) || At("that", 1) || At("this", 1) || At("so", 1) || At("everything", 1)) {
+        k = 2;
+      } else if (At("the", 1) && At("same", 2)) {
+        k = At("thing", 3) ? 4 : 3;
+      } else {
+        return false;
+      }
+      if (At("all", k)) ++k;  // "do it all again"
+      if (At("again", k)) {
+        clause.repeat = 2;
+        ++k;
+      } else if (auto [n, span] = RepetitionAt(pos_ + k); n > 0) {
+        clause.repeat = n;  // "do that twice": two times in all
+        k += span;
+      } else {
+        return false;
+      }
+    } else if (At("repeat")) {
+      k = 1;
+      if (At("it", 1) || At("that", 1) || At("this", 1) || At("everything", 1)) {
+        k = 2;
+      } else if (At("the", 1) && At("same", 2)) {
+        k = 3;
+      } else if (At("all", 1) && At("that", 2)) {
+        k = 3;
+      }
+      if (At("again", k)) ++k;
+      if (auto [n, span] = RepetitionAt(pos_ + k); n > 1) {
+        // "repeat it twice": two more times or two in all? The planner does not guess.
+        pos_ += k;
+        Fail("'repeat ... " + Join(tokens_, pos_, pos_ + span) +
+             "' does not say how often in all; say 'do it again' or '... twice'");
+      }
+      clause.repeat = 2;
+    } else {
+      return false;
+    }
+    Advance(k);
+    if (!AtClauseEnd()) Fail("expected the end of the clause after the repetition");
+    clause.repeat_previous = true;
+    clause.verb_word = Join(tokens_, start, pos_);
+    clause.repeat_tokens = Range(start, pos_);
+    return true;
+  }
+
+  // An exclusion after a clause's objects and places at `at`: ", not the sugar", "but (not) the
+  // red one", "and not ...", "except (for)", "apart from", "other than", "excluding". The
+  // position of the excluded phrase and of the marker's first word; {0, 0} when none.
+  std::pair<size_t, size_t> ExclusionAt(size_t at) const {
+    size_t k = at;
+    if (At_(k) == ",") ++k;
+    const size_t marker = k;
+    size_t np = 0;
+    if (At_(k) == "except") {
+      np = At_(k + 1) == "for" ? k + 2 : k + 1;
+    } else if ((At_(k) == "apart" && At_(k + 1) == "from") ||
+               (At_(k) == "other" && At_(k + 1) == "than")) {
+      np = k + 2;
+    } else if (At_(k) == "excluding") {
+      np = k + 1;
+    } else if ((At_(k) == "but" || At_(k) == "and") && At_(k + 1) == "not") {
+      np = k + 2;
+    } else if (At_(k) == "not" && k > at) {
+      np = k + 1;
+    } else if (At_(k) == "but" && NamesObjectAt(k + 1)) {
+      np = k + 1;  // "but the sugar": a clause would need its own verb
+    }
+    if (np == 0 || !StartsNp(np) || IsVerbAt(np)) return {0, 0};
+    return {np, marker};
+  }
+  // Whether the words at `k` are a short object phrase ("the red one", "the sugar") that ends the
+  // clause: "but the other one in the bottom drawer" is a clause of its own.
+  bool NamesObjectAt(size_t k) const {
+    while (At_(k) == "the" || At_(k) == "that" || At_(k) == "those" || At_(k) == "these") ++k;
+    bool named = false;
+    while (!DrawerNameAt(k) && (ObjectAt(k).has_value() || lex_.Attribute(At_(k)).has_value() ||
+                                At_(k) == "one" || At_(k) == "ones" || lex_.IsNounTail(At_(k)))) {
+      named = named || ObjectAt(k).has_value() || At_(k) == "one" || At_(k) == "ones";
+      ++k;
+    }
+    const std::string& next = At_(k);
+    return named && (next.empty() || next == "," || next == "then" || next == "and");
+  }
+
+  // Appends a parsed phrase to `into`, with the phrases coordinated in it ("the red and the blue
+  // block": two phrases).
+  static void PushPhrase(std::vector<EntityPhrase>& into, EntityPhrase np) {
+    std::vector<EntityPhrase> more = std::move(np.coordinated);
+    np.coordinated.clear();
+    into.push_back(std::move(np));
+    for (EntityPhrase& m : more) into.push_back(std::move(m));
+  }
+  // A phrase that must name one thing (a place, a tool): coordinated objects are refused.
+  EntityPhrase Single(EntityPhrase np) const {
+    if (!np.coordinated.empty()) {
+      throw ParseFailure{PlanStatus::kUnparsable, np.words,
+                         fmt::format("'{}' names several objects where one place or tool is "
+                                     "expected",
+                                     np.words)};
+    }
+    return np;
   }
 
   // A clause that starts with a noun phrase: its verb follows the subject ("the block goes in
@@ -507,12 +644,14 @@ class Parser {
   bool StartsNp(size_t at) const {
     const std::string& w = At_(at);
     if (w.empty() || w == ",") return false;
+    if (RepetitionAt(at).first > 1) return false;  // "two times" is not two of something
     static const std::set<std::string> starts = {
-        "the",   "a",      "an",      "one",        "both",   "all",     "two",    "three",
-        "each",  "every",  "another", "its",        "their",  "this",    "that",   "these",
-        "those", "some",   "other",   "second",     "first",  "2",       "3",      "remaining",
-        "it",    "them",   "they",    "strawberry", "drawer", "drawers", "pieces", "same",
-        "whole", "entire", "empty",   "open"};
+        "the",    "a",         "an",        "one",      "both",  "all",    "two",
+        "three",  "each",      "every",     "another",  "its",   "their",  "this",
+        "that",   "these",     "those",     "some",     "other", "second", "first",
+        "2",      "3",         "remaining", "it",       "them",  "they",   "strawberry",
+        "drawer", "drawers",   "pieces",    "same",     "whole", "entire", "empty",
+        "open",   "different", "separate",  "distinct", "single"};
     if (starts.count(w)) {
       if ((w == "empty" || w == "open") && !(DrawerNameAt(at + 1) || At_(at + 1) == "drawer"))
         return false;
@@ -558,6 +697,38 @@ class Parser {
                                      }),
                       np.tokens.end());
     }
+    if (!np.coordinated.empty()) {
+      // "the red and the blue block", "the red and blue blocks": one object per colour, each
+      // with the shared noun; the later phrases keep their own colour words.
+      if (np.kind != EntityPhrase::Kind::kObject) {
+        throw ParseFailure{
+            PlanStatus::kUnparsable, np.words,
+            fmt::format("'{}': colours name objects, not drawers or places", np.words)};
+      }
+      auto one_each = [](EntityPhrase& q) {
+        if (q.quantity == EntityPhrase::Quantity::kAll && q.excluded.empty()) {
+          q.quantity = EntityPhrase::Quantity::kDefinite;
+          q.count = 0;
+        }
+        q.plural = false;
+      };
+      std::vector<EntityPhrase> siblings;
+      for (const EntityPhrase& c : np.coordinated) {
+        EntityPhrase sibling = np;
+        sibling.coordinated.clear();
+        sibling.excluded.clear();
+        sibling.attribute = c.attribute;
+        sibling.attribute_bodies = c.attribute_bodies;
+        sibling.tokens = c.tokens;
+        sibling.words = c.words + " " + np.noun;
+        one_each(sibling);
+        for (int t : c.tokens)
+          np.tokens.erase(std::remove(np.tokens.begin(), np.tokens.end(), t), np.tokens.end());
+        siblings.push_back(std::move(sibling));
+      }
+      one_each(np);
+      np.coordinated = std::move(siblings);
+    }
     return np;
   }
 
@@ -586,6 +757,7 @@ class Parser {
       const std::string w = Peek();
       if (w == "the" || w == "its" || w == "their" || w == "this" || w == "that" || w == "same") {
         definite = true;
+        np.same = np.same || w == "same";
         possessive = possessive || w == "its" || w == "their";
       } else if (w == "a" || w == "an" || w == "some") {
         if (np.quantity == EntityPhrase::Quantity::kDefinite && !definite)
@@ -619,7 +791,9 @@ class Parser {
         np.quantity = definite ? EntityPhrase::Quantity::kAll : EntityPhrase::Quantity::kCount;
         np.count = n;
         saw_all = true;
-      } else if (w == "whole" || w == "entire") {
+      } else if (w == "different" || w == "separate" || w == "distinct") {
+        np.different = true;  // "different drawers": the planner chooses one per object
+      } else if (w == "whole" || w == "entire" || w == "single") {
       } else {
         break;
       }
@@ -644,6 +818,24 @@ class Parser {
       np.attribute = name;
       np.attribute_bodies = lex_.BodiesWith(name);
       Advance();
+    }
+    // "the red and the blue block", "the red or blue one": more colours sharing the noun.
+    while (!np.attribute.empty() && (At("and") || At("or") || At(","))) {
+      size_t k = 1;
+      if (Peek(k) == "and" && Peek(0) == ",") ++k;
+      if (Peek(k) == "the") ++k;
+      if (!lex_.Attribute(Peek(k)) && ObjectAt(pos_ + k + 1) && !IsKnownWord(Peek(k))) {
+        Advance(k);  // "the red and the green block": a colour the lexicon does not have
+        FailUnexpected("expected a colour");
+      }
+      if (!lex_.Attribute(Peek(k)) || ObjectAt(pos_ + k) || DrawerNameAt(pos_ + k)) break;
+      EntityPhrase more;
+      more.attribute = lex_.Attribute(Peek(k))->concept_name;
+      more.attribute_bodies = lex_.BodiesWith(more.attribute);
+      more.tokens = Range(pos_, pos_ + k + 1);
+      more.words = Peek(k);
+      np.coordinated.push_back(std::move(more));
+      Advance(k + 1);
     }
     // Adjectives that describe the current state of a drawer.
     while ((At("open") || At("opened") || At("closed") || At("empty") || At("shut")) &&
@@ -804,17 +996,32 @@ class Parser {
         np.quantity = EntityPhrase::Quantity::kAll;
       }
       // "every grocery except the sugar", "all the boxes apart from the spam".
-      if (At("except") || (At("apart") && At("from", 1))) {
+      // "every block but the red one", "all the groceries other than the sugar", "everything
+      // excluding the spam", "both blocks but not the red one".
+      const bool set = np.quantity == EntityPhrase::Quantity::kAll || np.plural;
+      const size_t but_not = At("but") && At("not", 1) ? 2 : 1;
+      const bool but = At("but") && set && StartsNp(pos_ + but_not) && !IsVerbAt(pos_ + but_not);
+      if (At("except") || (At("apart") && At("from", 1)) || but ||
+          (At("other") && At("than", 1) && StartsNp(pos_ + 2)) ||
+          (At("excluding") && StartsNp(pos_ + 1))) {
+        const size_t save = pos_;
+        const bool via_but = At("but");
+        Advance(At("apart") || At("other") ? 2 : via_but ? but_not : 1);
+        if (At("for")) Advance();
+        EntityPhrase first = ParseNp();
+        // "both blocks but the drawer stays open": "but" joins a clause, it excludes nothing.
+        if (via_but && first.kind != EntityPhrase::Kind::kObject) {
+          pos_ = save;
+          return np;
+        }
         // An exclusion makes the phrase a set ("the groceries except the spam").
         if (np.quantity == EntityPhrase::Quantity::kDefinite)
           np.quantity = EntityPhrase::Quantity::kAll;
         np.plural = true;
-        Advance(At("apart") ? 2 : 1);
-        if (At("for")) Advance();
-        np.excluded.push_back(ParseNp());
-        while ((At("and") || At(",")) && StartsNp(pos_ + 1) && !IsVerbAt(pos_ + 1)) {
+        PushPhrase(np.excluded, std::move(first));
+        while ((At("and") || At("or") || At(",")) && StartsNp(pos_ + 1) && !IsVerbAt(pos_ + 1)) {
           Advance();
-          np.excluded.push_back(ParseNp());
+          PushPhrase(np.excluded, ParseNp());
         }
       }
       return np;
@@ -849,7 +1056,7 @@ class Parser {
     }
     r.tokens = Range(relation_start_, pos_);
     if (StartsNp(pos_)) {
-      r.location = ParseNp();
+      r.location = Single(ParseNp());
       // "out of the bottom drawer and the middle drawer": one location, two drawers.
       while (r.location.kind == EntityPhrase::Kind::kDrawer && !r.location.drawers.empty() &&
              (At("and") || At("or")) && At("the", 1) && DrawerNameAt(pos_ + 2) &&
@@ -879,6 +1086,9 @@ class Parser {
 
   bool AtClauseEnd() const {
     if (AtRelativeClause()) return false;
+    if (ExclusionAt(pos_).first > 0) return false;  // "..., not the sugar": an exclusion
+    if (At(",") && At("respectively", 1)) return false;
+    if (At("once") && RepetitionAt(pos_).first > 0) return false;  // "... once more"
     if (AtEnd() || At(",") || At("then") || At("before") || At("by") ||
         (At("after") && !At("it", 1)) || ((At("once") || At("when")) && !At("it", 1))) {
       return true;
@@ -894,7 +1104,7 @@ class Parser {
   }
 
   void ParseObjectsAndRelations(ClauseParse& clause, bool stop_at_verb) {
-    clause.objects.push_back(ParseNp());
+    PushPhrase(clause.objects, ParseNp());
     while ((At("and") || At(",")) && StartsNp(pos_ + 1) && !IsVerbAt(pos_ + 1) &&
            !OneByOneAt(pos_ + 1)) {
       const size_t save = pos_;
@@ -906,7 +1116,7 @@ class Parser {
         pos_ = save;
         break;
       }
-      clause.objects.push_back(std::move(np));
+      PushPhrase(clause.objects, std::move(np));
     }
     ParseTail(clause, stop_at_verb);
   }
@@ -945,6 +1155,61 @@ class Parser {
       relation_start_ = pos_;
       if (stop_at_verb && (IsModal(w) || IsCopula(w) || (IsVerbAt(pos_) && !IsPreposition(w))))
         return;
+      if (const auto [np_at, marker] = ExclusionAt(pos_); np_at > 0) {
+        // "take the spam out of the cupboard, not the sugar": excluded from the clause's objects;
+        // "in different drawers, not the top one": from its destination.
+        const std::vector<int> marker_tokens = Range(marker, np_at);
+        const std::string marker_words = Join(tokens_, marker, np_at);
+        pos_ = np_at;
+        std::vector<EntityPhrase> excluded;
+        PushPhrase(excluded, ParseNp());
+        while ((At("or") || At("nor") || At("and") || At(",")) && StartsNp(pos_ + 1) &&
+               !IsVerbAt(pos_ + 1)) {
+          Advance();
+          PushPhrase(excluded, ParseNp());
+        }
+        EntityPhrase* target = nullptr;
+        for (EntityPhrase& p : clause.objects) {
+          if (p.kind == EntityPhrase::Kind::kObject) target = &p;
+        }
+        for (size_t i = 0; i < excluded.size(); ++i) {
+          EntityPhrase& x = excluded[i];
+          if (i == 0) x.tokens.insert(x.tokens.begin(), marker_tokens.begin(), marker_tokens.end());
+          if (x.kind == EntityPhrase::Kind::kDrawer || x.kind == EntityPhrase::Kind::kPlace) {
+            clause.excluded_places.push_back(std::move(x));
+            continue;
+          }
+          if (x.kind != EntityPhrase::Kind::kObject || !target) {
+            throw ParseFailure{
+                PlanStatus::kUnparsable, x.words,
+                fmt::format("'{} {}' (word {}): {}", marker_words, x.words, marker + 1,
+                            target ? "only an object, a drawer or a place can be excluded"
+                                   : "the clause names no object to exclude it from")};
+          }
+          target->excluded.push_back(std::move(x));
+        }
+        continue;
+      }
+      if (w == "," && At("respectively", 1)) {  // "..., respectively"
+        Advance();
+        continue;
+      }
+      if (w == "respectively") {
+        clause.respectively = true;
+        clause.respectively_tokens.push_back(static_cast<int>(pos_));
+        Advance();
+        continue;
+      }
+      if (auto [times, span] = RepetitionAt(pos_); times > 0) {
+        // "open and close the top drawer twice", "... three times", "... once more".
+        if (times > 1 && clause.repeat > 1) Fail("a second repetition in one clause");
+        if (times > 1) {
+          clause.repeat = times;
+          for (int t : Range(pos_, pos_ + span)) clause.repeat_tokens.push_back(t);
+        }
+        Advance(span);
+        continue;
+      }
       if (AtRelativeClause()) {
         Advance();              // the description follows; its closing comma ends the clause
       } else if (w == "and") {  // "... and onto the chest"
@@ -1034,7 +1299,7 @@ class Parser {
           r.preposition = "on top of";
           r.after_object = static_cast<int>(clause.objects.size());
           r.tokens = Range(relation_start_, pos_);
-          r.location = ParseNp();
+          r.location = Single(ParseNp());
           if (r.location.kind == EntityPhrase::Kind::kPlace && r.location.place == "chest") {
             r.location.place = "chest_top";
           } else if (r.location.kind == EntityPhrase::Kind::kDrawer) {
@@ -1052,10 +1317,10 @@ class Parser {
         Advance();
         if ((clause.verb == VerbClass::kExchange || clause.verb == VerbClass::kReplace) &&
             w == "with") {
-          clause.objects.push_back(ParseNp());
+          PushPhrase(clause.objects, ParseNp());
         } else {
           const size_t at = pos_;
-          EntityPhrase tool = ParseNp();
+          EntityPhrase tool = Single(ParseNp());
           if (tool.kind == EntityPhrase::Kind::kObject && tool.noun == "broom") continue;
           // "with the drawer open": not a tool, the state a drawer is left in.
           if (w == "with" && tool.kind == EntityPhrase::Kind::kDrawer &&
@@ -1088,10 +1353,10 @@ class Parser {
         const bool between = At("between", 1);
         Advance(between ? 2 : 1);  // "trade places between the spam and the sugar"
         if (clause.objects.empty() || between) {
-          clause.objects.push_back(ParseNp());
+          PushPhrase(clause.objects, ParseNp());
           while ((At("and") || At(",")) && StartsNp(pos_ + 1)) {
             Advance();
-            clause.objects.push_back(ParseNp());
+            PushPhrase(clause.objects, ParseNp());
           }
         }
       } else if (w == "where" && (At("it", 1) || At("they", 1)) &&
@@ -1101,17 +1366,17 @@ class Parser {
         clause.stay = true;
       } else if ((w == "starting" || w == "beginning") && At("with", 1)) {
         Advance(2);  // "..., starting with the sugar": that object first
-        clause.leading.push_back(ParseNp());
+        clause.leading.push_back(Single(ParseNp()));
       } else if (w == "first" || w == "afterwards" || w == "afterward" || w == "instead" ||
                  w == "again") {
         Advance();
       } else if (lex_.IsFiller(w)) {
         Advance();
       } else if (StartsNp(pos_) && clause.objects.empty()) {
-        clause.objects.push_back(ParseNp());
+        PushPhrase(clause.objects, ParseNp());
       } else if (StartsNp(pos_) && (At("one") || At("the"))) {
         // "..., the one from the bottom drawer first": an appositive object
-        clause.objects.push_back(ParseNp());
+        PushPhrase(clause.objects, ParseNp());
       } else {
         FailUnexpected(IsVerbAt(pos_) ? "a new verb needs 'and', 'then' or ','"
                                       : "unexpected word");

@@ -94,6 +94,12 @@ struct Location {
   std::vector<int> drawers;  // drawer indices when it names drawers
   bool chest = false;        // "the chest" itself
   bool current = false;      // a bare "out" with nothing to refer to: wherever the object is
+  // Drawers the planner chooses among (`drawers` is the choice): "different drawers" (kDistinct:
+  // each object its own), "the same drawer", "a drawer", "another drawer" (kSame: one for all).
+  enum class Choice { kNamed, kDistinct, kSame };
+  Choice choice = Choice::kNamed;
+  bool different = false;  // "a different drawer": with several objects, one each
+  int count = 0;           // "two different drawers": how many the phrase says (0: not said)
 };
 
 struct Mention {
@@ -126,32 +132,18 @@ class Grounder {
 
   Goal Run(const std::vector<ClauseParse>& clauses, const std::vector<std::string>& tokens) {
     for (const ClauseParse& clause : clauses) {
-      GoalClause out;
-      out.text = clause.text;
-      Consume(clause.verb_tokens);
-      Ground(clause, out.literals);
-      // "... and leave it on the chest with the drawer open": the drawer's state too.
-      for (const EntityPhrase& p : clause.with_drawers) {
-        const Objects d = ResolveObject(p, VerbClass::kClose, {});
-        for (int drawer : d.drawers) {
-          GoalLiteral l;
-          l.kind = GoalLiteral::Kind::kDrawerIs;
-          l.drawer = drawer;
-          l.drawer_state = *clause.with_state;
-          out.literals.push_back(l);
-        }
-      }
-      if (clause.one_by_one && out.literals.size() > 1) {
-        // "one after the other": every literal its own milestone, in the order named.
-        for (const GoalLiteral& l : out.literals) clauses_.push_back({{l}, clause.text});
+      if (clause.repeat_previous) {  // "do it again"
+        Consume(clause.repeat_tokens);
+        Repeat(clause.repeat, clause.verb_word);
         continue;
       }
-      if (clause.after_next && !clauses_.empty()) {
-        // "A after B": B is reached first.
-        clauses_.insert(clauses_.end() - 1, std::move(out));
-        continue;
+      GroundClause(clause);
+      if (clause.repeat != 1) {  // "open and close the top drawer twice"
+        Consume(clause.repeat_tokens);
+        std::string words;
+        for (int t : clause.repeat_tokens) words += (words.empty() ? "" : " ") + tokens[t];
+        Repeat(clause.repeat, words);
       }
-      clauses_.push_back(std::move(out));
     }
     // "pick up the rubbish and drop it in the dustpan": a take without a place is only a step.
     for (size_t i = 0; i < clauses_.size(); ++i) {
@@ -171,8 +163,99 @@ class Grounder {
     return std::move(goal_);
   }
 
+  // Whether literal `b`, asked for later, undoes `a`: the same drawer in another state, the same
+  // object somewhere else.
+  static bool Undoes(const GoalLiteral& a, const GoalLiteral& b) {
+    using K = GoalLiteral::Kind;
+    if (a.kind == K::kDrawerIs || b.kind == K::kDrawerIs)
+      return a.kind == b.kind && a.drawer == b.drawer && a.drawer_state != b.drawer_state;
+    if (a.kind == K::kAllDirtInDustpan || b.kind == K::kAllDirtInDustpan || !(a.term == b.term))
+      return false;
+    auto inside = [](const std::vector<int>& x, const std::vector<int>& y) {
+      return std::all_of(x.begin(), x.end(),
+                         [&](int p) { return std::find(y.begin(), y.end(), p) != y.end(); });
+    };
+    auto disjoint = [](const std::vector<int>& x, const std::vector<int>& y) {
+      return std::none_of(x.begin(), x.end(),
+                          [&](int p) { return std::find(y.begin(), y.end(), p) != y.end(); });
+    };
+    if (a.kind == K::kObjectIn && b.kind == K::kObjectIn) return disjoint(a.places, b.places);
+    if (a.kind == K::kObjectIn && b.kind == K::kObjectNotIn) return inside(a.places, b.places);
+    if (a.kind == K::kObjectNotIn && b.kind == K::kObjectIn) return inside(b.places, a.places);
+    return false;
+  }
+
+  // "twice", "do it again": the milestones of the shortest run of clauses before (ending with the
+  // last one) whose later milestones undo its first, so that doing it again changes something,
+  // done `times` times in all. "open and close the top drawer twice" repeats both clauses; "put
+  // the block in the drawer twice" has nothing to repeat and is refused.
+  void Repeat(int times, const std::string& words) {
+    if (times <= 1) return;  // "once"
+    if (reordered_) {
+      Unparsable(
+          fmt::format("'{}' after a clause that 'after'/'first' moved: say the order as "
+                      "it should happen",
+                      words));
+    }
+    if (clauses_.empty())
+      Unparsable(fmt::format("'{}': there is nothing before it to repeat", words));
+    for (size_t k = group_start_.size(); k-- > 0;) {
+      const size_t begin = group_start_[k];
+      bool undone = false;
+      for (size_t j = begin + 1; j < clauses_.size() && !undone; ++j) {
+        for (const GoalLiteral& a : clauses_[begin].literals) {
+          for (const GoalLiteral& b : clauses_[j].literals) undone = undone || Undoes(a, b);
+        }
+      }
+      if (!undone) continue;
+      const std::vector<GoalClause> run(clauses_.begin() + begin, clauses_.end());
+      for (int n = 1; n < times; ++n) clauses_.insert(clauses_.end(), run.begin(), run.end());
+      group_start_.resize(k + 1);  // the repeated run is one step for a later "do it again"
+      return;
+    }
+    Unparsable(fmt::format(
+        "'{}': doing '{}' again changes nothing, since what it asks for still holds afterwards; "
+        "say what should happen in between (e.g. 'open and close the top drawer twice')",
+        words, clauses_.back().text));
+  }
+
+  // Grounds one clause into its milestones (appended to clauses_).
+  void GroundClause(const ClauseParse& clause) {
+    GoalClause out;
+    out.text = clause.text;
+    Consume(clause.verb_tokens);
+    Ground(clause, out.literals);
+    // "... and leave it on the chest with the drawer open": the drawer's state too.
+    for (const EntityPhrase& p : clause.with_drawers) {
+      const Objects d = ResolveObject(p, VerbClass::kClose, {});
+      for (int drawer : d.drawers) {
+        GoalLiteral l;
+        l.kind = GoalLiteral::Kind::kDrawerIs;
+        l.drawer = drawer;
+        l.drawer_state = *clause.with_state;
+        out.literals.push_back(l);
+      }
+    }
+    group_start_.push_back(clauses_.size());
+    if (clause.one_by_one && out.literals.size() > 1) {
+      // "one after the other": every literal its own milestone, in the order named.
+      for (const GoalLiteral& l : out.literals) clauses_.push_back({{l}, clause.text});
+      return;
+    }
+    if (clause.after_next && !clauses_.empty()) {
+      // "A after B": B is reached first.
+      clauses_.insert(clauses_.end() - 1, std::move(out));
+      reordered_ = true;
+      return;
+    }
+    clauses_.push_back(std::move(out));
+  }
+
  private:
   static constexpr int kUnmentioned = 1000;
+  // The roles of a clause's location phrases: descriptions of the object (selectors), sources,
+  // destinations.
+  enum class Role { kSelector, kSource, kDestination };
 
   void Consume(const std::vector<int>& tokens) { consumed_.insert(tokens.begin(), tokens.end()); }
   void Consume(const RelationPhrase& r) {
@@ -192,6 +275,10 @@ class Grounder {
       content.insert(c.stay_tokens.begin(), c.stay_tokens.end());
       for (const EntityPhrase& p : c.leading) content.insert(p.tokens.begin(), p.tokens.end());
       for (const EntityPhrase& p : c.with_drawers) content.insert(p.tokens.begin(), p.tokens.end());
+      for (const EntityPhrase& p : c.excluded_places)
+        content.insert(p.tokens.begin(), p.tokens.end());
+      content.insert(c.respectively_tokens.begin(), c.respectively_tokens.end());
+      content.insert(c.repeat_tokens.begin(), c.repeat_tokens.end());
       for (const EntityPhrase& p : c.objects) {
         content.insert(p.tokens.begin(), p.tokens.end());
         for (const EntityPhrase& x : p.excluded) content.insert(x.tokens.begin(), x.tokens.end());
@@ -301,11 +388,56 @@ class Grounder {
     Unparsable(fmt::format("'{}' does not say which drawer (bottom, middle or top)", words));
   }
 
+  // A drawer phrase without a name that leaves the drawer to the planner: "different/separate
+  // drawers", "two drawers" (one per object), "the same drawer" with no drawer named before, "a
+  // drawer", "another/a different/the other drawer" (one not named before); nullopt otherwise.
+  std::optional<Location> ChosenDrawers(const EntityPhrase& p) const {
+    using Q = EntityPhrase::Quantity;
+    if (world_.drawers().empty()) UnknownObject("the scene has no drawers");
+    std::vector<int> all;
+    for (int d = 0; d < static_cast<int>(world_.drawers().size()); ++d) all.push_back(d);
+    const bool several = p.plural || p.count >= 2;
+    Location loc;
+    if ((p.different && several) || (p.quantity == Q::kCount && p.count >= 2)) {
+      loc = DrawerLocation(all);
+      loc.choice = Location::Choice::kDistinct;
+      loc.count = p.count;
+      return loc;
+    }
+    if (p.different || p.quantity == Q::kOther) {
+      std::vector<int> others;
+      for (int d : all) {
+        const bool named = std::any_of(mentions_.begin(), mentions_.end(), [&](const Mention& m) {
+          return m.kind == Mention::Kind::kDrawer &&
+                 m.location.choice == Location::Choice::kNamed &&
+                 std::find(m.location.drawers.begin(), m.location.drawers.end(), d) !=
+                     m.location.drawers.end();
+        });
+        if (!named) others.push_back(d);
+      }
+      if (others.empty())
+        UnknownObject(fmt::format("'{}': every drawer of the scene was named before", p.words));
+      loc = DrawerLocation(others);
+      loc.choice = Location::Choice::kSame;
+      loc.different = p.different;
+      return loc;
+    }
+    if ((p.same && !LastMention({Mention::Kind::kDrawer})) || p.quantity == Q::kIndefinite) {
+      loc = DrawerLocation(all);
+      loc.choice = Location::Choice::kSame;
+      return loc;
+    }
+    return std::nullopt;
+  }
+
   Location ResolveLocation(const RelationPhrase& r) const {
     const EntityPhrase& p = r.location;
     switch (p.kind) {
       case EntityPhrase::Kind::kDrawer: {
-        if (p.drawers.empty()) return TheDrawer(p.words);
+        if (p.drawers.empty()) {
+          if (auto chosen = ChosenDrawers(p)) return *chosen;
+          return TheDrawer(p.words);
+        }
         std::vector<int> ds;
         for (const std::string& name : p.drawers) ds.push_back(DrawerIndexOrFail(name));
         return DrawerLocation(ds);
@@ -371,7 +503,11 @@ class Grounder {
     Mention m;
     m.kind = loc.drawers.empty() ? Mention::Kind::kPlace : Mention::Kind::kDrawer;
     m.location = loc;
-    for (int d : loc.drawers) Rank(goal_.drawer_rank[d]);
+    // A drawer left to the planner is not mentioned: ties among the choices go to drawers the
+    // instruction names elsewhere, then to the scene's order.
+    if (loc.choice == Location::Choice::kNamed) {
+      for (int d : loc.drawers) Rank(goal_.drawer_rank[d]);
+    }
     if (!loc.current) mentions_.push_back(std::move(m));
   }
 
@@ -465,6 +601,13 @@ class Grounder {
         q.default_destination = it->default_destination;
         return q;
       }
+    }
+    // "the red one" with nothing named before: any object of that colour.
+    if (!p.attribute.empty()) {
+      EntityPhrase q = p;
+      q.noun = "thing";
+      q.noun_class = "any";
+      return q;
     }
     Unparsable(fmt::format("'{}': one what?", p.words));
   }
@@ -609,8 +752,16 @@ class Grounder {
     // "every box except the sugar".
     for (const EntityPhrase& x : p.excluded) {
       Consume(x.tokens);
-      const std::vector<int> out_of = RawCandidates(WithNoun(x));
-      if (out_of.empty()) UnknownObject(Candidates(x.noun));
+      EntityPhrase named = x;  // "every block but the red one": a block
+      if (named.kind == EntityPhrase::Kind::kObject && named.noun.empty()) {
+        named.noun = p.noun;
+        named.noun_class = p.noun_class;
+      }
+      const std::vector<int> out_of = RawCandidates(WithNoun(named));
+      if (out_of.empty()) {
+        UnknownObject(Candidates((named.attribute.empty() ? "" : named.attribute + " ") +
+                                 WithNoun(named).noun));
+      }
       candidates.erase(
           std::remove_if(
               candidates.begin(), candidates.end(),
@@ -730,7 +881,9 @@ class Grounder {
       }
       case Q::kAll:
       case Q::kCount: {
-        const int n = p.count > 0 ? p.count : static_cast<int>(fitting.size());
+        // "both blocks except the blue one": the count is of the set before the exclusion.
+        const int n =
+            p.count > 0 && p.excluded.empty() ? p.count : static_cast<int>(fitting.size());
         need(n);
         if (static_cast<int>(fitting.size()) == n) {
           for (int o : fitting) terms.push_back({o, -1});
@@ -847,7 +1000,6 @@ class Grounder {
     for (const RelationPhrase& r : c.relations) locations.push_back(ResolveLocation(r));
 
     // Roles of the location phrases: descriptions of the object (selectors), sources, destinations.
-    enum class Role { kSelector, kSource, kDestination };
     std::vector<Role> roles(c.relations.size(), Role::kSelector);
     int first_strong = -1;
     for (size_t i = 0; i < c.relations.size(); ++i) {
@@ -950,6 +1102,10 @@ class Grounder {
       goal_.object_rank[first[0]] = --leading_rank_;
     }
 
+    if (c.respectively) {
+      GroundRespectively(c, verb, objects, roles, locations, literals);
+      return;
+    }
     // Destination: the intersection of the destination phrases.
     std::optional<std::vector<int>> destination;
     bool into_chest = false;
@@ -1062,6 +1218,47 @@ class Grounder {
           }
           return;
         }
+        // "..., not the top drawer": the destination without it.
+        for (const EntityPhrase& x : c.excluded_places) {
+          Consume(x.tokens);
+          RelationPhrase r;
+          r.preposition = "not";
+          r.location = x;
+          const Location out = ResolveLocation(r);
+          destination->erase(std::remove_if(destination->begin(), destination->end(),
+                                            [&](int p) {
+                                              return std::find(out.places.begin(), out.places.end(),
+                                                               p) != out.places.end();
+                                            }),
+                             destination->end());
+          if (destination->empty()) {
+            Unparsable(
+                fmt::format("'{}': excluding '{}' leaves nowhere to put it", c.text, x.words));
+          }
+        }
+        // "in different drawers", "in the same drawer", "in the top and bottom drawers" (as many
+        // drawers as objects): the planner chooses which object goes where.
+        for (size_t i = 0; i < c.relations.size(); ++i) {
+          if (roles[i] != Role::kDestination) continue;
+          Location loc = locations[i];
+          loc.places = *destination;
+          loc.drawers.erase(
+              std::remove_if(loc.drawers.begin(), loc.drawers.end(),
+                             [&](int d) {
+                               return std::find(destination->begin(), destination->end(),
+                                                world_.DrawerPlaceIndex(d)) == destination->end();
+                             }),
+              loc.drawers.end());
+          if (loc.choice == Location::Choice::kNamed && loc.drawers.size() >= 2 &&
+              c.relations[i].location.plural && !c.relations[i].location.distributive &&
+              TermCount(objects) == loc.drawers.size()) {
+            loc.choice = Location::Choice::kDistinct;
+          }
+          if (loc.choice != Location::Choice::kNamed) {
+            GroundChoice(c, objects, loc, literals);
+            return;
+          }
+        }
         for (const Objects& o : objects) AddPlaceGoal(o, *destination, literals);
         return;
       }
@@ -1173,6 +1370,136 @@ class Grounder {
         break;
     }
     Unparsable(fmt::format("'{}': cannot {} that", c.text, c.verb_word));
+  }
+
+  static size_t TermCount(const std::vector<Objects>& objects) {
+    size_t n = 0;
+    for (const Objects& o : objects) n += o.terms.size() + (o.dirt ? 1 : 0);
+    return n;
+  }
+
+  // Every object of the clause into the drawers `loc` leaves to the planner: pairwise apart
+  // (kDistinct, or "a different drawer" said of several objects) or all together (kSame).
+  void GroundChoice(const ClauseParse& c, const std::vector<Objects>& objects, const Location& loc,
+                    std::vector<GoalLiteral>& literals) {
+    std::vector<ObjectTerm> terms;
+    for (const Objects& o : objects) {
+      if (o.dirt) Unparsable(fmt::format("'{}': dirt is swept into the dustpan", c.text));
+      for (const ObjectTerm& t : o.terms) terms.push_back(t);
+    }
+    const bool apart =
+        loc.choice == Location::Choice::kDistinct || (loc.different && terms.size() > 1);
+    if (apart && terms.size() < 2) {
+      Unparsable(
+          fmt::format("'{}': different drawers need two or more objects to keep apart, "
+                      "and the clause names one",
+                      c.text));
+    }
+    if (apart && loc.count > 0 && static_cast<size_t>(loc.count) != terms.size()) {
+      Unparsable(
+          fmt::format("'{}': {} drawers for {} objects; each object goes into its own "
+                      "drawer, so say as many drawers as objects",
+                      c.text, loc.count, terms.size()));
+    }
+    if (apart && terms.size() > loc.drawers.size()) {
+      NoPlan(fmt::format("'{}': {} objects cannot go into {} different drawers", c.text,
+                         terms.size(), loc.drawers.size()));
+    }
+    for (size_t j = 0; j < terms.size(); ++j) {
+      literals.push_back(InLiteral(terms[j], loc.places));
+      for (size_t i = 0; i < j; ++i) {
+        if (!apart && i > 0) break;  // together: each with the first
+        GoalLiteral l;
+        l.kind = apart ? GoalLiteral::Kind::kObjectApart : GoalLiteral::Kind::kObjectWith;
+        l.term = terms[j];
+        l.other = terms[i];
+        literals.push_back(l);
+      }
+    }
+  }
+
+  // "put the red and the blue block in the top and bottom drawers respectively", "take the
+  // blocks out of the middle and top drawers respectively": the k-th object with the k-th place
+  // named (a phrase naming several drawers gives one place per drawer). A set of objects ("the
+  // blocks") comes out of the sources by where each one is.
+  void GroundRespectively(const ClauseParse& c, VerbClass verb, const std::vector<Objects>& objects,
+                          const std::vector<Role>& roles, const std::vector<Location>& locations,
+                          std::vector<GoalLiteral>& literals) {
+    Consume(c.respectively_tokens);
+    const bool has_destination =
+        std::find(roles.begin(), roles.end(), Role::kDestination) != roles.end();
+    const bool out = (verb == VerbClass::kTake || verb == VerbClass::kEmpty) && !has_destination;
+    std::vector<ObjectTerm> terms;
+    for (const Objects& o : objects) {
+      if (o.dirt) Unparsable(fmt::format("'{}': dirt cannot be paired with a place", c.text));
+      for (const ObjectTerm& t : o.terms) terms.push_back(t);
+    }
+    std::vector<std::vector<int>> slots;
+    std::vector<std::string> slot_names;
+    for (size_t i = 0; i < c.relations.size(); ++i) {
+      if (roles[i] != (out ? Role::kSource : Role::kDestination)) continue;
+      Consume(c.relations[i]);
+      if (locations[i].drawers.size() > 1) {
+        for (int d : locations[i].drawers) {
+          slots.push_back({world_.DrawerPlaceIndex(d)});
+          slot_names.push_back(world_.drawers()[d] + " drawer");
+        }
+      } else {
+        slots.push_back(locations[i].places);
+        slot_names.push_back(c.relations[i].location.words);
+      }
+    }
+    if (terms.size() != slots.size() || terms.size() < 2) {
+      std::string names;
+      for (const std::string& n : slot_names) names += (names.empty() ? "" : ", ") + n;
+      Unparsable(fmt::format(
+          "'respectively' pairs each object with one place, in order, but '{}' names {} "
+          "object{} and {} place{} ({}); name as many places as objects",
+          c.text, terms.size(), terms.size() == 1 ? "" : "s", slots.size(),
+          slots.size() == 1 ? "" : "s", names.empty() ? "none" : names));
+    }
+    // One set of objects taken out of several places: each place gives the one that is in it.
+    if (out && objects.size() == 1) {
+      std::vector<ObjectTerm> paired;
+      for (size_t k = 0; k < slots.size(); ++k) {
+        std::vector<ObjectTerm> inside;
+        for (const ObjectTerm& t : terms) {
+          if (t.object < 0) Unparsable(fmt::format("'{}': say which objects", c.text));
+          if (std::find(slots[k].begin(), slots[k].end(), state_.places[t.object]) !=
+              slots[k].end())
+            inside.push_back(t);
+        }
+        if (inside.size() != 1) {
+          Unparsable(
+              fmt::format("'{}': 'respectively' needs exactly one of them in the {}, "
+                          "and {} {} there",
+                          c.text, slot_names[k], inside.size(), inside.size() == 1 ? "is" : "are"));
+        }
+        paired.push_back(inside[0]);
+      }
+      terms = paired;
+    }
+    // The pairs are handled in the order written.
+    std::vector<int> ranks;
+    for (const ObjectTerm& t : terms) {
+      ranks.push_back(t.object >= 0 ? goal_.object_rank[t.object]
+                                    : goal_.variable_rank[t.variable]);
+    }
+    std::sort(ranks.begin(), ranks.end());
+    for (size_t k = 0; k < terms.size(); ++k) {
+      (terms[k].object >= 0 ? goal_.object_rank[terms[k].object]
+                            : goal_.variable_rank[terms[k].variable]) = ranks[k];
+      if (out) {
+        GoalLiteral l;
+        l.kind = GoalLiteral::Kind::kObjectNotIn;
+        l.term = terms[k];
+        l.places = slots[k];
+        literals.push_back(l);
+      } else {
+        literals.push_back(InLiteral(terms[k], slots[k]));
+        if (terms[k].object >= 0) destination_of_[terms[k].object] = slots[k];
+      }
+    }
   }
 
   // A place things are taken out of: a drawer or the cupboard.
@@ -1339,6 +1666,8 @@ class Grounder {
   std::vector<int> clause_objects_;      // candidates of the clause being grounded (named objects)
   std::vector<int> clause_destination_;  // places the clause's destination phrases name
   int next_rank_ = 0;
+  std::vector<size_t> group_start_;  // per clause grounded, where its milestones start in clauses_
+  bool reordered_ = false;           // a clause was moved before the one preceding it
 };
 
 }  // namespace
@@ -1396,6 +1725,12 @@ std::string DescribeGoal(const Goal& goal, const World& world) {
           break;
         case GoalLiteral::Kind::kHeld:
           out += term(l.term) + " held";
+          break;
+        case GoalLiteral::Kind::kObjectApart:
+          out += term(l.term) + " apart from " + term(l.other);
+          break;
+        case GoalLiteral::Kind::kObjectWith:
+          out += term(l.term) + " with " + term(l.other);
           break;
       }
     }

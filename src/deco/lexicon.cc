@@ -225,7 +225,18 @@ std::optional<Placement> Lexicon::Lookup(Kind kind, const std::string& word) con
 
 std::optional<Placement> Lexicon::LookupUncached(Kind kind, const std::string& word) const {
   const auto& seeds = Seeds(kind);
-  if (auto it = seeds.find(word); it != seeds.end()) return Placement{it->second, "seed", false};
+  if (auto it = seeds.find(word); it != seeds.end()) {
+    // A seed listed beside its own singular ("groceries" next to "grocery") is a plural.
+    bool plural = false;
+    if (kind == Kind::kObject) {
+      for (const std::string& base : wordnet_->BaseForms(word, PosOf(static_cast<int>(kind)))) {
+        auto singular = seeds.find(base);
+        plural =
+            plural || (base != word && singular != seeds.end() && singular->second == it->second);
+      }
+    }
+    return Placement{it->second, "seed", plural};
+  }
   for (const std::string& base : wordnet_->BaseForms(word, PosOf(static_cast<int>(kind)))) {
     if (base == word) continue;
     if (auto it = seeds.find(base); it != seeds.end()) {

@@ -14,6 +14,7 @@ struct BoundGoal {
   struct Literal {
     GoalLiteral::Kind kind = GoalLiteral::Kind::kObjectIn;
     int object = -1;
+    int other = -1;  // kObjectApart, kObjectWith
     std::vector<int> places;
     int drawer = -1;
     DrawerState drawer_state = DrawerState::kClosed;
@@ -42,6 +43,7 @@ BoundGoal Bind(const Goal& goal, const std::vector<int>& assignment) {
       BoundGoal::Literal b;
       b.kind = l.kind;
       b.object = l.term.variable >= 0 ? assignment[l.term.variable] : l.term.object;
+      b.other = l.other.variable >= 0 ? assignment[l.other.variable] : l.other.object;
       b.places = l.places;
       b.drawer = l.drawer;
       b.drawer_state = l.drawer_state;
@@ -76,6 +78,10 @@ bool Holds(const BoundGoal::Literal& l, const SymbolicState& s) {
       return s.all_dirt_in_dustpan;
     case GoalLiteral::Kind::kHeld:
       return s.held == l.object;
+    case GoalLiteral::Kind::kObjectApart:
+      return s.places[l.object] != s.places[l.other];
+    case GoalLiteral::Kind::kObjectWith:
+      return s.places[l.object] == s.places[l.other];
   }
   return false;
 }
@@ -121,6 +127,10 @@ std::string DescribeLiteral(const BoundGoal::Literal& l, const World& world) {
       return "all dirt in the dustpan";
     case GoalLiteral::Kind::kHeld:
       return world.objects()[l.object] + " held";
+    case GoalLiteral::Kind::kObjectApart:
+      return world.objects()[l.object] + " not where " + world.objects()[l.other] + " is";
+    case GoalLiteral::Kind::kObjectWith:
+      return world.objects()[l.object] + " where " + world.objects()[l.other] + " is";
   }
   return "?";
 }

@@ -78,6 +78,13 @@ struct EntityPhrase {
   std::string words;                   // the phrase as written
   std::vector<int> tokens;             // its word positions in InstructionParse::tokens
   std::vector<EntityPhrase> excluded;  // "every box except the sugar": the sugar
+  // A drawer phrase that leaves the choice to the planner: "different/separate drawers" (each
+  // object its own drawer), "the same drawer" (one drawer for all).
+  bool different = false;
+  bool same = false;
+  // "the red and the blue block": the phrases after the first that share its noun (the grammar
+  // expands them into separate object phrases; only set inside the grammar).
+  std::vector<EntityPhrase> coordinated;
 };
 
 // A location phrase: a preposition and what it points at.
@@ -115,6 +122,19 @@ struct ClauseParse {
   // "with the drawer open": drawers whose state the clause also asks for, and that state.
   std::vector<EntityPhrase> with_drawers;
   std::optional<DrawerState> with_state;
+  // "... in the top and bottom drawers respectively": the i-th object goes to (or comes out of)
+  // the i-th place named.
+  bool respectively = false;
+  std::vector<int> respectively_tokens;
+  // "twice", "three times", "once more": how often the clause (with the clauses before it that
+  // it needs to be repeatable, e.g. "open and close ... twice") is done in all.
+  int repeat = 1;
+  std::vector<int> repeat_tokens;
+  // "do it again", "repeat that": a clause without a verb of its own that repeats what came
+  // before (`repeat` = times in all).
+  bool repeat_previous = false;
+  // "..., not the top drawer": drawers or places the clause's destination must not be.
+  std::vector<EntityPhrase> excluded_places;
   std::vector<int> verb_tokens;   // word positions of the verb (none when elided)
   std::vector<int> state_tokens;  // word positions of the state word
 };

@@ -96,9 +96,12 @@ struct GoalLiteral {
     kDrawerIs,          // drawer `drawer` is in `drawer_state`
     kAllDirtInDustpan,  // every dirt piece is in the dustpan
     kHeld,              // the object is in the gripper (no atomic skill ends like that)
+    kObjectApart,       // the object is not at the place of object `other` ("different drawers")
+    kObjectWith,        // the object is at the place of object `other` ("the same drawer")
   };
   Kind kind = Kind::kObjectIn;
   ObjectTerm term;
+  ObjectTerm other;  // kObjectApart, kObjectWith
   std::vector<int> places;
   int drawer = -1;
   DrawerState drawer_state = DrawerState::kClosed;
