@@ -1449,17 +1449,8 @@ class Grounder {
         slot_names.push_back(c.relations[i].location.words);
       }
     }
-    if (terms.size() != slots.size() || terms.size() < 2) {
-      std::string names;
-      for (const std::string& n : slot_names) names += (names.empty() ? "" : ", ") + n;
-      Unparsable(fmt::format(
-          "'respectively' pairs each object with one place, in order, but '{}' names {} "
-          "object{} and {} place{} ({}); name as many places as objects",
-          c.text, terms.size(), terms.size() == 1 ? "" : "s", slots.size(),
-          slots.size() == 1 ? "" : "s", names.empty() ? "none" : names));
-    }
     // One set of objects taken out of several places: each place gives the one that is in it.
-    if (out && objects.size() == 1) {
+    if (out && objects.size() == 1 && terms.size() == slots.size() && slots.size() >= 2) {
       std::vector<ObjectTerm> paired;
       for (size_t k = 0; k < slots.size(); ++k) {
         std::vector<ObjectTerm> inside;
@@ -1478,6 +1469,16 @@ class Grounder {
         paired.push_back(inside[0]);
       }
       terms = paired;
+    }
+    if (terms.size() != slots.size() || terms.size() < 2) {
+      std::string names;
+      for (const std::string& n : slot_names) names += (names.empty() ? "" : ", ") + n;
+      Unparsable(fmt::format(
+          "'respectively' pairs each object with one place, in order, but '{}' names {} "
+          "object{} (that fit its description) and {} place{} ({}); name as many places as "
+          "objects",
+          c.text, terms.size(), terms.size() == 1 ? "" : "s", slots.size(),
+          slots.size() == 1 ? "" : "s", names.empty() ? "none" : names));
     }
     // The pairs are handled in the order written.
     std::vector<int> ranks;

@@ -425,5 +425,179 @@ TEST(InstructionGroundingTest, NoPlanOtherThanTheWordsAskFor) {
             "[all dirt in dustpan] then [broom in holder]");
 }
 
+// ---- constructions: coordination, respectively, chosen drawers, repetition, exclusion ----
+
+TEST(InstructionParserTest, CoordinatedColoursShareOneNoun) {
+  for (const char* text : {"put the red and the blue block in the top drawer",
+                           "put the red and blue blocks in the top drawer",
+                           "put the red, and the blue cube in the top drawer"}) {
+    SCOPED_TRACE(text);
+    const InstructionParse p = MustParse(text);
+    ASSERT_EQ(p.clauses.size(), 1u);
+    ASSERT_EQ(p.clauses[0].objects.size(), 2u);
+    EXPECT_EQ(p.clauses[0].objects[0].attribute, "red");
+    EXPECT_EQ(p.clauses[0].objects[1].attribute, "blue");
+    for (const EntityPhrase& o : p.clauses[0].objects) {
+      EXPECT_EQ(o.noun, "block");
+      EXPECT_EQ(o.quantity, Quantity::kDefinite);  // one object per colour, not a set
+      EXPECT_FALSE(o.plural);
+    }
+  }
+  // A colour the lexicon lacks is named as an unknown word.
+  const InstructionParse green = ParseInstruction("put the red and the green block in the drawer");
+  EXPECT_EQ(green.status, PlanStatus::kUnknownWord);
+  EXPECT_EQ(green.word, "green");
+  // Colours do not coordinate places.
+  EXPECT_FALSE(ParseInstruction("put the block next to the red and blue blocks").ok);
+}
+
+TEST(InstructionParserTest, RespectivelyRepetitionAndExclusionsAreRecorded) {
+  InstructionParse p =
+      MustParse("put the red and the blue block in the top and bottom drawers, respectively");
+  ASSERT_EQ(p.clauses.size(), 1u);
+  EXPECT_TRUE(p.clauses[0].respectively);
+  EXPECT_THAT(p.clauses[0].relations[0].location.drawers, ElementsAre("top", "bottom"));
+
+  p = MustParse("open and close the top drawer twice");
+  ASSERT_EQ(p.clauses.size(), 2u);
+  EXPECT_EQ(p.clauses[1].repeat, 2);
+  EXPECT_EQ(MustParse("open the top drawer and close it three times").clauses[1].repeat, 3);
+  EXPECT_EQ(MustParse("close the top drawer once").clauses[0].repeat, 1);
+  p = MustParse("open the top drawer, close it, then do it again");
+  ASSERT_EQ(p.clauses.size(), 3u);
+  EXPECT_TRUE(p.clauses[2].repeat_previous);
+  EXPECT_EQ(p.clauses[2].repeat, 2);
+  EXPECT_TRUE(MustParse("open the drawer and shut it, two times").clauses.back().repeat_previous);
+  const InstructionParse twice_more = ParseInstruction("open the top drawer, then repeat it twice");
+  EXPECT_EQ(twice_more.status, PlanStatus::kUnparsable);
+  EXPECT_THAT(twice_more.error, HasSubstr("does not say how often in all"));
+
+  p = MustParse("take the spam out of the cupboard, not the sugar");
+  ASSERT_EQ(p.clauses.size(), 1u);
+  ASSERT_EQ(p.clauses[0].objects[0].excluded.size(), 1u);
+  EXPECT_EQ(p.clauses[0].objects[0].excluded[0].noun, "sugar");
+  p = MustParse("put every block but the red one in the bottom drawer");
+  ASSERT_EQ(p.clauses.size(), 1u);  // "but" excludes, it does not start a clause
+  EXPECT_EQ(p.clauses[0].objects[0].excluded[0].attribute, "red");
+  p = MustParse("put the blocks in different drawers, not the top one");
+  EXPECT_TRUE(p.clauses[0].relations[0].location.different);
+  ASSERT_EQ(p.clauses[0].excluded_places.size(), 1u);
+  EXPECT_THAT(p.clauses[0].excluded_places[0].drawers, ElementsAre("top"));
+  EXPECT_TRUE(
+      MustParse("put both blocks in the same drawer").clauses[0].relations[0].location.same);
+  // "but" followed by a clause of its own still joins clauses.
+  EXPECT_EQ(MustParse("put the red block in the top drawer, but the blue one in the bottom drawer")
+                .clauses.size(),
+            2u);
+}
+
+TEST(InstructionGroundingTest, CoordinationAndRespectivelyPairObjectsWithPlaces) {
+  const Scene two = DrawerScene({{"block_a", "chest_top"}, {"block_b", "chest_top"}});
+  EXPECT_EQ(Goal("put the blue and the red block in the bottom drawer", two),
+            "[block_b in drawer:bottom, block_a in drawer:bottom]");
+  EXPECT_EQ(Goal("put the red and the blue block in the top and bottom drawers respectively", two),
+            "[block_a in drawer:top, block_b in drawer:bottom]");
+  EXPECT_EQ(Goal("move the blue block and the red block to the middle drawer and the top drawer, "
+                 "respectively",
+                 two),
+            "[block_b in drawer:middle, block_a in drawer:top]");
+  const Scene apart = DrawerScene({{"block_a", "drawer:middle"}, {"block_b", "drawer:top"}});
+  // A set comes out of the places by where each one is, in the order the places are named.
+  EXPECT_EQ(Goal("take the blocks out of the top and middle drawers respectively", apart),
+            "[block_b not in drawer:top, block_a not in drawer:middle]");
+  EXPECT_THAT(Goal("take the blocks out of the middle, top and bottom drawers respectively", apart),
+              HasSubstr("unparsable: 'respectively' pairs each object with one place, in order, "
+                        "but 'take the blocks out of the middle, top and bottom drawers "
+                        "respectively' names 2 objects (that fit its description) and 3 places"));
+  EXPECT_THAT(Goal("put the red and the blue block in the top drawer respectively", two),
+              HasSubstr("names 2 objects (that fit its description) and 1 place"));
+  EXPECT_THAT(Goal("take the blocks out of the top and bottom drawers respectively", apart),
+              HasSubstr("names 1 object (that fit its description) and 2 places"));
+}
+
+TEST(InstructionGroundingTest, DrawersThePlannerChooses) {
+  const Scene two = DrawerScene({{"block_a", "chest_top"}, {"block_b", "chest_top"}});
+  const std::string any = "drawer:bottom|drawer:middle|drawer:top";
+  const std::string apart =
+      "[block_a in " + any + ", block_b in " + any + ", block_b apart from block_a]";
+  EXPECT_EQ(Goal("put the blocks in different drawers", two), apart);
+  EXPECT_EQ(Goal("put the two blocks into two separate drawers", two), apart);
+  EXPECT_EQ(Goal("put each block in a different drawer", two), apart);
+  const std::string together =
+      "[block_a in " + any + ", block_b in " + any + ", block_b with block_a]";
+  EXPECT_EQ(Goal("put both blocks in the same drawer", two), together);
+  EXPECT_EQ(Goal("put both blocks in one drawer", two), together);
+  // As many named drawers as objects: one each, the planner pairs them.
+  EXPECT_EQ(Goal("put the blocks in the top and bottom drawers", two),
+            "[block_a in drawer:top|drawer:bottom, block_b in drawer:top|drawer:bottom, block_b "
+            "apart from block_a]");
+  // "the same drawer" after a drawer was named is that drawer; "another drawer" is not it.
+  EXPECT_EQ(Goal("put one block in the top drawer and the other in the same drawer", two),
+            "[?block0 in drawer:top] then [?block1 in drawer:top]");
+  EXPECT_EQ(Goal("put the red block in the top drawer and the blue one in another drawer", two),
+            "[block_a in drawer:top] then [block_b in drawer:bottom|drawer:middle]");
+  EXPECT_EQ(Goal("put the blocks in different drawers, not the bottom one", two),
+            "[block_a in drawer:middle|drawer:top, block_b in drawer:middle|drawer:top, block_b "
+            "apart from block_a]");
+  // Failures name why.
+  const Scene one = DrawerScene({{"block_a", "chest_top"}});
+  EXPECT_THAT(Goal("put the block in different drawers", one),
+              HasSubstr("unparsable: 'put the block in different drawers': different drawers "
+                        "need two or more objects"));
+  EXPECT_THAT(Goal("put the blocks in three different drawers", two),
+              HasSubstr("3 drawers for 2 objects"));
+  const Scene three =
+      DrawerScene({{"block_a", "chest_top"}, {"block_b", "chest_top"}, {"block_c", "chest_top"}});
+  EXPECT_THAT(Goal("put the blocks in different drawers, not the top one", three),
+              HasSubstr("no_plan: 'put the blocks in different drawers, not the top one': 3 "
+                        "objects cannot go into 2 different drawers"));
+  EXPECT_THAT(Goal("put the block in the top drawer, not the top drawer", one),
+              HasSubstr("excluding 'the top drawer' leaves nowhere to put it"));
+}
+
+TEST(InstructionGroundingTest, RepetitionRepeatsTheShortestRunThatUndoesItself) {
+  const Scene one = DrawerScene({{"block_a", "chest_top"}});
+  const std::string cycle = "[drawer top open] then [drawer top closed]";
+  EXPECT_EQ(Goal("open and close the top drawer twice", one), cycle + " then " + cycle);
+  EXPECT_EQ(Goal("open the top drawer and close it, then do it again", one),
+            cycle + " then " + cycle);
+  EXPECT_EQ(Goal("open the top drawer and close it three times", one),
+            cycle + " then " + cycle + " then " + cycle);
+  EXPECT_EQ(Goal("put the block in the top drawer, take it out again and repeat that", one),
+            "[block_a in drawer:top] then [block_a not in drawer:top] then [block_a in drawer:top] "
+            "then [block_a not in drawer:top]");
+  EXPECT_EQ(Goal("close the top drawer once", one), "[drawer top closed]");
+  EXPECT_THAT(Goal("put the block in the top drawer twice", one),
+              HasSubstr("unparsable: 'twice': doing 'put the block in the top drawer twice' again "
+                        "changes nothing"));
+  EXPECT_THAT(Goal("do it again", one), HasSubstr("there is nothing before it to repeat"));
+}
+
+TEST(InstructionGroundingTest, ExclusionsRemoveObjectsFromTheSet) {
+  const Scene two = DrawerScene({{"block_a", "chest_top"}, {"block_b", "chest_top"}});
+  EXPECT_EQ(Goal("put every block but the red one in the bottom drawer", two),
+            "[block_b in drawer:bottom]");
+  EXPECT_EQ(Goal("put both blocks except the blue one in the top drawer", two),
+            "[block_a in drawer:top]");
+  EXPECT_EQ(Goal("put all blocks other than the red one in the middle drawer", two),
+            "[block_b in drawer:middle]");
+  EXPECT_EQ(Goal("put the blocks in the top drawer, except the red one", two),
+            "[block_b in drawer:top]");
+  SceneFacts kitchen;
+  kitchen.object_place = {
+      {"spam", "cupboard"}, {"sugar", "cupboard"}, {"strawberry_jello", "table"}};
+  EXPECT_EQ(Goal("take the spam out of the cupboard, not the sugar", Scene(kitchen)),
+            "[spam not in cupboard]");
+  EXPECT_EQ(Goal("take all the groceries out of the cupboard except the spam", Scene(kitchen)),
+            "[sugar not in cupboard]");
+  EXPECT_EQ(Goal("take everything out of the cupboard but the sugar", Scene(kitchen)),
+            "[spam not in cupboard]");
+  EXPECT_THAT(Goal("put every block but the red and the blue one in the top drawer", two),
+              HasSubstr("unknown_object: 'every block but the red and the blue one': nothing is "
+                        "left"));
+  EXPECT_THAT(Goal("take the spam out of the cupboard, not the table", Scene(kitchen)),
+              HasSubstr("unparsable"));
+}
+
 }  // namespace
 }  // namespace decobench::deco

@@ -122,5 +122,27 @@ TEST(PlannerDevSetTest, MalformedFilesNameTheLine) {
   std::filesystem::remove(path);
 }
 
+// The constructions set (tests/data/deco/planner_constructions_set.yaml): coordinated colours,
+// "respectively", drawers the planner chooses, repetition and exclusion, each with paraphrases
+// and failure cases; every item as expected (51 / 51), and a miss is never a plan.
+TEST(PlannerDevSetTest, ConstructionsSetPlansEveryItemAndNeverPlansWrongly) {
+  const DevSet set = LoadDevSet(
+      std::filesystem::path(DECOBENCH_TEST_DATA_DIR) / "deco/planner_constructions_set.yaml",
+      test::ShippedRegistry(), kAssetDir);
+  std::set<std::string> categories;
+  for (const DevSetItem& item : set.items) categories.insert(item.category);
+  EXPECT_EQ(categories, (std::set<std::string>{"coordination", "respectively", "chosen_drawers",
+                                               "repetition", "exclusion"}));
+  EXPECT_GE(set.items.size(), 50u);
+  SymbolicPlanner planner;
+  const DevSetReport report = RunDevSet(set, planner, test::ShippedLibrary());
+  for (const DevSetOutcome& o : report.outcomes) {
+    if (o.correct) continue;
+    ADD_FAILURE() << "line " << o.item->line << " \"" << o.item->text
+                  << "\": " << PlanStatusName(o.status) << " " << o.detail;
+  }
+  EXPECT_EQ(report.correct, static_cast<int>(report.outcomes.size()));
+}
+
 }  // namespace
 }  // namespace decobench::deco

@@ -529,5 +529,63 @@ TEST(SymbolicPlannerTest, PlanningIsFast) {
   measure("unreachable goal, 3 objects", "put the block on the table", three);
 }
 
+// A drawer the instruction leaves to the planner is the one giving the shortest plan: an open
+// drawer, a drawer already holding an object, one the rest of the instruction needs; ties go to
+// the scene's order (bottom, middle, top).
+TEST(SymbolicPlannerTest, DrawersLeftToThePlannerAreChosenByTheSearch) {
+  const SceneFacts two = DrawerScene({{"block_a", "chest_top"}, {"block_b", "chest_top"}});
+  EXPECT_EQ(Tasks(PlanFor("put the blocks in different drawers", two)),
+            (std::vector<std::string>{kOpenBottom, Put("bottom"), kCloseBottom, kOpenMiddle,
+                                      Put("middle", "block_b")}));
+  // The rest of the instruction: the top drawer must end open, so it is the second one.
+  EXPECT_EQ(
+      Tasks(PlanFor("put the blocks in different drawers and leave the top drawer open", two)),
+      (std::vector<std::string>{kOpenBottom, Put("bottom"), kCloseBottom, kOpenTop,
+                                Put("top", "block_b")}));
+  // The scene: an open drawer is used first, a drawer holding one block takes the other.
+  const SceneFacts top_open =
+      DrawerScene({{"block_a", "chest_top"}, {"block_b", "chest_top"}}, {{"top", 0.24}});
+  EXPECT_EQ(
+      Tasks(PlanFor("put the two blocks in separate drawers", top_open)),
+      (std::vector<std::string>{Put("top"), kCloseTop, kOpenBottom, Put("bottom", "block_b")}));
+  const SceneFacts a_in_middle =
+      DrawerScene({{"block_a", "drawer:middle"}, {"block_b", "chest_top"}});
+  EXPECT_EQ(Tasks(PlanFor("put both blocks in the same drawer", a_in_middle)),
+            (std::vector<std::string>{kOpenMiddle, Put("middle", "block_b")}));
+  EXPECT_EQ(Tasks(PlanFor("put the blocks in different drawers", a_in_middle)),
+            (std::vector<std::string>{kOpenBottom, Put("bottom", "block_b")}));
+  // A full drawer is not chosen: its capacity (3) is the skill's precondition.
+  const SceneFacts middle_full = DrawerScene({{"block_a", "chest_top"},
+                                              {"block_b", "chest_top"},
+                                              {"block_c", "drawer:bottom"},
+                                              {"block_d", "drawer:bottom"},
+                                              {"block_e", "drawer:bottom"}});
+  EXPECT_EQ(Tasks(PlanFor("put the red and the blue block in the same drawer", middle_full)),
+            (std::vector<std::string>{kOpenMiddle, Put("middle"), Put("middle", "block_b")}));
+}
+
+TEST(SymbolicPlannerTest, RespectivelyRepetitionAndExclusionPlan) {
+  const SceneFacts two = DrawerScene({{"block_a", "chest_top"}, {"block_b", "chest_top"}});
+  EXPECT_EQ(Tasks(PlanFor(
+                "put the red and the blue block in the top and bottom drawers respectively", two)),
+            (std::vector<std::string>{kOpenTop, Put("top"), kCloseTop, kOpenBottom,
+                                      Put("bottom", "block_b")}));
+  const SceneFacts apart = DrawerScene({{"block_a", "drawer:middle"}, {"block_b", "drawer:top"}});
+  EXPECT_EQ(Tasks(PlanFor("take the blocks out of the top and middle drawers respectively", apart)),
+            (std::vector<std::string>{kOpenTop, Take("top", "block_b"), kCloseTop, kOpenMiddle,
+                                      Take("middle")}));
+  EXPECT_EQ(Tasks(PlanFor("open and close the top drawer twice", two)),
+            (std::vector<std::string>{kOpenTop, kCloseTop, kOpenTop, kCloseTop}));
+  EXPECT_EQ(Tasks(PlanFor("put every block but the red one in the bottom drawer", two)),
+            (std::vector<std::string>{kOpenBottom, Put("bottom", "block_b")}));
+  EXPECT_EQ(Tasks(PlanFor("take the spam out of the cupboard, not the sugar",
+                          CupboardScene({{"spam", "cupboard"}, {"sugar", "cupboard"}}))),
+            (std::vector<std::string>{"box_out_of_cupboard {g: spam, item: spam}"}));
+  const PlanResult mismatch =
+      PlanFor("take the blocks out of the middle, top and bottom drawers respectively", apart);
+  EXPECT_EQ(mismatch.status, PlanStatus::kUnparsable);
+  EXPECT_TRUE(mismatch.steps.empty());
+}
+
 }  // namespace
 }  // namespace decobench::deco
