@@ -80,6 +80,10 @@ drawer_names:
   middle: [middle, center, centre, central, mid, midmost, midway]
   bottom: [bottom, lower, lowermost, lowest, low, bottommost, nethermost]
 
+# Adjectives of a drawer phrase that give each object its own drawer, chosen by the planner
+# ("put the blocks in different drawers"); "the same drawer" is the grammar's.
+apart_words: [different, separate, distinct, individual]
+
 # Words between clauses.
 connectives: [and, then, but, also, hey, hi, hello, robot, next, finally, afterwards, afterward, lastly, first, please, now,
               subsequently, thereafter, later, meanwhile, ok, okay, so]

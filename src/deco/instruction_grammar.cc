@@ -15,30 +15,46 @@ namespace {
 // Function words the rules below test for; an instruction word that is none of these and that
 // the lexicon cannot place is an unknown word.
 const std::set<std::string>& FunctionWords() {
-  static const std::set<std::string> words = {
-      "the",        "a",         "an",       "one",       "ones",         "both",     "all",
-      "two",        "three",     "each",     "every",     "another",      "its",      "their",
-      "this",       "that",      "these",    "those",     "some",         "other",    "second",
-      "first",      "2",         "3",        "remaining", "rest",         "same",     "it",
-      "them",       "they",      "of",       "in",        "into",         "inside",   "within",
-      "onto",       "on",        "upon",     "at",        "to",           "towards",  "toward",
-      "from",       "off",       "out",      "back",      "with",         "using",    "use",
-      "as",         "which",     "is",       "are",       "be",           "lies",     "sits",
-      "stands",     "open",      "opened",   "closed",    "shut",         "empty",    "drawer",
-      "drawers",    "handle",    "'s",       "pieces",    "positions",    "position", "places",
-      "locations",  "spots",     "between",  "next",      "beside",       "besides",  "alongside",
-      "near",       "there",     "here",     "after",     "before",       "once",     "when",
-      "by",         "you",       "could",    "can",       "would",        "will",     "mind",
-      "i",          "id",        "like",     "want",      "need",         "make",     "sure",
-      "no",         "dont",      "do",       "not",       "without",      "should",   "must",
-      "needs",      "has",       "have",     "for",       "me",           "way",      "time",
-      "stays",      "stay",      "remain",   "remains",   "left",         "done",     "finished",
-      "strawberry", "whole",     "entire",   "if",        "possible",     "thanks",   "thank",
-      "leaving",    "keeping",   "top",      "lets",      "let",          "us",       "go",
-      "goes",       "belongs",   "belong",   "am",        "were",         "was",      "so",
-      "instead",    "except",    "apart",    "third",     "where",        "starting", "beginning",
-      "rid",        "different", "separate", "distinct",  "respectively", "twice",    "thrice",
-      "times",      "repeat",    "more",     "excluding", "than",         "single"};
+  static const std::set<std::string> words = {"the",          "a",        "an",        "one",
+                                              "ones",         "both",     "all",       "two",
+                                              "three",        "each",     "every",     "another",
+                                              "its",          "their",    "this",      "that",
+                                              "these",        "those",    "some",      "other",
+                                              "second",       "first",    "2",         "3",
+                                              "remaining",    "rest",     "same",      "it",
+                                              "them",         "they",     "of",        "in",
+                                              "into",         "inside",   "within",    "onto",
+                                              "on",           "upon",     "at",        "to",
+                                              "towards",      "toward",   "from",      "off",
+                                              "out",          "back",     "with",      "using",
+                                              "use",          "as",       "which",     "is",
+                                              "are",          "be",       "lies",      "sits",
+                                              "stands",       "open",     "opened",    "closed",
+                                              "shut",         "empty",    "drawer",    "drawers",
+                                              "handle",       "'s",       "pieces",    "positions",
+                                              "position",     "places",   "locations", "spots",
+                                              "between",      "next",     "beside",    "besides",
+                                              "alongside",    "near",     "there",     "here",
+                                              "after",        "before",   "once",      "when",
+                                              "by",           "you",      "could",     "can",
+                                              "would",        "will",     "mind",      "i",
+                                              "id",           "like",     "want",      "need",
+                                              "make",         "sure",     "no",        "dont",
+                                              "do",           "not",      "without",   "should",
+                                              "must",         "needs",    "has",       "have",
+                                              "for",          "me",       "way",       "time",
+                                              "stays",        "stay",     "remain",    "remains",
+                                              "left",         "done",     "finished",  "strawberry",
+                                              "whole",        "entire",   "if",        "possible",
+                                              "thanks",       "thank",    "leaving",   "keeping",
+                                              "top",          "lets",     "let",       "us",
+                                              "go",           "goes",     "belongs",   "belong",
+                                              "am",           "were",     "was",       "so",
+                                              "instead",      "except",   "apart",     "third",
+                                              "where",        "starting", "beginning", "rid",
+                                              "respectively", "twice",    "thrice",    "times",
+                                              "repeat",       "more",     "excluding", "than",
+                                              "single"};
   return words;
 }
 
@@ -160,6 +176,7 @@ class Parser {
 
   // Words the lexicon lists as nouns, places or drawer names (not verbs through WordNet).
   bool IsListedNonVerb(const std::string& w) const {
+    if (lex_.IsApartWord(w)) return true;
     if (lex_.Verb(w) && lex_.Verb(w)->via.rfind("WordNet", 0) != 0) return false;
     return lex_.Object(w) || lex_.Place(w) || lex_.DrawerName(w) || lex_.IsFiller(w) ||
            lex_.IsConnective(w) || FunctionWords().count(w) || lex_.IsNounTail(w) || w == ",";
@@ -182,6 +199,7 @@ class Parser {
   }
   bool IsVerbAt(size_t at) const {
     const std::string& w = At_(at);
+    if (lex_.IsApartWord(w)) return false;
     // Function words that are also verbs in other uses stay function words here.
     if (w == "leaving" || w == "keeping" || w == "go" || w == "goes" || w == "belong" ||
         w == "belongs" || w == "shut") {
@@ -212,7 +230,7 @@ class Parser {
   std::optional<Placement> ObjectAt(size_t at) const {
     const std::string& w = At_(at);
     if (w.empty() || w == "," || FunctionWords().count(w) || lex_.IsFiller(w) ||
-        lex_.IsConnective(w) || lex_.DrawerName(w))
+        lex_.IsConnective(w) || lex_.DrawerName(w) || lex_.IsApartWord(w))
       return std::nullopt;
     if (auto v = lex_.Verb(w);
         v && v->via.rfind("WordNet", 0) != 0 && !lex_.Object(w) && !lex_.Place(w))
@@ -226,7 +244,9 @@ class Parser {
   }
   std::optional<std::string> PlaceAt(size_t at) const {
     const std::string& w = At_(at);
-    if (w.empty() || w == "," || FunctionWords().count(w) || lex_.IsFiller(w)) return std::nullopt;
+    if (w.empty() || w == "," || FunctionWords().count(w) || lex_.IsFiller(w) ||
+        lex_.IsApartWord(w))
+      return std::nullopt;
     if (auto p = lex_.Place(w)) {
       if (auto o = lex_.Object(w); o && (o->via == "seed" || o->via.rfind("inflection", 0) == 0))
         return std::nullopt;
@@ -646,12 +666,12 @@ class Parser {
     if (w.empty() || w == ",") return false;
     if (RepetitionAt(at).first > 1) return false;  // "two times" is not two of something
     static const std::set<std::string> starts = {
-        "the",    "a",         "an",        "one",      "both",  "all",    "two",
-        "three",  "each",      "every",     "another",  "its",   "their",  "this",
-        "that",   "these",     "those",     "some",     "other", "second", "first",
-        "2",      "3",         "remaining", "it",       "them",  "they",   "strawberry",
-        "drawer", "drawers",   "pieces",    "same",     "whole", "entire", "empty",
-        "open",   "different", "separate",  "distinct", "single"};
+        "the",   "a",      "an",      "one",        "both",   "all",     "two",    "three",
+        "each",  "every",  "another", "its",        "their",  "this",    "that",   "these",
+        "those", "some",   "other",   "second",     "first",  "2",       "3",      "remaining",
+        "it",    "them",   "they",    "strawberry", "drawer", "drawers", "pieces", "same",
+        "whole", "entire", "empty",   "open",       "single"};
+    if (lex_.IsApartWord(w)) return true;
     if (starts.count(w)) {
       if ((w == "empty" || w == "open") && !(DrawerNameAt(at + 1) || At_(at + 1) == "drawer"))
         return false;
@@ -791,7 +811,7 @@ class Parser {
         np.quantity = definite ? EntityPhrase::Quantity::kAll : EntityPhrase::Quantity::kCount;
         np.count = n;
         saw_all = true;
-      } else if (w == "different" || w == "separate" || w == "distinct") {
+      } else if (lex_.IsApartWord(w)) {
         np.different = true;  // "different drawers": the planner chooses one per object
       } else if (w == "whole" || w == "entire" || w == "single") {
       } else {

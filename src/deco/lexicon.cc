@@ -137,6 +137,10 @@ Lexicon::Lexicon(const LexiconOptions& options) {
   for (const std::string& w : Words(file_, need("connectives"), "connectives"))
     connectives_.insert(w);
   for (const std::string& w : Words(file_, need("fillers"), "fillers")) fillers_.insert(w);
+  if (root["apart_words"]) {
+    for (const std::string& w : Words(file_, root["apart_words"], "apart_words"))
+      apart_words_.insert(w);
+  }
 
   // Hypernyms of every object seed's first two senses, two steps up: "jelly" names the jello.
   for (const auto& [seed, concept_name] : object_seeds_) {
@@ -335,6 +339,7 @@ std::vector<std::string> Lexicon::Nearest(const std::string& word,
   }
   vocabulary.insert(connectives_.begin(), connectives_.end());
   vocabulary.insert(fillers_.begin(), fillers_.end());
+  vocabulary.insert(apart_words_.begin(), apart_words_.end());
   std::vector<std::pair<size_t, std::string>> scored;
   for (const std::string& v : vocabulary) {
     if (v == word || v.find(' ') != std::string::npos) continue;

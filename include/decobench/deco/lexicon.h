@@ -73,6 +73,8 @@ class Lexicon {
   bool IsNounTail(const std::string& word) const;
   bool IsConnective(const std::string& word) const { return connectives_.count(word) > 0; }
   bool IsFiller(const std::string& word) const { return fillers_.count(word) > 0; }
+  // "different", "separate": a drawer phrase that gives each object its own drawer.
+  bool IsApartWord(const std::string& word) const { return apart_words_.count(word) > 0; }
   // True when the word is a seed or an inflection of one (no WordNet synonyms).
   bool IsListed(const std::string& word) const;
 
@@ -102,7 +104,7 @@ class Lexicon {
       attribute_seeds_;
   std::map<std::string, std::vector<std::string>> attribute_bodies_;
   std::map<std::string, ObjectConcept> objects_;
-  std::set<std::string> noun_tails_, connectives_, fillers_;
+  std::set<std::string> noun_tails_, connectives_, fillers_, apart_words_;
   std::set<std::string> generic_objects_;  // object concepts WordNet never leads to
   // Hypernyms (offsets) of the object seeds' first senses: a noun naming one of them ("jelly")
   // names the seed's concept.
