@@ -52,9 +52,9 @@ const std::set<std::string>& FunctionWords() {
                                               "am",           "were",     "was",       "so",
                                               "instead",      "except",   "apart",     "third",
                                               "where",        "starting", "beginning", "rid",
-                                              "respectively", "twice",    "thrice",    "times",
-                                              "repeat",       "more",     "excluding", "than",
-                                              "single"};
+                                              "respectively", "own",      "twice",     "thrice",
+                                              "times",        "repeat",   "more",      "excluding",
+                                              "than",         "single"};
   return words;
 }
 
@@ -811,7 +811,7 @@ class Parser {
         np.quantity = definite ? EntityPhrase::Quantity::kAll : EntityPhrase::Quantity::kCount;
         np.count = n;
         saw_all = true;
-      } else if (lex_.IsApartWord(w)) {
+      } else if (lex_.IsApartWord(w) || (w == "own" && possessive)) {  // "its own drawer"
         np.different = true;  // "different drawers": the planner chooses one per object
       } else if (w == "whole" || w == "entire" || w == "single") {
       } else {
@@ -1144,6 +1144,11 @@ class Parser {
   void ParseClauseBody(ClauseParse& clause) {
     // "open and close the middle drawer": the object is the next clause's.
     if (clause.objects.empty() && At("and") && IsVerbAt(pos_ + 1)) {
+      clause.shares_next_objects = true;
+      return;
+    }
+    // "open and then close the drawer": the same, with "then" marking the order.
+    if (clause.objects.empty() && At("and") && At("then", 1) && IsVerbAt(pos_ + 2)) {
       clause.shares_next_objects = true;
       return;
     }

@@ -100,6 +100,10 @@ struct Location {
   Choice choice = Choice::kNamed;
   bool different = false;  // "a different drawer": with several objects, one each
   int count = 0;           // "two different drawers": how many the phrase says (0: not said)
+  std::vector<ObjectTerm> chosen_for;  // the objects put into the chosen drawer(s)
+  // "... in a drawer and the blue one in the same drawer": objects the chosen drawer must hold
+  // too (anchor_with) or must not hold (anchor_apart, "a different drawer").
+  std::vector<ObjectTerm> anchor_with, anchor_apart;
 };
 
 struct Mention {
@@ -402,6 +406,21 @@ class Grounder {
       loc = DrawerLocation(all);
       loc.choice = Location::Choice::kDistinct;
       loc.count = p.count;
+      return loc;
+    }
+    // "the same drawer" / "a different drawer" after a drawer the planner chose: that drawer's
+    // objects decide.
+    const Mention* last = LastMention({Mention::Kind::kDrawer});
+    if (last && last->location.choice != Location::Choice::kNamed &&
+        !last->location.chosen_for.empty() && (p.same || p.different || p.quantity == Q::kOther)) {
+      loc = DrawerLocation(all);
+      loc.choice = Location::Choice::kSame;
+      loc.different = p.different;
+      if (p.same) {
+        loc.anchor_with = {last->location.chosen_for.front()};
+      } else {
+        loc.anchor_apart = last->location.chosen_for;
+      }
       return loc;
     }
     if (p.different || p.quantity == Q::kOther) {
@@ -1405,8 +1424,22 @@ class Grounder {
       NoPlan(fmt::format("'{}': {} objects cannot go into {} different drawers", c.text,
                          terms.size(), loc.drawers.size()));
     }
+    for (auto it = mentions_.rbegin(); it != mentions_.rend(); ++it) {
+      if (it->kind != Mention::Kind::kDrawer) continue;
+      if (it->location.choice != Location::Choice::kNamed) it->location.chosen_for = terms;
+      break;
+    }
+    auto relate = [&](const ObjectTerm& t, const ObjectTerm& other, bool together) {
+      GoalLiteral l;
+      l.kind = together ? GoalLiteral::Kind::kObjectWith : GoalLiteral::Kind::kObjectApart;
+      l.term = t;
+      l.other = other;
+      literals.push_back(l);
+    };
     for (size_t j = 0; j < terms.size(); ++j) {
       literals.push_back(InLiteral(terms[j], loc.places));
+      for (const ObjectTerm& a : loc.anchor_with) relate(terms[j], a, true);
+      for (const ObjectTerm& a : loc.anchor_apart) relate(terms[j], a, false);
       for (size_t i = 0; i < j; ++i) {
         if (!apart && i > 0) break;  // together: each with the first
         GoalLiteral l;

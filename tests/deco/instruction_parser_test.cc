@@ -539,6 +539,13 @@ TEST(InstructionGroundingTest, DrawersThePlannerChooses) {
   EXPECT_EQ(Goal("put the blocks in different drawers, not the bottom one", two),
             "[block_a in drawer:middle|drawer:top, block_b in drawer:middle|drawer:top, block_b "
             "apart from block_a]");
+  // "the same drawer" / "a different drawer" after a drawer the planner chose: relative to the
+  // objects put there.
+  EXPECT_EQ(Goal("put the red block in a drawer and the blue one in the same drawer", two),
+            "[block_a in " + any + "] then [block_b in " + any + ", block_b with block_a]");
+  EXPECT_EQ(Goal("put the red block in a drawer and the blue one in a different drawer", two),
+            "[block_a in " + any + "] then [block_b in " + any + ", block_b apart from block_a]");
+  EXPECT_EQ(Goal("place each cube in its own drawer", two), apart);
   // Failures name why.
   const Scene one = DrawerScene({{"block_a", "chest_top"}});
   EXPECT_THAT(Goal("put the block in different drawers", one),

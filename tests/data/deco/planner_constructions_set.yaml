@@ -71,6 +71,15 @@ items:
   - {category: respectively, scene: c_two,
      text: "move the red and the blue block to the bottom drawer and the top drawer respectively",
      expect: [open_drawer bottom, put_in_opened_drawer bottom block_a, close_drawer bottom, open_drawer top, put_in_opened_drawer top block_b]}
+  - {category: respectively, scene: c_two,
+     text: "put the blocks in the top and middle drawers respectively and close them",
+     expect: [open_drawer top, put_in_opened_drawer top block_a, close_drawer top, open_drawer middle, put_in_opened_drawer middle block_b, close_drawer middle]}
+  - {category: respectively, scene: c_two,
+     text: "put the red block and the blue block in the top and bottom drawer respectively",
+     expect: [open_drawer top, put_in_opened_drawer top block_a, close_drawer top, open_drawer bottom, put_in_opened_drawer bottom block_b]}
+  - {category: respectively, scene: c_two,
+     text: "put both the red and the blue block respectively in the top and bottom drawers",
+     expect: [open_drawer top, put_in_opened_drawer top block_a, close_drawer top, open_drawer bottom, put_in_opened_drawer bottom block_b]}
   - {category: respectively, scene: c_diff_mt,
      text: "take the blocks out of the middle and top drawers respectively",
      expect: [open_drawer middle, take_out_of_opened_drawer middle block_a, close_drawer middle, open_drawer top, take_out_of_opened_drawer top block_b]}
@@ -117,6 +126,24 @@ items:
   - {category: chosen_drawers, scene: c_two,
      text: "put the blocks in different drawers, not the bottom one",
      expect: [open_drawer middle, put_in_opened_drawer middle block_a, close_drawer middle, open_drawer top, put_in_opened_drawer top block_b]}
+  - {category: chosen_drawers, scene: c_two,
+     text: "place each cube in its own drawer",
+     expect: [open_drawer bottom, put_in_opened_drawer bottom block_a, close_drawer bottom, open_drawer middle, put_in_opened_drawer middle block_b]}
+  - {category: chosen_drawers, scene: c_two,
+     text: "put the red one and the blue one in different drawers and close them",
+     expect: [open_drawer bottom, put_in_opened_drawer bottom block_a, close_drawer bottom, open_drawer middle, put_in_opened_drawer middle block_b, close_drawer middle]}
+  - {category: chosen_drawers, scene: c_two,
+     text: "put both blocks in different drawers then close all drawers",
+     expect: [open_drawer bottom, put_in_opened_drawer bottom block_a, close_drawer bottom, open_drawer middle, put_in_opened_drawer middle block_b, close_drawer middle]}
+  - {category: chosen_drawers, scene: c_two,
+     text: "put the blocks into the same drawer, the top one",
+     expect: [open_drawer top, put_in_opened_drawer top block_a, put_in_opened_drawer top block_b]}
+  - {category: chosen_drawers, scene: c_two,
+     text: "put the red block in a drawer and the blue one in the same drawer",
+     expect: [open_drawer bottom, put_in_opened_drawer bottom block_a, put_in_opened_drawer bottom block_b]}
+  - {category: chosen_drawers, scene: c_two,
+     text: "put the red block in a drawer and the blue one in a different drawer",
+     expect: [open_drawer bottom, put_in_opened_drawer bottom block_a, close_drawer bottom, open_drawer middle, put_in_opened_drawer middle block_b]}
   - {category: chosen_drawers, scene: c_one,
      text: "put the block in different drawers",
      expect_status: unparsable}
@@ -142,6 +169,12 @@ items:
   - {category: repetition, scene: c_two,
      text: "open the top drawer and close it, and do that once more",
      expect: [open_drawer top, close_drawer top, open_drawer top, close_drawer top]}
+  - {category: repetition, scene: c_two,
+     text: "open and then close the bottom drawer two times",
+     expect: [open_drawer bottom, close_drawer bottom, open_drawer bottom, close_drawer bottom]}
+  - {category: repetition, scene: c_two,
+     text: "open the top drawer twice",
+     expect_status: unparsable}
   - {category: repetition, scene: c_one,
      text: "put the block in the top drawer twice",
      expect_status: unparsable}
@@ -185,6 +218,9 @@ items:
   - {category: exclusion, scene: c_two,
      text: "put the red block in the top drawer, not the bottom one",
      expect: [open_drawer top, put_in_opened_drawer top block_a]}
+  - {category: exclusion, scene: c_groc_table,
+     text: "put the groceries but the spam in the cupboard",
+     expect: [box_in_cupboard strawberry_jello, box_in_cupboard sugar]}
   - {category: exclusion, scene: c_two,
      text: "put every block but the red and the blue one in the top drawer",
      expect_status: unknown_object}
