@@ -84,6 +84,19 @@ std::map<std::string, std::string> PresupposedPlaces(const std::string& instruct
       std::vector<std::string> places = PlacesOf(relation.location, last_drawer);
       if (!places.empty()) sources.push_back({relation.after_object, std::move(places)});
     }
+    // "take the red and the blue block out of the middle and top drawers respectively": the k-th
+    // object phrase comes from the k-th place named.
+    std::vector<std::string> respective;
+    if (clause.respectively) {
+      for (const auto& [after, places] : sources) {
+        respective.insert(respective.end(), places.begin(), places.end());
+      }
+      const auto phrases = std::count_if(
+          clause.objects.begin(), clause.objects.end(),
+          [](const EntityPhrase& p) { return p.kind == EntityPhrase::Kind::kObject; });
+      if (static_cast<size_t>(phrases) != respective.size()) respective.clear();
+    }
+    size_t object_phrase = 0;
     for (size_t i = 0; i < clause.objects.size(); ++i) {
       const EntityPhrase& phrase = clause.objects[i];
       if (phrase.kind != EntityPhrase::Kind::kObject) continue;
@@ -92,6 +105,8 @@ std::map<std::string, std::string> PresupposedPlaces(const std::string& instruct
       for (const auto& [after, places] : sources) {
         if (after == static_cast<int>(i) + 1) where = places;
       }
+      if (!respective.empty()) where = {respective[object_phrase]};
+      ++object_phrase;
       // "the block" again is the block named before, unless it comes from somewhere of its own
       // ("the block out of the top drawer and the block out of the bottom drawer").
       const bool again = phrase.quantity == EntityPhrase::Quantity::kDefinite && !phrase.plural &&

@@ -124,7 +124,7 @@ TEST(PlannerDevSetTest, MalformedFilesNameTheLine) {
 
 // The constructions set (tests/data/deco/planner_constructions_set.yaml): coordinated colours,
 // "respectively", drawers the planner chooses, repetition and exclusion, each with paraphrases
-// and failure cases; every item as expected (63 / 63), and a miss is never a plan.
+// and failure cases; every item as expected (64 / 64), and a miss is never a plan.
 TEST(PlannerDevSetTest, ConstructionsSetPlansEveryItemAndNeverPlansWrongly) {
   const DevSet set = LoadDevSet(
       std::filesystem::path(DECOBENCH_TEST_DATA_DIR) / "deco/planner_constructions_set.yaml",

@@ -282,6 +282,12 @@ TEST(PresupposedPlacesTest, ObjectPhrasesReferToSeenObjectsFirstThenToHiddenOnes
                               "the drawer's surface",
                               none, blocks),
             (std::map<std::string, std::string>{{"block_a", "drawer:top"}}));
+  // "respectively": the k-th object phrase comes from the k-th drawer named.
+  EXPECT_EQ(PresupposedPlaces("take the blue and the red block out of the middle and top drawers "
+                              "respectively",
+                              none, blocks),
+            (std::map<std::string, std::string>{{"block_a", "drawer:top"},
+                                                {"block_b", "drawer:middle"}}));
   // A block in view is "the block": nothing is presupposed.
   EXPECT_TRUE(
       PresupposedPlaces("open the top drawer and put the block in it", {"block_a"}, {"block_b"})

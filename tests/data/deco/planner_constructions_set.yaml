@@ -81,6 +81,9 @@ items:
      text: "put both the red and the blue block respectively in the top and bottom drawers",
      expect: [open_drawer top, put_in_opened_drawer top block_a, close_drawer top, open_drawer bottom, put_in_opened_drawer bottom block_b]}
   - {category: respectively, scene: c_diff_mt,
+     text: "take the red block and the blue block out of the middle and the top drawer, respectively, and put them on the chest",
+     expect: [open_drawer middle, take_out_of_opened_drawer middle block_a, close_drawer middle, open_drawer top, take_out_of_opened_drawer top block_b]}
+  - {category: respectively, scene: c_diff_mt,
      text: "take the blocks out of the middle and top drawers respectively",
      expect: [open_drawer middle, take_out_of_opened_drawer middle block_a, close_drawer middle, open_drawer top, take_out_of_opened_drawer top block_b]}
   - {category: respectively, scene: c_diff_mt,
