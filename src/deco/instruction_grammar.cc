@@ -15,47 +15,38 @@ namespace {
 // Function words the rules below test for; an instruction word that is none of these and that
 // the lexicon cannot place is an unknown word.
 const std::set<std::string>& FunctionWords() {
-  static const std::set<std::string> words = {"the",          "a",        "an",        "one",
-                                              "ones",         "both",     "all",       "two",
-                                              "three",        "each",     "every",     "another",
-                                              "its",          "their",    "this",      "that",
-                                              "these",        "those",    "some",      "other",
-                                              "second",       "first",    "2",         "3",
-                                              "remaining",    "rest",     "same",      "it",
-                                              "them",         "they",     "of",        "in",
-                                              "into",         "inside",   "within",    "onto",
-                                              "on",           "upon",     "at",        "to",
-                                              "towards",      "toward",   "from",      "off",
-                                              "out",          "back",     "with",      "using",
-                                              "use",          "as",       "which",     "is",
-                                              "are",          "be",       "lies",      "sits",
-                                              "stands",       "open",     "opened",    "closed",
-                                              "shut",         "empty",    "drawer",    "drawers",
-                                              "handle",       "'s",       "pieces",    "positions",
-                                              "position",     "places",   "locations", "spots",
-                                              "between",      "next",     "beside",    "besides",
-                                              "alongside",    "near",     "there",     "here",
-                                              "after",        "before",   "once",      "when",
-                                              "by",           "you",      "could",     "can",
-                                              "would",        "will",     "mind",      "i",
-                                              "id",           "like",     "want",      "need",
-                                              "make",         "sure",     "no",        "dont",
-                                              "do",           "not",      "without",   "should",
-                                              "must",         "needs",    "has",       "have",
-                                              "for",          "me",       "way",       "time",
-                                              "stays",        "stay",     "remain",    "remains",
-                                              "left",         "done",     "finished",  "strawberry",
-                                              "whole",        "entire",   "if",        "possible",
-                                              "thanks",       "thank",    "leaving",   "keeping",
-                                              "top",          "lets",     "let",       "us",
-                                              "go",           "goes",     "belongs",   "belong",
-                                              "am",           "were",     "was",       "so",
-                                              "instead",      "except",   "apart",     "third",
-                                              "where",        "starting", "beginning", "rid",
-                                              "respectively", "own",      "twice",     "thrice",
-                                              "times",        "repeat",   "more",      "excluding",
-                                              "than",         "single"};
-  return words;
+  static const std::set<std::string> words = {
+      "the",        "a",       "an",      "one",       "ones",      "both",     "all",
+      "two",        "three",   "each",    "every",     "another",   "its",      "their",
+      "this",       "that",    "these",   "those",     "some",      "other",    "second",
+      "first",      "2",       "3",       "remaining", "rest",      "same",     "it",
+      "them",       "they",    "of",      "in",        "into",      "inside",   "within",
+      "onto",       "on",      "upon",    "at",        "to",        "towards",  "toward",
+      "from",       "off",     "out",     "back",      "with",      "using",    "use",
+      "as",         "which",   "is",      "are",       "be",        "lies",     "sits",
+      "stands",     "open",    "opened",  "closed",    "shut",      "empty",    "drawer",
+      "drawers",    "handle",  "'s",      "pieces",    "positions", "position", "places",
+      "locations",  "spots",   "between", "next",      "beside",    "besides",  "alongside",
+      "near",       "there",   "here",    "after",     "before",    "once",     "when",
+      "by",         "you",     "could",   "can",       "would",     "will",     "mind",
+      "i",          "id",      "like",    "want",      "need",      "make",     "sure",
+      "no",         "dont",    "do",      "not",       "without",   "should",   "must",
+      "needs",      "has",     "have",    "for",       "me",        "way",      "time",
+      "stays",      "stay",    "remain",  "remains",   "left",      "done",     "finished",
+      "strawberry", "whole",   "entire",  "if",        "possible",  "thanks",   "thank",
+      "leaving",    "keeping", "top",     "lets",      "let",       "us",       "go",
+      "goes",       "belongs", "belong",  "am",        "were",      "was",      "so",
+      "instead",    "except",  "apart",   "third",     "where",     "starting", "beginning",
+      "rid"};
+  // The constructions' words: "respectively", repetition ("twice", "three times", "repeat"),
+  // exclusion ("other than", "excluding"), "its own drawer", "a single drawer".
+  static const std::set<std::string> all = [] {
+    std::set<std::string> w = words;
+    w.insert({"respectively", "own", "twice", "thrice", "times", "repeat", "more", "excluding",
+              "than", "single"});
+    return w;
+  }();
+  return all;
 }
 
 struct ParseFailure {
