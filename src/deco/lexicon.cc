@@ -137,6 +137,10 @@ Lexicon::Lexicon(const LexiconOptions& options) {
   for (const std::string& w : Words(file_, need("connectives"), "connectives"))
     connectives_.insert(w);
   for (const std::string& w : Words(file_, need("fillers"), "fillers")) fillers_.insert(w);
+  if (root["apart_words"]) {
+    for (const std::string& w : Words(file_, root["apart_words"], "apart_words"))
+      apart_words_.insert(w);
+  }
 
   // Hypernyms of every object seed's first two senses, two steps up: "jelly" names the jello.
   for (const auto& [seed, concept_name] : object_seeds_) {
@@ -225,7 +229,18 @@ std::optional<Placement> Lexicon::Lookup(Kind kind, const std::string& word) con
 
 std::optional<Placement> Lexicon::LookupUncached(Kind kind, const std::string& word) const {
   const auto& seeds = Seeds(kind);
-  if (auto it = seeds.find(word); it != seeds.end()) return Placement{it->second, "seed", false};
+  if (auto it = seeds.find(word); it != seeds.end()) {
+    // A seed listed beside its own singular ("groceries" next to "grocery") is a plural.
+    bool plural = false;
+    if (kind == Kind::kObject) {
+      for (const std::string& base : wordnet_->BaseForms(word, PosOf(static_cast<int>(kind)))) {
+        auto singular = seeds.find(base);
+        plural =
+            plural || (base != word && singular != seeds.end() && singular->second == it->second);
+      }
+    }
+    return Placement{it->second, "seed", plural};
+  }
   for (const std::string& base : wordnet_->BaseForms(word, PosOf(static_cast<int>(kind)))) {
     if (base == word) continue;
     if (auto it = seeds.find(base); it != seeds.end()) {
@@ -324,6 +339,7 @@ std::vector<std::string> Lexicon::Nearest(const std::string& word,
   }
   vocabulary.insert(connectives_.begin(), connectives_.end());
   vocabulary.insert(fillers_.begin(), fillers_.end());
+  vocabulary.insert(apart_words_.begin(), apart_words_.end());
   std::vector<std::pair<size_t, std::string>> scored;
   for (const std::string& v : vocabulary) {
     if (v == word || v.find(' ') != std::string::npos) continue;
