@@ -10,6 +10,10 @@ if(DECOBENCH_TEST_SOURCES)  # a chosen part (cmake/sanitize.cmake)
     list(APPEND test_sources ${matched})
   endforeach()
 endif()
+# googletest's TempDir() is $TEST_TMPDIR: one folder per build tree, so that two test runs on one
+# machine (two clones, two engineers) never share the fixed folder names the tests use.
+set(test_tmp_dir "${CMAKE_BINARY_DIR}/test-tmp")
+file(MAKE_DIRECTORY "${test_tmp_dir}")
 foreach(source ${test_sources})
   get_filename_component(test_name ${source} NAME_WE)
   get_filename_component(room_dir ${source} DIRECTORY)
@@ -22,7 +26,8 @@ foreach(source ${test_sources})
     DECOBENCH_CLI_PATH="$<TARGET_FILE:decobench>")
   add_dependencies(${target} decobench)
   decobench_sanitize_target(${target})
-  gtest_discover_tests(${target} TEST_PREFIX "${room}." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${target} TEST_PREFIX "${room}." DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 300 ENVIRONMENT "TEST_TMPDIR=${test_tmp_dir}")
 endforeach()
 
 # The rvt2mini neural policy (scripts/python/rvt2mini): one ctest per unittest class of
