@@ -189,6 +189,14 @@ std::string AtLeastCell(const TaskAnalysis& t, int k) {
 
 }  // namespace
 
+void PairCounts::Add(const PairCounts& other) {
+  pairs += other.pairs;
+  both += other.both;
+  only_first += other.only_first;
+  only_second += other.only_second;
+  neither += other.neither;
+}
+
 void PairCounts::Add(bool first, bool second) {
   ++pairs;
   if (first && second) {
@@ -420,11 +428,7 @@ std::string AnalysisMarkdown(const Analysis& analysis, const TableOptions& optio
           fmt::format("| {} | {} | {} | {} | {} | {} | {} |\n",
                       MarkdownEscape(RowLabel(options, task)), n.pairs, n.both, n.only_first,
                       n.only_second, n.neither, PValue(McNemarExactP(n.only_first, n.only_second)));
-      total.pairs += n.pairs;
-      total.both += n.both;
-      total.only_first += n.only_first;
-      total.only_second += n.only_second;
-      total.neither += n.neither;
+      total.Add(n);
     }
     if (total.pairs == 0) continue;
     any_pair = true;
@@ -565,11 +569,7 @@ std::string PairedCsv(const Analysis& analysis, const TableOptions& options) {
       auto it = pc.tasks.find(task);
       if (it == pc.tasks.end()) continue;
       body += row(RowLabel(options, task), it->second);
-      total.pairs += it->second.pairs;
-      total.both += it->second.both;
-      total.only_first += it->second.only_first;
-      total.only_second += it->second.only_second;
-      total.neither += it->second.neither;
+      total.Add(it->second);
     }
     if (total.pairs == 0) continue;
     out += body + row("All tasks", total);
@@ -693,11 +693,7 @@ std::string AnalysisLatex(const Analysis& analysis, const TableOptions& options,
           fmt::format("{} & {} & {} & {} & {} & {} & {} \\\\\n",
                       LatexEscape(RowLabel(options, task)), n.pairs, n.both, n.only_first,
                       n.only_second, n.neither, PValue(McNemarExactP(n.only_first, n.only_second)));
-      total.pairs += n.pairs;
-      total.both += n.both;
-      total.only_first += n.only_first;
-      total.only_second += n.only_second;
-      total.neither += n.neither;
+      total.Add(n);
     }
     if (total.pairs == 0) continue;
     paired += fmt::format("\\midrule\n\\multicolumn{{7}}{{l}}{{\\textit{{{} vs {}}}}} \\\\\n",

@@ -44,7 +44,10 @@ struct PairCounts {
   int only_first = 0;   // only the policy alone succeeded
   int only_second = 0;  // only the policy with DeCo succeeded
   int neither = 0;      // both failed
+  // Counts one pair: whether the first and the second episode succeeded.
   void Add(bool first, bool second);
+  // Adds another set of counts (a task's to the total).
+  void Add(const PairCounts& other);
 };
 
 // The policy alone against one of its DeCo configurations (same policy and variant), episodes
