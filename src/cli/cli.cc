@@ -2,14 +2,14 @@
 #include <decobench/cli/decompose_command.h>
 #include <decobench/cli/eval_command.h>
 #include <decobench/cli/generate_command.h>
+#include <decobench/cli/merge_command.h>
 #include <decobench/cli/plan_command.h>
 #include <decobench/cli/render_command.h>
 #include <decobench/cli/replay_command.h>
 #include <decobench/cli/train_command.h>
-
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <exception>
 #include <iostream>
 
@@ -24,6 +24,7 @@ int Run(int argc, char** argv) {
   AddDecomposeCommand(app, exit_code);
   AddReplayCommand(app, exit_code);
   AddEvalCommand(app, exit_code);
+  AddMergeCommand(app, exit_code);
   AddTrainCommand(app, exit_code);
   AddPlanCommand(app, exit_code);
   try {

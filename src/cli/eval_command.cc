@@ -3,7 +3,7 @@
 #include <decobench/cli/options_config.h>
 #include <decobench/config.h>
 #include <decobench/eval/evaluator.h>
-
+#include <decobench/parallel/shard.h>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -27,28 +27,59 @@ struct EvalArgs {
   std::filesystem::path out_dir = "out/eval";
   std::filesystem::path task_dir;
   bool tables_only = false;
+  std::string shard;  // "I/N" or ""
 };
 
 // Options that do not change an episode's result, left out of its configuration (provenance):
 // how fast (--workers), where (--out, --tables), which episodes of the grid (--tasks,
-// --episodes, --seeds, --first-seed, --deco: every record names its own), pictures (--frames,
+// --episodes, --seeds, --first-seed, --deco: every record names its own; --shard), pictures
+// (--frames,
 // --frames-episodes), what to do (--tables-only, --retry-infrastructure); --tasks-dir and
 // --goal-library stand for the content hashes of their files, which the evaluator adds.
-const std::set<std::string> kNotResults = {
-    "--workers", "--out",         "--tables",           "--tables-only",          "--tasks",
-    "--episodes", "--seeds",      "--first-seed",       "--deco",                 "--frames",
-    "--frames-episodes",          "--retry-infrastructure", "--tasks-dir",        "--goal-library"};
+const std::set<std::string> kNotResults = {"--workers",
+                                           "--out",
+                                           "--tables",
+                                           "--tables-only",
+                                           "--tasks",
+                                           "--episodes",
+                                           "--seeds",
+                                           "--first-seed",
+                                           "--deco",
+                                           "--frames",
+                                           "--frames-episodes",
+                                           "--retry-infrastructure",
+                                           "--tasks-dir",
+                                           "--goal-library",
+                                           "--shard"};
 // Options that only change DeCo episodes: left out of the configuration of DeCo-off records.
 const std::vector<std::string> kDecoOnly = {"planner", "chaining-poses", "skill-budget",
                                             "granularity", "replan", "facts", "closed-loop"};
 // Re-plans closed-loop DeCo may make when --replan is not given.
 constexpr int kClosedLoopDefaultReplans = 3;
 // Options Reproduce() states itself (the rest of the given ones are appended as given).
-const std::set<std::string> kReproduced = {
-    "--policy", "--deco", "--tasks", "--episodes", "--seeds", "--first-seed", "--planner",
-    "--chaining-poses", "--goal-library", "--replan", "--policy-name", "--variant",
-    "--granularity", "--workers", "--out", "--tables", "--tables-only", "--frames",
-    "--frames-episodes", "--retry-infrastructure", "--facts", "--closed-loop"};
+const std::set<std::string> kReproduced = {"--policy",
+                                           "--deco",
+                                           "--tasks",
+                                           "--episodes",
+                                           "--seeds",
+                                           "--first-seed",
+                                           "--planner",
+                                           "--chaining-poses",
+                                           "--goal-library",
+                                           "--replan",
+                                           "--policy-name",
+                                           "--variant",
+                                           "--granularity",
+                                           "--workers",
+                                           "--out",
+                                           "--tables",
+                                           "--tables-only",
+                                           "--frames",
+                                           "--frames-episodes",
+                                           "--retry-infrastructure",
+                                           "--facts",
+                                           "--closed-loop",
+                                           "--shard"};
 
 // The command line that reproduces this evaluation, stated in every table: the main options
 // (with their defaults), then every other option given, as given.
@@ -156,8 +187,15 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
                             "because a server could not be used",
                             eval::kMaxInfrastructureAttempts));
   cmd->add_option("--tasks-dir", args->task_dir, "Task folder (default: the shipped tasks/)");
+  cmd->add_option("--shard", args->shard,
+                  "Run only shard I of N of the episode grid (I/N, I from 0), into "
+                  "<out>/shard-I-of-N; `decobench merge --in <out>` joins the shards");
   cmd->callback([args, cmd, &exit_code] {
     eval::EvalOptions& o = args->options;
+    if (!args->shard.empty()) {
+      o.shard = parallel::ParseShard(args->shard);
+      args->out_dir /= o.shard.FolderName();
+    }
     o.deco = args->deco == "on" ? std::vector<bool>{true}
              : args->deco == "off" ? std::vector<bool>{false}
                                    : std::vector<bool>{false, true};
@@ -218,6 +256,11 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
                                c.average, c.average_std, c.tasks.size());
     }
     for (const auto& f : summary.tables) std::cout << "wrote " << f.string() << "\n";
+    if (o.shard.active()) {
+      std::cout << fmt::format(
+          "shard {} done; once every shard is: decobench merge --in {} --tables {}\n",
+          o.shard.Spec(), args->out_dir.parent_path().string(), o.tables_stem.string());
+    }
     for (const parallel::WorkerFailure& f : summary.worker_failures) {
       std::cerr << fmt::format("decobench eval: {}; {} episodes not run (re-run the same command "
                                "to run them)\n",

@@ -6,7 +6,9 @@
 #include <decobench/debug_switches.h>
 #include <decobench/demo/generator.h>
 #include <decobench/parallel/worker_pool.h>
+#include <decobench/provenance/atomic_file.h>
 #include <decobench/provenance/output_lock.h>
+#include <decobench/provenance/shard_manifest.h>
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -153,14 +155,6 @@ struct Tally {
   std::map<std::string, int> failures;  // first words of the failure reason
 };
 
-void AtomicWrite(const std::filesystem::path& path, const std::string& text) {
-  if (!path.parent_path().empty()) std::filesystem::create_directories(path.parent_path());
-  std::filesystem::path tmp = path;
-  tmp += ".tmp";
-  std::ofstream(tmp) << text;
-  std::filesystem::rename(tmp, path);
-}
-
 int RunCheck(const GenerateArgs& args, const task::TaskRegistry& registry,
              const std::vector<std::string>& ids) {
   std::string md = fmt::format(
@@ -215,14 +209,15 @@ int RunCheck(const GenerateArgs& args, const task::TaskRegistry& registry,
     }
     // A long check keeps what it has judged so far on disk, in case it is interrupted.
     if (!args.report.empty() && &id != &ids.back()) {
-      AtomicWrite(args.report, md + fmt::format("\nIncomplete: {} of {} tasks judged so far.\n",
-                                                &id - &ids.front() + 1, ids.size()));
+      provenance::WriteFileAtomically(
+          args.report, md + fmt::format("\nIncomplete: {} of {} tasks judged so far.\n",
+                                        &id - &ids.front() + 1, ids.size()));
     }
   }
   md += fmt::format("\nOverall: {}/{} ({:.1f}%).\n", all_ok, all_total,
                     all_total ? 100.0 * all_ok / all_total : 0.0);
   std::cout << md;
-  if (!args.report.empty()) AtomicWrite(args.report, md);
+  if (!args.report.empty()) provenance::WriteFileAtomically(args.report, md);
   return crashed ? 1 : 0;
 }
 
@@ -230,6 +225,14 @@ int RunDatasets(const GenerateArgs& args, const task::TaskRegistry& registry,
                 const std::vector<std::string>& ids) {
   // One run per output folder at a time; released when this process ends, however it ends.
   provenance::OutputLock lock(args.out_dir, "decobench generate");
+  if (args.shard.active()) {
+    long long items = 0;
+    for (size_t t = 0; t < ids.size(); ++t) {
+      for (int k = 0; k < args.episodes; ++k) items += args.shard.Owns(t * args.episodes + k);
+    }
+    provenance::WriteShardManifest(args.out_dir, {"generate", args.shard.index, args.shard.count,
+                                                  items, args.command_line, args.provenance});
+  }
   int failed = 0;
   bool crashed = false;
   for (const std::string& id : ids) {
@@ -239,10 +242,14 @@ int RunDatasets(const GenerateArgs& args, const task::TaskRegistry& registry,
     info.provenance = args.provenance;
     dataset::DatasetWriter writer(args.out_dir, info, WriterOptionsOf(args));
     std::vector<int> todo;
+    int owned = 0;  // this shard's episodes of the task (all of them when not sharded)
     for (int k = 0; k < args.episodes; ++k) {
+      if (!args.shard.Owns(static_cast<long long>(&id - &ids.front()) * args.episodes + k))
+        continue;
+      ++owned;
       if (!writer.IsFinished(k)) todo.push_back(k);
     }
-    const int skipped = args.episodes - static_cast<int>(todo.size());
+    const int skipped = owned - static_cast<int>(todo.size());
     const int workers = parallel::ResolveWorkers(args.workers, static_cast<int>(todo.size()));
     const auto t0 = Clock::now();
     int made = 0, ok = 0;
@@ -252,7 +259,7 @@ int RunDatasets(const GenerateArgs& args, const task::TaskRegistry& registry,
       if (!r.success) std::cerr << fmt::format("\n  episode {} failed: {}\n", r.index, r.failure);
       std::cerr << fmt::format(
           "\r{}: {}/{} episodes ({} new, {} resumed, {} ok; {} worker{}) {:.1f} s/episode   ", id,
-          made + skipped, args.episodes, made, skipped, ok, workers, workers == 1 ? "" : "s",
+          made + skipped, owned, made, skipped, ok, workers, workers == 1 ? "" : "s",
           Since(t0) / made);
     };
     const auto failures =
@@ -262,14 +269,18 @@ int RunDatasets(const GenerateArgs& args, const task::TaskRegistry& registry,
     crashed = crashed || !failures.empty();
     // Everything finished is merged, including the episodes of a crashed worker.
     std::filesystem::path file = writer.Finalize();
-    std::cout << fmt::format("{}: {} of {} episodes in {} ({} generated now, {} resumed, {} failed)\n",
-                             id, made + skipped, args.episodes, file.string(), made, skipped,
-                             made - ok);
+    std::cout << fmt::format(
+        "{}: {} of {} episodes in {} ({} generated now, {} resumed, {} failed)\n", id,
+        made + skipped, owned, file.string(), made, skipped, made - ok);
     failed += made - ok;
   }
   // Failed demonstrations are kept (success=false, with the reason) and reported above; the run
   // itself succeeded unless a worker crashed.
   if (failed > 0) std::cout << fmt::format("{} demonstration(s) failed; see the lines above\n", failed);
+  if (args.shard.active()) {
+    std::cout << fmt::format("shard {} done; once every shard is: decobench merge --in {}\n",
+                             args.shard.Spec(), args.out_dir.parent_path().string());
+  }
   if (crashed) {
     std::cerr << "decobench generate: a worker process crashed (see above); re-run the same "
                  "command to make the missing episodes\n";
@@ -312,13 +323,28 @@ void AddGenerateCommands(CLI::App& app, int& exit_code) {
   gen->add_flag("--check", args->check, "Only run and judge; print a success-rate table");
   gen->add_option("--report", args->report, "With --check: write the table to this file");
   gen->add_option("--tasks-dir", args->task_dir, "Task folder (default: the shipped tasks/)");
-  gen->callback([args, &exit_code, gen] {
-    // --workers changes how fast, not what: it is left out so that datasets are identical.
-    args->command_line = GivenCommandLine("generate", *gen, {"--workers"});
+  auto shard = std::make_shared<std::string>();
+  gen->add_option("--shard", *shard,
+                  "Make only shard I of N of the episodes (I/N, I from 0), into "
+                  "<out>/shard-I-of-N; `decobench merge --in <out>` joins the shards");
+  gen->callback([args, shard, &exit_code, gen] {
+    if (!shard->empty()) {
+      if (args->check) {
+        throw std::invalid_argument(
+            "--shard with --check: a check judges every episode in one "
+            "process and prints one table; drop --shard");
+      }
+      args->shard = parallel::ParseShard(*shard);
+      args->out_dir /= args->shard.FolderName();
+    }
+    // --workers and --shard change how fast, not what: they are left out so that datasets are
+    // identical.
+    args->command_line = GivenCommandLine("generate", *gen, {"--workers", "--shard"});
     // Provenance: what changes the episodes (not how many, which task, where, how fast); the
     // task folder stands for its files' content hashes.
-    provenance::Config config = OptionsConfig(
-        *gen, {"--workers", "--out", "--episodes", "--task", "--check", "--report", "--tasks-dir"});
+    provenance::Config config =
+        OptionsConfig(*gen, {"--workers", "--out", "--episodes", "--task", "--check", "--report",
+                             "--tasks-dir", "--shard"});
     AddTaskFileHashes(config, LoadRegistry(*args));
     AddCodeVersion(config);
     args->provenance = config.dump();

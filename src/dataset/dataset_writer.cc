@@ -12,6 +12,7 @@
 #include <cstring>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <system_error>
 
@@ -309,6 +310,26 @@ void CheckEncodedLevel(const Episode& episode, int compression_level) {
   }
 }
 
+// Writes `build(tmp)` to "<final_path>.<tag>.tmp", fsyncs it (when durable), calls the hook,
+// and renames it to `final_path`; a failed build removes the temporary file.
+void CommitFile(const fs::path& final_path, const std::string& tag, bool durable,
+                const std::function<void(const fs::path&)>& build,
+                const std::function<void(const fs::path&, const fs::path&)>& before_commit) {
+  const fs::path tmp(fmt::format("{}.{}{}", final_path.string(), tag, kTmpSuffix));
+  try {
+    build(tmp);
+    if (durable) FsyncPath(tmp, false);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw;
+  }
+  // An exception from the hook behaves like a crash here: the temporary file stays behind.
+  if (before_commit) before_commit(tmp, final_path);
+  fs::rename(tmp, final_path);  // atomic replacement on POSIX file systems
+  if (durable) FsyncPath(final_path.parent_path(), true);
+}
+
 }  // namespace
 
 void WriteEpisodeFile(const fs::path& path, const DatasetInfo& info, const Episode& episode,
@@ -329,6 +350,79 @@ void WriteEpisodeFile(const fs::path& path, const DatasetInfo& info, const Episo
     WriteEpisodeGroup(data_loc, info, episode, compression_level);
   }
   CloseFile(file, file_name);
+}
+
+void WriteMergedFile(const fs::path& path, const DatasetInfo& info,
+                     const std::vector<EpisodeSource>& sources) {
+  h5::QuietErrors quiet;
+  const std::string file_name = Name(path);
+  Handle file = CreateFile(path);
+  {
+    Loc root{file.get(), file_name, "/"};
+    WriteFileHeader(root, info);
+    Handle data = h5::CreateGroup(root, "data");
+    Loc data_loc{data.get(), file_name, "/data"};
+    Handle copy_props = h5::CheckId(H5Pcreate(H5P_OBJECT_COPY), file_name, "", "H5Pcreate failed");
+    std::map<fs::path, Handle> open_sources;  // each source file opened once
+    std::int64_t total = 0;
+    for (const EpisodeSource& source : sources) {
+      const std::string source_name = Name(source.file);
+      Handle& handle = open_sources[source.file];
+      if (!handle.valid()) {
+        handle = h5::CheckId(H5Fopen(source.file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), source_name,
+                             "", "cannot open the episode's file");
+      }
+      const std::string group = "/data/" + h5::DemoGroupName(source.index);
+      {
+        Handle demo = h5::CheckId(H5Gopen2(handle.get(), group.c_str(), H5P_DEFAULT), source_name,
+                                  group, "cannot open episode group");
+        total += h5::ReadIntAttr(Loc{demo.get(), source_name, group}, "num_samples");
+      }
+      h5::Check(H5Ocopy(handle.get(), group.c_str(), data.get(),
+                        h5::DemoGroupName(source.index).c_str(), copy_props.get(), H5P_DEFAULT),
+                file_name, group, fmt::format("cannot copy the episode from {}", source_name));
+    }
+    WriteDataAttrs(data_loc, info, total);
+  }
+  CloseFile(file, file_name);
+}
+
+void MergeDatasetFiles(const std::vector<fs::path>& inputs, const fs::path& out_file) {
+  if (inputs.empty()) throw std::invalid_argument("MergeDatasetFiles: no input files");
+  std::vector<EpisodeSource> sources;
+  std::map<int, fs::path> owner;
+  std::optional<DatasetInfo> info;
+  fs::path first;
+  for (const fs::path& input : inputs) {
+    const DatasetReader reader(input);  // validates; names the file
+    if (!info) {
+      info = reader.info();
+      first = input;
+    } else if (std::string diff = LayoutDifference(*info, reader.info()); !diff.empty()) {
+      throw std::runtime_error(fmt::format(
+          "{}: was written with another layout or configuration than {} ({}); the files of one "
+          "merge come from the shards of one run",
+          input.string(), first.string(), diff));
+    } else if (info->created_by != reader.info().created_by) {
+      throw std::runtime_error(fmt::format(
+          "{}: was made by `{}`, {} by `{}`; the files of one merge come from one command",
+          input.string(), reader.info().created_by, first.string(), info->created_by));
+    }
+    for (int index : reader.EpisodeIndices()) {
+      auto [it, fresh] = owner.emplace(index, input);
+      if (!fresh) {
+        throw std::runtime_error(fmt::format(
+            "{}: episode {} is also in {}; each episode belongs to one shard, so one file is "
+            "from another run: move it away",
+            input.string(), index, it->second.string()));
+      }
+    }
+  }
+  for (const auto& [index, file] : owner) sources.push_back({index, file});
+  const std::string tag = fmt::format("{}-merge", ::getpid());
+  CommitFile(
+      out_file, tag, true, [&](const fs::path& tmp) { WriteMergedFile(tmp, *info, sources); },
+      nullptr);
 }
 
 DatasetWriter::DatasetWriter(const fs::path& out_dir, DatasetInfo info, WriterOptions options)
@@ -457,19 +551,7 @@ bool DatasetWriter::IsFinished(int index) const {
 
 void DatasetWriter::Commit(const fs::path& final_path,
                            const std::function<void(const fs::path&)>& build) {
-  const fs::path tmp(fmt::format("{}.{}{}", final_path.string(), tmp_tag_, kTmpSuffix));
-  try {
-    build(tmp);
-    if (options_.durable) FsyncPath(tmp, false);
-  } catch (...) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw;
-  }
-  // An exception from the hook behaves like a crash here: the temporary file stays behind.
-  if (options_.before_commit) options_.before_commit(tmp, final_path);
-  fs::rename(tmp, final_path);  // atomic replacement on POSIX file systems
-  if (options_.durable) FsyncPath(final_path.parent_path(), true);
+  CommitFile(final_path, tmp_tag_, options_.durable, build, options_.before_commit);
 }
 
 void DatasetWriter::WriteEpisode(const Episode& episode) {
@@ -492,47 +574,11 @@ fs::path DatasetWriter::Finalize(bool remove_episode_files) {
   } relock{this};
   Scan(true);
   const std::set<int> episodes = FinishedEpisodes();
-  Commit(final_path_, [&](const fs::path& tmp) {
-    h5::QuietErrors quiet;
-    const std::string file_name = Name(tmp);
-    Handle file = CreateFile(tmp);
-    {
-      Loc root{file.get(), file_name, "/"};
-      WriteFileHeader(root, info_);
-      Handle data = h5::CreateGroup(root, "data");
-      Loc data_loc{data.get(), file_name, "/data"};
-      Handle copy_props =
-          h5::CheckId(H5Pcreate(H5P_OBJECT_COPY), file_name, "", "H5Pcreate failed");
-      Handle old_merged;  // the previous merged file, source of episodes no longer staged
-      std::int64_t total = 0;
-      for (int index : episodes) {
-        const bool staged = staged_.count(index) > 0;
-        const fs::path source_path = staged ? EpisodePath(index) : final_path_;
-        const std::string source_name = Name(source_path);
-        Handle staged_file;
-        if (!staged && !old_merged.valid()) {
-          old_merged = h5::CheckId(H5Fopen(final_path_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT),
-                                   source_name, "", "cannot open the previous merged file");
-        }
-        if (staged) {
-          staged_file = h5::CheckId(H5Fopen(source_path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT),
-                                    source_name, "", "cannot open episode file");
-        }
-        const hid_t source = staged ? staged_file.get() : old_merged.get();
-        const std::string group = "/data/" + h5::DemoGroupName(index);
-        {
-          Handle demo = h5::CheckId(H5Gopen2(source, group.c_str(), H5P_DEFAULT), source_name,
-                                    group, "cannot open episode group");
-          total += h5::ReadIntAttr(Loc{demo.get(), source_name, group}, "num_samples");
-        }
-        h5::Check(H5Ocopy(source, group.c_str(), data.get(), h5::DemoGroupName(index).c_str(),
-                          copy_props.get(), H5P_DEFAULT),
-                  file_name, group, fmt::format("cannot copy the episode from {}", source_name));
-      }
-      WriteDataAttrs(data_loc, info_, total);
-    }
-    CloseFile(file, file_name);
-  });
+  std::vector<EpisodeSource> sources;
+  for (int index : episodes) {
+    sources.push_back({index, staged_.count(index) > 0 ? EpisodePath(index) : final_path_});
+  }
+  Commit(final_path_, [&](const fs::path& tmp) { WriteMergedFile(tmp, info_, sources); });
   merged_ = episodes;
   if (remove_episode_files) {
     for (int index : staged_) fs::remove(EpisodePath(index));

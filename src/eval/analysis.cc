@@ -227,7 +227,12 @@ Analysis Analyse(const std::vector<EpisodeRecord>& records) {
   }
   std::vector<size_t> chosen;
   for (const auto& [key, i] : last) chosen.push_back(i);
-  std::sort(chosen.begin(), chosen.end());  // log order
+  // Seed and episode order, not log order: the bootstrap then draws the same outcomes whatever
+  // order workers or merged shards wrote the records in.
+  std::sort(chosen.begin(), chosen.end(), [&](size_t a, size_t b) {
+    return std::tie(records[a].eval_seed, records[a].episode, a) <
+           std::tie(records[b].eval_seed, records[b].episode, b);
+  });
   std::vector<std::vector<const EpisodeRecord*>> members(analysis.configs.size());
   for (size_t i : chosen) {
     const EpisodeRecord& r = records[i];

@@ -7,17 +7,17 @@
 #include <decobench/parallel/worker_pool.h>
 #include <decobench/policy/oracle_policy.h>
 #include <decobench/policy/remote_policy.h>
-
 #include <decobench/provenance/output_lock.h>
 #include <decobench/provenance/provenance.h>
+#include <decobench/provenance/shard_manifest.h>
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cstring>
 #include <functional>
-#include <set>
 #include <map>
+#include <nlohmann/json.hpp>
+#include <set>
 #include <stdexcept>
 
 extern char** environ;
@@ -258,10 +258,14 @@ EvalSummary RunEvaluation(const task::TaskRegistry& registry, const EvalOptions&
     by_key[EpisodeKey(loaded.records[i])].push_back(i);
   }
   std::vector<EvalJob> grid;
+  long long item = 0;  // position in the whole grid: what a shard owns
+  int owned = 0;
   for (size_t t = 0; t < tasks.size(); ++t) {
     for (bool deco : options.deco) {
       for (int s = 0; s < options.seeds; ++s) {
         for (int k = 0; k < options.episodes; ++k) {
+          if (!options.shard.Owns(item++)) continue;
+          ++owned;
           const EvalJob job{static_cast<int>(t), deco, options.first_seed + s, k};
           bool result = false;
           int infrastructure = 0;
@@ -292,6 +296,10 @@ EvalSummary RunEvaluation(const task::TaskRegistry& registry, const EvalOptions&
         }
       }
     }
+  }
+  if (options.shard.active()) {
+    provenance::WriteShardManifest(
+        folder, {"eval", options.shard.index, options.shard.count, owned, options.created_by, ""});
   }
   if (!grid.empty()) {
     for (bool deco : options.deco) {
@@ -364,7 +372,7 @@ EvalSummary RunEvaluation(const task::TaskRegistry& registry, const EvalOptions&
   }
 
   summary.aggregation = Aggregate(loaded.records);
-  if (!options.tables_stem.empty()) {
+  if (!options.tables_stem.empty() && !options.shard.active()) {  // a shard's tables are partial
     // Only the tasks of this command: a table states the command that produced it, so the
     // tables of other tasks in the same log are left as their own commands wrote them.
     std::vector<EpisodeRecord> evaluated;

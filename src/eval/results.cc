@@ -312,8 +312,10 @@ JsonlLog::~JsonlLog() {
   if (fd_ >= 0) ::close(fd_);
 }
 
+std::string RecordLine(const EpisodeRecord& record) { return Dump(json(record)) + "\n"; }
+
 void JsonlLog::Append(const EpisodeRecord& record) {
-  const std::string line = Dump(json(record)) + "\n";
+  const std::string line = RecordLine(record);
   // One write() per record: with O_APPEND a crash leaves at most one unterminated last line.
   WriteAll(fd_, line, path_);
   if (::fsync(fd_) != 0) throw std::runtime_error(SystemError("cannot sync", path_));

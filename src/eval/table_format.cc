@@ -62,22 +62,4 @@ std::string LatexEscape(const std::string& text) {
   return out;
 }
 
-void WriteFileAtomically(const std::filesystem::path& path, const std::string& text) {
-  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-  std::filesystem::path temp = path;
-  temp += ".tmp";
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(fmt::format("cannot write {}", temp.string()));
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error(fmt::format("cannot write {}", temp.string()));
-  }
-  std::error_code ec;
-  std::filesystem::rename(temp, path, ec);
-  if (ec)
-    throw std::runtime_error(
-        fmt::format("cannot rename {} to {}: {}", temp.string(), path.string(), ec.message()));
-}
-
 }  // namespace decobench::eval

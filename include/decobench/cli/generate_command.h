@@ -2,9 +2,10 @@
 // processes; --check for success rates) and `decobench tasks` (the task registry).
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <decobench/dataset/dataset_writer.h>
+#include <decobench/parallel/shard.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -33,6 +34,10 @@ struct GenerateArgs {
   // The configuration recorded in (and checked against) the datasets: a JSON object
   // (docs/provenance.md); "" records none.
   std::string provenance;
+  // Make only this shard's episodes (item i of the work list, task by task and episode by
+  // episode, belongs to shard i mod N), into <out_dir>/shard-I-of-N/ with a shard.json;
+  // `decobench merge` joins the shards' datasets.
+  parallel::Shard shard;
 };
 
 // Generates demonstrations (or checks success rates); returns the process exit code: non-zero

@@ -17,6 +17,7 @@
 #include <functional>
 #include <set>
 #include <string>
+#include <vector>
 
 namespace decobench::dataset {
 
@@ -99,6 +100,25 @@ class DatasetWriter {
   std::set<int> staged_;  // episodes with a valid staging file
   std::set<int> merged_;  // episodes of the existing merged file
 };
+
+// One episode of a merged file: demo_<index> of the dataset file `file`.
+struct EpisodeSource {
+  int index = 0;
+  std::filesystem::path file;
+};
+
+// Writes a dataset file at `path` (not atomic) with `info`'s header and the episodes of
+// `sources`, in the given order, copied as they are stored (no re-encoding); throws
+// std::runtime_error naming the source file and group that cannot be read.
+void WriteMergedFile(const std::filesystem::path& path, const DatasetInfo& info,
+                     const std::vector<EpisodeSource>& sources);
+
+// Joins dataset files of one task made by the shards of one run into `out_file` (atomically:
+// written under a temporary name, fsynced, renamed), episodes in index order. Throws
+// std::runtime_error naming the file when the inputs differ in layout, configuration or command,
+// or share an episode index.
+void MergeDatasetFiles(const std::vector<std::filesystem::path>& inputs,
+                       const std::filesystem::path& out_file);
 
 // Writes one self-contained dataset file holding only `episode` to `path` (not atomic; the
 // writer uses it on temporary files). Validates like DatasetWriter::WriteEpisode.

@@ -21,7 +21,7 @@ struct TaskAnalysis {
   int episodes = 0;  // episodes with a result
   int successes = 0;
   int infrastructure = 0;                   // episodes without a result (not in any count above)
-  std::vector<bool> outcomes;               // success of each episode, in log order
+  std::vector<bool> outcomes;               // success of each episode, by seed then episode
   std::map<FailureCategory, int> failures;  // failed episodes per category
   std::map<FailureCategory, std::map<std::string, int>> kinds;  // ... per FailureClass::detail
   int plan_steps = 0;  // sum over episodes of their plan's length (DeCo)

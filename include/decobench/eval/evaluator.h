@@ -5,14 +5,14 @@
 
 #include <decobench/eval/episode_runner.h>
 #include <decobench/eval/results.h>
+#include <decobench/parallel/shard.h>
 #include <decobench/parallel/worker_pool.h>
 #include <decobench/policy/oracle_policy.h>
-
-#include <nlohmann/json.hpp>
 
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -56,6 +56,10 @@ struct EvalOptions {
   std::vector<std::string> deco_only_fields;
   // Also re-run episodes that already ended kMaxInfrastructureAttempts times on infrastructure.
   bool retry_infrastructure = false;
+  // Run only this shard's episodes of the grid (parallel::Shard: item i of the grid in the order
+  // task, DeCo off/on, seed, episode belongs to shard i mod N). A sharded run writes
+  // <log folder>/shard.json (eval/shard_merge.h) and no tables; `decobench merge` joins the shards.
+  parallel::Shard shard;
 };
 
 // Progress of a running evaluation: called after every episode with (done, total, record).

@@ -115,6 +115,9 @@ std::string EpisodeKey(const std::string& policy, const std::string& variant, bo
                        const std::string& task, std::uint64_t eval_seed, int episode,
                        const std::string& facts = "perceived", bool closed_loop = false);
 
+// A record as one line of the JSON-lines log, with its newline (what JsonlLog::Append writes).
+std::string RecordLine(const EpisodeRecord& record);
+
 // Appends records to a JSON-lines file, one line per record, each written with a single write()
 // and made durable with fsync before Append returns. At open, an unterminated last line left by
 // an interrupted writer is completed (if it is a whole record) or cut off. Not for two writers

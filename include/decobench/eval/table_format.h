@@ -2,6 +2,8 @@
 // CSV and LaTeX, and writing a file whole or not at all.
 #pragma once
 
+#include <decobench/provenance/atomic_file.h>
+
 #include <filesystem>
 #include <string>
 
@@ -15,8 +17,7 @@ std::string MarkdownEscape(const std::string& text);
 std::string CsvField(const std::string& text);
 // `text` with LaTeX's special characters escaped.
 std::string LatexEscape(const std::string& text);
-// Writes `text` to a temporary name next to `path`, then renames it over `path`; throws
-// std::runtime_error naming the file on failure.
-void WriteFileAtomically(const std::filesystem::path& path, const std::string& text);
+// Writing a file whole or not at all (provenance/atomic_file.h).
+using provenance::WriteFileAtomically;
 
 }  // namespace decobench::eval
