@@ -92,18 +92,18 @@ decobench_room(dataset DEPS decobench_sim decobench_provenance PkgConfig::HDF5_C
 decobench_room(demo DEPS decobench_motion decobench_render decobench_dataset decobench_task)
 # Decomposition reads datasets and validates segments on the recorded simulator state.
 decobench_room(decompose DEPS decobench_demo decobench_dataset decobench_task)
-# DeCo at inference: planner backends, scheduler/monitor, spatially-aware chaining.
-# The VLM planner backend talks HTTP (libcurl) and JSON.
-find_package(CURL REQUIRED)
-decobench_room(deco DEPS decobench_motion decobench_render decobench_task CURL::libcurl nlohmann_json::nlohmann_json)
 # Policies (oracle, remote, learned) behind one interface; the evaluator runs them with or
-# without DeCo.
+# without DeCo, and DeCo perceives their observations (a policy never knows it is composed).
 # The remote policy's codec uses Debian's header-only msgpack-cxx (target msgpackc-cxx).
 find_package(msgpack CONFIG REQUIRED)
 # Its WebSocket client is Boost.Beast (header-only, with Boost.Asio).
 find_package(Boost 1.74 REQUIRED)
 # The oracle runs its scripted skill on a thread of its own, in turn with the evaluator.
-decobench_room(policy DEPS decobench_deco decobench_demo decobench_render decobench_task decobench_dataset msgpackc-cxx Boost::headers Threads::Threads)
+decobench_room(policy DEPS decobench_demo decobench_render decobench_task decobench_dataset msgpackc-cxx Boost::headers Threads::Threads)
+# DeCo at inference: planner backends, scheduler/monitor, spatially-aware chaining.
+# The VLM planner backend talks HTTP (libcurl) and JSON.
+find_package(CURL REQUIRED)
+decobench_room(deco DEPS decobench_policy decobench_motion decobench_render decobench_task CURL::libcurl nlohmann_json::nlohmann_json)
 # The learned reference policy: segmented point clouds → object-centric keyframes.
 decobench_room(learn DEPS decobench_policy decobench_dataset decobench_render decobench_sim nlohmann_json::nlohmann_json)
 decobench_room(eval DEPS decobench_provenance decobench_parallel decobench_learn decobench_decompose decobench_policy decobench_deco decobench_demo decobench_task nlohmann_json::nlohmann_json)

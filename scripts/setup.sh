@@ -7,8 +7,8 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libmujoco-dev libqhull-dev
   libeigen3-dev
-  libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev
-  libboost-program-options-dev libode-dev
+  # OMPL's CMake config names the Boost libraries and ODE it was built with
+  libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev
   libfcl-dev liboctomap-dev libccd-dev
   libassimp-dev
   libosmesa6-dev

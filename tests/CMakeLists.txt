@@ -54,3 +54,9 @@ foreach(case geometry:GeometryTest cache:CacheTest offline:OfflineEvalTest)
   set_tests_properties(python.rvt2mini_${name} PROPERTIES TIMEOUT 300
     ENVIRONMENT "OMP_NUM_THREADS=1")
 endforeach()
+
+# The rooms' layering (scripts/check_layering.py): every include points to a room above it in the
+# README's picture; the script's own cases, then the repository itself.
+add_test(NAME layering.rooms
+         COMMAND /usr/bin/python3 -m unittest -v test_check_layering
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/scripts)

@@ -3,38 +3,6 @@
 
 namespace decobench::deco {
 
-std::vector<const AtomicInstruction*> InstructionLibrary::Find(const std::string& task,
-                                                               const task::Fields& fields) const {
-  std::vector<const AtomicInstruction*> found;
-  for (const AtomicInstruction& entry : entries) {
-    if (entry.task != task) continue;
-    bool matches = true;
-    for (const auto& [key, value] : fields) {
-      auto it = entry.fields.find(key);
-      if (it == entry.fields.end() || it->second != value) {
-        matches = false;
-        break;
-      }
-    }
-    if (matches) found.push_back(&entry);
-  }
-  return found;
-}
-
-InstructionLibrary LibraryFromRegistry(const task::TaskRegistry& registry) {
-  InstructionLibrary library;
-  for (const task::TaskSpec& spec : registry.tasks()) {
-    if (spec.kind != task::TaskKind::kAtomic) continue;
-    for (int v = 0; v < spec.num_variations(); ++v) {
-      const task::Fields fields = spec.FieldsOf(v);
-      for (const std::string& text : spec.Instructions(v)) {
-        library.entries.push_back({spec.id, fields, text});
-      }
-    }
-  }
-  return library;
-}
-
 const char* PlanStatusName(PlanStatus status) {
   switch (status) {
     case PlanStatus::kOk: return "ok";

@@ -1,5 +1,5 @@
 #include <decobench/dataset/dataset_reader.h>
-#include <decobench/deco/planner.h>
+#include <decobench/task/atomic_instructions.h>
 #include <decobench/policy/nearest_demo_policy.h>
 #include <decobench/policy/oracle_policy.h>
 #include <fmt/format.h>
@@ -128,13 +128,13 @@ void NearestDemoPolicy::ResetSkill(const std::string& instruction) {
   chosen_ = -1;
   next_ = 0;
   // The distinct instructions in load order; each stands for its first demo's task variation.
-  deco::InstructionLibrary library;
+  task::InstructionLibrary library;
   std::vector<int> first_demo;
   for (std::size_t i = 0; i < index_->demos.size(); ++i) {
     const DemoEntry& d = index_->demos[i];
     const bool seen =
         std::any_of(library.entries.begin(), library.entries.end(),
-                    [&](const deco::AtomicInstruction& e) { return e.text == d.instruction; });
+                    [&](const task::AtomicInstruction& e) { return e.text == d.instruction; });
     if (seen) continue;
     library.entries.push_back({d.task, {}, d.instruction});
     first_demo.push_back(static_cast<int>(i));

@@ -66,7 +66,7 @@ double DistanceToRegion(const sim::Simulation& sim, int body, int site) {
 
 }  // namespace
 
-InstructionMatch MatchInstruction(const deco::InstructionLibrary& library,
+InstructionMatch MatchInstruction(const task::InstructionLibrary& library,
                                   const std::string& instruction) {
   InstructionMatch best;
   const std::string wanted = Normalise(instruction);
@@ -97,7 +97,7 @@ struct OraclePolicy::AtomicTask {
   std::string error;                       // why the task cannot run (skill == nullptr)
 };
 
-OraclePolicy::OraclePolicy(deco::InstructionLibrary library, const task::TaskRegistry& registry,
+OraclePolicy::OraclePolicy(task::InstructionLibrary library, const task::TaskRegistry& registry,
                            const sim::Simulation& sim, OracleOptions options)
     : library_(std::move(library)), registry_(registry), sim_(sim), options_(std::move(options)) {}
 
@@ -123,7 +123,7 @@ void OraclePolicy::ResetSkill(const std::string& instruction) {
   match_ = MatchInstruction(library_, instruction);
 }
 
-const deco::AtomicInstruction* OraclePolicy::matched() const {
+const task::AtomicInstruction* OraclePolicy::matched() const {
   return match_.index < 0 ? nullptr : &library_.entries[match_.index];
 }
 
@@ -158,7 +158,7 @@ const OraclePolicy::AtomicTask* OraclePolicy::TaskFor(const std::string& id) {
 }
 
 task::Fields OraclePolicy::ResolveFields(const AtomicTask& task,
-                                         const deco::AtomicInstruction& entry) const {
+                                         const task::AtomicInstruction& entry) const {
   task::Fields fields = entry.fields;
   if (!task.bound) {
     // A cross-domain scene: a param body the scene lacks stands for the scene's body of the same
@@ -341,7 +341,7 @@ std::string OraclePolicy::Plan() {
   skill_ok_ = false;
   in_step_ = 0;
   gripper_changes_ = 0;
-  const deco::AtomicInstruction& entry = library_.entries[match_.index];
+  const task::AtomicInstruction& entry = library_.entries[match_.index];
   const AtomicTask* task = TaskFor(entry.task);
   if (task->skill == nullptr) return task->error;
   if (!twin_) {

@@ -206,8 +206,11 @@ TEST(ShardCommandTest, GenerateShardsMergeIntoTheEpisodesOfOneProcess) {
     decobench::dataset::DatasetReader b(sharded / (std::string(task) + ".hdf5"));
     ASSERT_EQ(b.EpisodeIndices(), (std::vector<int>{0, 1, 2})) << task;
     EXPECT_EQ(decobench::dataset::LayoutDifference(a.info(), b.info()), "");
-    EXPECT_EQ(a.info().created_by, b.info().created_by);
-    EXPECT_THAT(b.info().created_by, Not(HasSubstr("shard")));
+    // The same command but for --out (the folder the user gave, not the shard's) and --shard.
+    std::string command = b.info().created_by;
+    command.replace(command.find(sharded.string()), sharded.string().size(), one.string());
+    EXPECT_EQ(command, a.info().created_by);
+    EXPECT_THAT(b.info().created_by, Not(HasSubstr("--shard")));
     for (int k : a.EpisodeIndices()) {
       EXPECT_TRUE(a.ReadEpisode(k) == b.ReadEpisode(k)) << task << " episode " << k << " differs";
     }

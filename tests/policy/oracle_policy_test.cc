@@ -17,9 +17,9 @@ namespace {
 
 const task::TaskRegistry& Registry() { return test::ShippedRegistry(); }
 
-const deco::InstructionLibrary& Library() { return test::ShippedLibrary(); }
+const task::InstructionLibrary& Library() { return test::ShippedLibrary(); }
 
-const deco::AtomicInstruction& Matched(const std::string& instruction) {
+const task::AtomicInstruction& Matched(const std::string& instruction) {
   const InstructionMatch m = MatchInstruction(Library(), instruction);
   EXPECT_GE(m.index, 0) << instruction;
   return Library().entries.at(m.index);
@@ -32,7 +32,7 @@ TEST(InstructionTokensTest, LowerCaseWordsWithoutStopWords) {
 }
 
 TEST(MatchInstructionTest, EveryLibraryTextMatchesExactly) {
-  for (const deco::AtomicInstruction& entry : Library().entries) {
+  for (const task::AtomicInstruction& entry : Library().entries) {
     const InstructionMatch m = MatchInstruction(Library(), entry.text);
     ASSERT_GE(m.index, 0);
     EXPECT_TRUE(m.exact) << entry.text;
@@ -63,7 +63,7 @@ TEST(MatchInstructionTest, ParaphrasesMapToTheirAtomicInstruction) {
       {"take the broom out of the cupboard", "broom_out_of_cupboard", "", ""},
   };
   for (const Case& c : cases) {
-    const deco::AtomicInstruction& entry = Matched(c.text);
+    const task::AtomicInstruction& entry = Matched(c.text);
     EXPECT_EQ(entry.task, c.task) << c.text << " -> " << entry.text;
     if (!c.field.empty()) EXPECT_EQ(entry.fields.at(c.field), c.value) << c.text;
   }
@@ -95,7 +95,7 @@ TEST(MatchInstructionTest, LongHorizonInstructionMapsToOneAtomicInstruction) {
 }
 
 TEST(MatchInstructionTest, TiesGoToTheEarlierEntryAndNoSharedWordIsNoMatch) {
-  deco::InstructionLibrary library;
+  task::InstructionLibrary library;
   library.entries = {{"a", {}, "open the red box"}, {"b", {}, "open the blue box"}};
   EXPECT_EQ(MatchInstruction(library, "open the box").index, 0);
   EXPECT_EQ(MatchInstruction(library, "open the blue box now").index, 1);
@@ -297,7 +297,7 @@ TEST(OraclePolicyTest, ErrorsNameTheReason) {
   EXPECT_EQ(oracle.matched(), nullptr);
 
   // A library entry whose task the registry does not know.
-  deco::InstructionLibrary bogus;
+  task::InstructionLibrary bogus;
   bogus.entries = {{"juggle", {}, "juggle three balls"}};
   OraclePolicy confused(bogus, Registry(), scene.sim);
   confused.ResetSkill("juggle three balls");

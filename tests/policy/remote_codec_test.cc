@@ -434,7 +434,7 @@ TEST(RemoteSpecTest, ParsesUrlAndQuery) {
 
 TEST(RemoteSpecTest, EvaluatorKnowsRemotePolicies) {
   const task::TaskRegistry registry = task::TaskRegistry::Load(kTaskDir);
-  const deco::InstructionLibrary library = deco::LibraryFromRegistry(registry);
+  const task::InstructionLibrary library = task::LibraryFromRegistry(registry);
   EXPECT_NO_THROW(
       eval::MakePolicyFactory("remote:ws://127.0.0.1:8000?timeout=5", registry, library));
   EXPECT_THROW(eval::MakePolicyFactory("remote:ws://127.0.0.1:8000?bogus=1", registry, library),

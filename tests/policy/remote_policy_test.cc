@@ -198,7 +198,7 @@ std::string Outcome(const eval::EpisodeRecord& r) {
 
 TEST_F(RemoteEpisodesTest, SameOutcomeThroughThePythonServerAsInProcess) {
   const task::TaskSpec& spec = Registry().Get("open_drawer");
-  const deco::InstructionLibrary library = deco::LibraryFromRegistry(Registry());
+  const task::InstructionLibrary library = task::LibraryFromRegistry(Registry());
   const std::shared_ptr<const DemoIndex> index = DemoIndex::Load(data_);
   ASSERT_EQ(index->demos.size(), 2u);
   ServerProcess server("nearest_demo_policy.py", {"--data", data_.string()});

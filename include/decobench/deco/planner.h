@@ -3,6 +3,7 @@
 // completions). The scheduler runs the returned steps in order.
 #pragma once
 
+#include <decobench/task/atomic_instructions.h>
 #include <decobench/task/template.h>
 
 #include <cstddef>
@@ -18,25 +19,11 @@ class TaskRegistry;
 
 namespace decobench::deco {
 
-// One atomic instruction the policy knows: an atomic task, the fields of one of its variations
-// (e.g. {o: bottom} or {g: spam}) and the instruction text a policy is conditioned on.
-struct AtomicInstruction {
-  std::string task;     // atomic task id, e.g. "open_drawer"
-  task::Fields fields;  // variation fields plus params, e.g. {o: bottom, object: block_a}
-  std::string text;     // e.g. "open the bottom drawer"
-  bool operator==(const AtomicInstruction& other) const = default;
-};
-
-// The atomic instructions a policy was trained on (one entry per task variation and paraphrase).
-struct InstructionLibrary {
-  std::vector<AtomicInstruction> entries;
-  // The entries of atomic task `task` whose fields include all of `fields`; empty if none.
-  std::vector<const AtomicInstruction*> Find(const std::string& task,
-                                             const task::Fields& fields) const;
-};
-
-// Every variation × instruction of every atomic task in `registry`.
-InstructionLibrary LibraryFromRegistry(const task::TaskRegistry& registry);
+// The atomic instructions policies know (task/atomic_instructions.h): the planner's vocabulary of
+// steps.
+using task::AtomicInstruction;
+using task::InstructionLibrary;
+using task::LibraryFromRegistry;
 
 // What a scene looks like to a planner. The symbolic backend reads `facts`; the VLM backend sends
 // `images`.

@@ -8,7 +8,7 @@
 // keyframe) before the evaluator's monitor judges the skill.
 #pragma once
 
-#include <decobench/deco/planner.h>
+#include <decobench/task/atomic_instructions.h>
 #include <decobench/motion/keyframe_executor.h>
 #include <decobench/policy/instruction_tokens.h>
 #include <decobench/policy/policy.h>
@@ -35,7 +35,7 @@ struct InstructionMatch {
 // runs of white space) if there is one; otherwise the entry with the highest Jaccard similarity
 // |A ∩ B| / |A ∪ B| of the InstructionTokens sets; ties go to the earlier entry. No match
 // (index -1) when the library is empty or no entry shares a token with the instruction.
-InstructionMatch MatchInstruction(const deco::InstructionLibrary& library,
+InstructionMatch MatchInstruction(const task::InstructionLibrary& library,
                                   const std::string& instruction);
 
 struct OracleOptions {
@@ -61,7 +61,7 @@ class OraclePolicy : public Policy {
  public:
   // `library`: the atomic instructions it knows; `registry`: the atomic tasks' scripted skill ids
   // and initial-state regions; `sim`: the simulation the evaluator acts in (must outlive this).
-  OraclePolicy(deco::InstructionLibrary library, const task::TaskRegistry& registry,
+  OraclePolicy(task::InstructionLibrary library, const task::TaskRegistry& registry,
                const sim::Simulation& sim, OracleOptions options = {});
   ~OraclePolicy() override;
 
@@ -77,7 +77,7 @@ class OraclePolicy : public Policy {
   bool UsesImages() const override { return false; }
 
   // The matched library entry of the current skill, or nullptr (no skill, or no match).
-  const deco::AtomicInstruction* matched() const;
+  const task::AtomicInstruction* matched() const;
   // The fields the last plan ran the skill with: the entry's fields with scene-resolved params.
   const task::Fields& resolved_fields() const { return resolved_fields_; }
   // True when the last plan ran the skill to completion and all its keyframes were returned.
@@ -101,11 +101,11 @@ class OraclePolicy : public Policy {
   motion::ExecutionResult ExecuteKeyframe(SkillThread& thread, const motion::KeyframeAction& a);
   // The entry's fields with every object param the instruction text does not name resolved to
   // the look-alike body nearest to where the atomic task's demonstrations start it.
-  task::Fields ResolveFields(const AtomicTask& task, const deco::AtomicInstruction& entry) const;
+  task::Fields ResolveFields(const AtomicTask& task, const task::AtomicInstruction& entry) const;
   const AtomicTask* TaskFor(const std::string& id);
   bool Diverged(const Observation& observation, const PolicyAction& expected) const;
 
-  deco::InstructionLibrary library_;
+  task::InstructionLibrary library_;
   const task::TaskRegistry& registry_;
   const sim::Simulation& sim_;
   OracleOptions options_;
