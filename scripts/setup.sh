@@ -24,6 +24,9 @@ packages=(
   # libblas.so.3; without OpenBLAS every matrix product runs on the reference BLAS, ~14x slower)
   python3-torch libopenblas0-pthread python3-matplotlib
   clang-14 libfuzzer-14-dev  # the libFuzzer targets of fuzz/ (scripts/fuzz.sh)
+  # scripts/slurm/ and the slurm.shards test: a single-node Slurm (slurmctld, slurmd, clients),
+  # its authentication daemon, and h5diff/h5ls to compare the sharded datasets
+  slurm-wlm munge hdf5-tools
 )
 
 missing=()

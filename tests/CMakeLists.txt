@@ -54,3 +54,9 @@ foreach(case geometry:GeometryTest cache:CacheTest offline:OfflineEvalTest)
   set_tests_properties(python.rvt2mini_${name} PROPERTIES TIMEOUT 300
     ENVIRONMENT "OMP_NUM_THREADS=1")
 endforeach()
+
+# Sharded generation and evaluation on a real single-node Slurm (tests/slurm/slurm_test.sh; needs
+# root, slurm-wlm, munge and hdf5-tools, and uses both cores of the cluster it starts).
+add_test(NAME slurm.shards COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh)
+set_tests_properties(slurm.shards PROPERTIES TIMEOUT 300 PROCESSORS 2
+  ENVIRONMENT "DECOBENCH_CLI=$<TARGET_FILE:decobench>;TMPDIR=${test_tmp_dir}")

@@ -82,6 +82,9 @@ fi
 chown munge:munge "$dir/munge/munge.key"
 chmod 400 "$dir/munge/munge.key"
 : > "$dir/plugstack.conf"  # no SPANK plugins (instead of /etc/slurm/plugstack.conf)
+runuser -u munge -- test -r "$dir/munge/munge.key" \
+  || die "user munge cannot reach $dir/munge: make every folder above it searchable (chmod o+x)"
+(( ${#dir} <= 80 )) || die "DIR is ${#dir} characters long: the munge socket's path must stay short (<= 108), use a shorter DIR"
 
 cat > "$conf" <<EOF
 # Written by scripts/slurm/cluster.sh: a single-node cluster in $dir.

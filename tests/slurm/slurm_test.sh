@@ -1,0 +1,196 @@
+#!/usr/bin/env bash
+# ctest slurm.shards: sharded generation and evaluation on a real single-node Slurm.
+#
+# Starts the cluster of scripts/slurm/cluster.sh in a temporary folder (stopped on every exit),
+# submits the templates scripts/slurm/{generate,eval,merge}.sbatch as 2-task arrays, and checks
+# against single-process runs of the same commands:
+#   1. generation (open_drawer, 4 episodes, 32x32, keyframe images): every episode of the merged
+#      dataset is bit-identical (h5diff of /data/demo_<i>, exact, no tolerance, plus the objects'
+#      listing by h5ls) and there are exactly as many;
+#   2. evaluation (oracle; open_drawer,close_drawer; 2 episodes, 1 seed, DeCo both): the merged
+#      log's tables are byte-identical (cmp of every file the tables stem writes);
+#   3. interruption: one generation shard and one evaluation shard are killed with SIGKILL
+#      (scancel --signal=KILL --full) while running, re-submitted alone, merged: no duplicate or
+#      corrupt record (every line is JSON, one per task/seed/episode/DeCo key, the expected
+#      count), episodes bit-identical and tables byte-identical to single-process runs.
+# Needs root (slurmd runs the jobs as root), slurm-wlm, munge and hdf5-tools (scripts/setup.sh);
+# without them it fails with the reason, it never skips. Environment: DECOBENCH_CLI (the
+# program, set by ctest), SLURM_TEST_BUDGET (250 s: every wait shares this bound, below ctest's
+# TIMEOUT so that the trap always stops the daemons), KEEP=1 keeps the temporary folder.
+set -euo pipefail
+
+fail() { echo "slurm_test: FAIL: $*" >&2; exit 1; }
+repo=$(cd "$(dirname "$0")/../.." && pwd)
+cli=${DECOBENCH_CLI:-$repo/build/decobench}
+[[ -x $cli ]] || fail "DECOBENCH_CLI='$cli' is not an executable (ctest sets it)"
+[[ $(id -u) == 0 ]] || fail "needs root: slurmd runs the test's jobs as root (CI runs as root)"
+for p in sbatch squeue scontrol scancel slurmctld slurmd munged h5diff h5ls; do
+  command -v "$p" > /dev/null || fail "'$p' not found: install slurm-wlm, munge, hdf5-tools (bash scripts/setup.sh)"
+done
+deadline=$((SECONDS + ${SLURM_TEST_BUDGET:-250}))
+
+work=$(mktemp -d "${TMPDIR:-/tmp}/slurm_test.XXXXXX")
+cleanup() {
+  local rc=$?
+  bash "$repo/scripts/slurm/cluster.sh" stop "$work/cluster" > /dev/null 2>&1 || true
+  if [[ ${KEEP:-0} == 1 || $rc != 0 ]]; then echo "slurm_test: files kept in $work" >&2; else rm -rf "$work"; fi
+}
+trap cleanup EXIT
+trap 'exit 130' INT TERM
+chmod 755 "$work"  # munged runs as user munge and must reach its socket below
+mkdir -p "$work/logs"
+
+start=$SECONDS
+bash "$repo/scripts/slurm/cluster.sh" start "$work/cluster"
+export SLURM_CONF=$work/cluster/slurm.conf REPO=$repo DECOBENCH=$cli SHARDS=2
+echo "slurm_test: cluster up in $((SECONDS - start)) s"
+
+# Job output, for a failure's message.
+show_logs() { tail -n 30 "$work"/logs/*.out >&2 2>/dev/null || true; }
+# sbatch [options] TEMPLATE -> the job id.
+submit() {
+  sbatch --parsable --chdir="$work" --output="$work/logs/%x-%A_%a.out" "$@" | cut -d';' -f1
+}
+# Wait (within the budget) until no task of job $1 is queued or running.
+wait_gone() {
+  while [[ -n $(squeue -h -j "$1" -o %i 2> /dev/null) ]]; do
+    (( SECONDS < deadline )) || { show_logs; fail "job $1 still queued or running at the time bound"; }
+    sleep 0.2
+  done
+}
+# The states of every task of job $1 (one per line), from the controller's memory.
+job_states() { scontrol show job "$1" | sed -n 's/.*JobState=\([A-Z_]*\).*/\1/p'; }
+# Wait for job $1 and require that every task of it COMPLETED (exit code 0).
+wait_ok() {
+  wait_gone "$1"
+  local states
+  states=$(job_states "$1" | sort | uniq -c | tr -s ' ' | tr '\n' ',')
+  [[ $states =~ ^\ ?[0-9]+\ COMPLETED,$ ]] || { show_logs; fail "job $1 ($2): states $states, expected all COMPLETED"; }
+}
+# Wait until file-test command "$2..." holds while task $1 runs; then kill every process of it.
+kill_when() {
+  local task=$1; shift
+  until "$@"; do
+    (( SECONDS < deadline )) || { show_logs; fail "task $task: condition '$*' never held"; }
+    sleep 0.05
+  done
+  scancel --signal=KILL --full "$task"
+  wait_gone "$task"
+  local state
+  state=$(job_states "$task")
+  [[ $state != COMPLETED ]] || fail "task $task completed before the kill landed: give it more episodes"
+  echo "slurm_test: killed task $task with SIGKILL while running (state $state)"
+}
+# Compare the datasets $1 and $2 (<task>.hdf5): same episodes, each bit-identical (h5diff, exact).
+same_episodes() {
+  local a=$1 b=$2 n=$3 demos_a demos_b
+  demos_a=$(h5ls "$a/data" | awk '{print $1}')
+  demos_b=$(h5ls "$b/data" | awk '{print $1}')
+  [[ $demos_a == "$demos_b" ]] || fail "$a and $b hold different episodes: [$demos_a] vs [$demos_b]"
+  [[ $(wc -w <<< "$demos_a") == "$n" ]] || fail "$a holds $(wc -w <<< "$demos_a") episodes, expected $n"
+  local d
+  for d in $demos_a; do
+    diff <(h5ls -r "$a/data/$d" | sed 1d) <(h5ls -r "$b/data/$d" | sed 1d) > /dev/null \
+      || fail "$d: different objects in $a and $b"
+    h5diff "$a" "$b" "/data/$d" "/data/$d" > "$work/h5diff.txt" 2>&1 \
+      || { head -n 20 "$work/h5diff.txt" >&2; fail "$d of $a differs from $b (h5diff)"; }
+  done
+  echo "slurm_test: $n episodes bit-identical (h5diff): $a = $b"
+}
+# Compare every table file of stem $1 with stem $2 (cmp).
+same_tables() {
+  local a=$1 b=$2 count=0 f
+  [[ -n $(compgen -G "$a*") ]] || fail "no tables $a*"
+  for f in "$b"*; do
+    [[ -f $a${f#"$b"} ]] || fail "the sharded run wrote no ${f#"$b"} (the single run did: $f)"
+  done
+  for f in "$a"*; do
+    cmp "$f" "$b${f#"$a"}" || fail "table $f differs from the single-process one"
+    count=$((count + 1))
+  done
+  echo "slurm_test: $count table files byte-identical: $a* = $b*"
+}
+# Check the episode log $1: N records, each JSON, no two with the same key.
+check_log() {
+  /usr/bin/python3 - "$1" "$2" << 'EOF'
+import json, sys
+path, expected = sys.argv[1], int(sys.argv[2])
+keys = []
+with open(path, encoding="utf-8") as f:
+    for number, line in enumerate(f, 1):
+        try:
+            r = json.loads(line)
+        except ValueError as e:
+            sys.exit(f"{path}:{number}: not a JSON record ({e})")
+        keys.append((r["task"], r["variant"], r["deco"], r["eval_seed"], r["episode"]))
+dups = len(keys) - len(set(keys))
+if dups or len(keys) != expected:
+    sys.exit(f"{path}: {len(keys)} records, {dups} duplicates; expected {expected}, none")
+print(f"slurm_test: {path}: {len(keys)} records, no duplicates, all JSON")
+EOF
+}
+
+gen_args="--width 32 --height 32"
+# --- 1. generation: 2 shards vs one process --------------------------------------------------
+t=$SECONDS
+gen=$(TASK=open_drawer EPISODES=4 SEED=0 IMAGES=keyframes ARGS=$gen_args OUT=$work/gen \
+  submit --array=0-1 "$repo/scripts/slurm/generate.sbatch")
+wait_ok "$gen" generate
+merge=$(IN=$work/gen MERGED=$work/gen_merged submit "$repo/scripts/slurm/merge.sbatch")
+wait_ok "$merge" merge
+echo "slurm_test: 2-shard generation and merge in $((SECONDS - t)) s"
+# One process, 12 episodes: episode k does not depend on --episodes, so its first 4 are the
+# reference of part 1 and all 12 that of part 3.
+"$cli" generate --task open_drawer --episodes 12 --seed 0 --images keyframes $gen_args \
+  --out "$work/single_gen" > "$work/logs/single_gen.out" 2>&1 || { cat "$work/logs/single_gen.out"; fail "single generate"; }
+"$cli" generate --task open_drawer --episodes 4 --seed 0 --images keyframes $gen_args \
+  --out "$work/single_gen4" > "$work/logs/single_gen4.out" 2>&1 || { cat "$work/logs/single_gen4.out"; fail "single generate 4"; }
+same_episodes "$work/gen_merged/open_drawer.hdf5" "$work/single_gen4/open_drawer.hdf5" 4
+
+# --- 2. evaluation: 2 shards vs one process ---------------------------------------------------
+eval_env=(POLICY=oracle TASKS=open_drawer,close_drawer EPISODES=2 SEEDS=1 DECO=both WORKERS=1)
+t=$SECONDS
+ev=$(export "${eval_env[@]}" OUT="$work/eval"; submit --array=0-1 "$repo/scripts/slurm/eval.sbatch")
+wait_ok "$ev" eval
+merge=$(IN=$work/eval MERGED=$work/eval_merged TABLES=$work/tables/sharded \
+  submit "$repo/scripts/slurm/merge.sbatch")
+wait_ok "$merge" "merge eval"
+echo "slurm_test: 2-shard evaluation and merge in $((SECONDS - t)) s"
+"$cli" eval --policy oracle --tasks open_drawer,close_drawer --episodes 2 --seeds 1 --deco both \
+  --workers 1 --out "$work/single_eval" --tables "$work/tables/single" > "$work/logs/single_eval.out" 2>&1 \
+  || { cat "$work/logs/single_eval.out"; fail "single eval"; }
+check_log "$work/eval_merged/episodes.jsonl" 8
+same_tables "$work/tables/sharded" "$work/tables/single"
+
+# --- 3. a shard killed with SIGKILL and re-submitted -----------------------------------------
+t=$SECONDS
+gen=$(TASK=open_drawer EPISODES=12 SEED=0 IMAGES=keyframes ARGS=$gen_args OUT=$work/gen_kill \
+  submit --array=0-1 "$repo/scripts/slurm/generate.sbatch")
+has_demo() { [[ -n $(find "$work/gen_kill/shard-0-of-2" -name 'demo_*.hdf5' 2> /dev/null) ]]; }
+kill_when "${gen}_0" has_demo
+wait_ok "${gen}_1" "generate shard 1"
+again=$(TASK=open_drawer EPISODES=12 SEED=0 IMAGES=keyframes ARGS=$gen_args OUT=$work/gen_kill \
+  submit --array=0 "$repo/scripts/slurm/generate.sbatch")
+wait_ok "$again" "generate shard 0 again"
+merge=$(IN=$work/gen_kill MERGED=$work/gen_kill_merged submit "$repo/scripts/slurm/merge.sbatch")
+wait_ok "$merge" "merge killed generation"
+same_episodes "$work/gen_kill_merged/open_drawer.hdf5" "$work/single_gen/open_drawer.hdf5" 12
+
+kill_env=(POLICY=oracle TASKS=open_drawer EPISODES=12 SEEDS=1 DECO=on WORKERS=1)
+ev=$(export "${kill_env[@]}" OUT="$work/eval_kill"; submit --array=0-1 "$repo/scripts/slurm/eval.sbatch")
+has_record() { [[ -s $work/eval_kill/shard-0-of-2/episodes.jsonl ]]; }
+kill_when "${ev}_0" has_record
+wait_ok "${ev}_1" "eval shard 1"
+again=$(export "${kill_env[@]}" OUT="$work/eval_kill"; submit --array=0 "$repo/scripts/slurm/eval.sbatch")
+wait_ok "$again" "eval shard 0 again"
+merge=$(IN=$work/eval_kill MERGED=$work/eval_kill_merged TABLES=$work/tables/killed \
+  submit "$repo/scripts/slurm/merge.sbatch")
+wait_ok "$merge" "merge killed eval"
+echo "slurm_test: kill, re-submission and merges in $((SECONDS - t)) s"
+check_log "$work/eval_kill_merged/episodes.jsonl" 12
+"$cli" eval --policy oracle --tasks open_drawer --episodes 12 --seeds 1 --deco on --workers 1 \
+  --out "$work/single_eval_kill" --tables "$work/tables/single_kill" > "$work/logs/single_eval_kill.out" 2>&1 \
+  || { cat "$work/logs/single_eval_kill.out"; fail "single eval (12 episodes)"; }
+same_tables "$work/tables/killed" "$work/tables/single_kill"
+
+echo "slurm_test: PASS in $((SECONDS - start)) s"
