@@ -67,19 +67,27 @@ wait_ok() {
   states=$(job_states "$1" | sort | uniq -c | tr -s ' ' | tr '\n' ',')
   [[ $states =~ ^\ ?[0-9]+\ COMPLETED,$ ]] || { show_logs; fail "job $1 ($2): states $states, expected all COMPLETED"; }
 }
-# Wait until file-test command "$2..." holds while task $1 runs; then kill every process of it.
-kill_when() {
-  local task=$1; shift
-  until "$@"; do
-    (( SECONDS < deadline )) || { show_logs; fail "task $task: condition '$*' never held"; }
+# The number of work items the shard in folder $1 owns (its shard.json).
+owned() { /usr/bin/python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["items"])' "$1/shard.json"; }
+# Task $1 runs the shard in folder $2; command $3 counts what it has finished. Once that is at
+# least 1, kill every process of the task with SIGKILL; require that it had not finished (fewer
+# than the shard owns, and the task not COMPLETED). Prints the count at the kill.
+kill_mid_run() {
+  local task=$1 shard=$2 count=$3 done
+  until [[ -f $shard/shard.json && $($count) -ge 1 ]]; do
+    (( SECONDS < deadline )) || { show_logs; fail "task $task: nothing finished in $shard"; }
     sleep 0.05
   done
   scancel --signal=KILL --full "$task"
   wait_gone "$task"
-  local state
+  done=$($count)
+  local state items
   state=$(job_states "$task")
-  [[ $state != COMPLETED ]] || fail "task $task completed before the kill landed: give it more episodes"
-  echo "slurm_test: killed task $task with SIGKILL while running (state $state)"
+  items=$(owned "$shard")
+  [[ $state != COMPLETED && $done -lt $items ]] \
+    || fail "task $task finished ($state, $done of $items) before the kill: give it more episodes"
+  echo "slurm_test: killed task $task with SIGKILL while running ($done of $items done, state $state)" >&2
+  echo "$done"
 }
 # Compare the datasets $1 and $2 (<task>.hdf5): same episodes, each bit-identical (h5diff, exact).
 same_episodes() {
@@ -166,23 +174,28 @@ same_tables "$work/tables/sharded" "$work/tables/single"
 t=$SECONDS
 gen=$(TASK=open_drawer EPISODES=12 SEED=0 IMAGES=keyframes ARGS=$gen_args OUT=$work/gen_kill \
   submit --array=0-1 "$repo/scripts/slurm/generate.sbatch")
-has_demo() { [[ -n $(find "$work/gen_kill/shard-0-of-2" -name 'demo_*.hdf5' 2> /dev/null) ]]; }
-kill_when "${gen}_0" has_demo
+demos() { find "$work/gen_kill/shard-0-of-2" -name 'demo_*.hdf5' 2> /dev/null | wc -l; }
+before=$(kill_mid_run "${gen}_0" "$work/gen_kill/shard-0-of-2" demos)
 wait_ok "${gen}_1" "generate shard 1"
 again=$(TASK=open_drawer EPISODES=12 SEED=0 IMAGES=keyframes ARGS=$gen_args OUT=$work/gen_kill \
   submit --array=0 "$repo/scripts/slurm/generate.sbatch")
 wait_ok "$again" "generate shard 0 again"
+# The re-run made only what was missing: its summary counts the killed run's episodes as resumed.
+grep -q "($(( $(owned "$work/gen_kill/shard-0-of-2") - before )) generated now, $before resumed, 0 failed)" "$work"/logs/*-"${again}"_0.out \
+  || { tail -n 3 "$work"/logs/*-"${again}"_0.out >&2; fail "the re-submitted shard did not resume the $before episodes"; }
 merge=$(IN=$work/gen_kill MERGED=$work/gen_kill_merged submit "$repo/scripts/slurm/merge.sbatch")
 wait_ok "$merge" "merge killed generation"
 same_episodes "$work/gen_kill_merged/open_drawer.hdf5" "$work/single_gen/open_drawer.hdf5" 12
 
 kill_env=(POLICY=oracle TASKS=open_drawer EPISODES=12 SEEDS=1 DECO=on WORKERS=1)
 ev=$(export "${kill_env[@]}" OUT="$work/eval_kill"; submit --array=0-1 "$repo/scripts/slurm/eval.sbatch")
-has_record() { [[ -s $work/eval_kill/shard-0-of-2/episodes.jsonl ]]; }
-kill_when "${ev}_0" has_record
+records() { cat "$work/eval_kill/shard-0-of-2/episodes.jsonl" 2> /dev/null | wc -l; }
+before=$(kill_mid_run "${ev}_0" "$work/eval_kill/shard-0-of-2" records)
 wait_ok "${ev}_1" "eval shard 1"
 again=$(export "${kill_env[@]}" OUT="$work/eval_kill"; submit --array=0 "$repo/scripts/slurm/eval.sbatch")
 wait_ok "$again" "eval shard 0 again"
+grep -q "ran $(( $(owned "$work/eval_kill/shard-0-of-2") - before )) episodes, $before already in" "$work"/logs/*-"${again}"_0.out \
+  || { tail -n 3 "$work"/logs/*-"${again}"_0.out >&2; fail "the re-submitted shard did not resume the $before records"; }
 merge=$(IN=$work/eval_kill MERGED=$work/eval_kill_merged TABLES=$work/tables/killed \
   submit "$repo/scripts/slurm/merge.sbatch")
 wait_ok "$merge" "merge killed eval"
