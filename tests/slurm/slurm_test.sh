@@ -118,11 +118,11 @@ same_tables() {
   done
   echo "slurm_test: $count table files byte-identical: $a* = $b*"
 }
-# Check the episode log $1: N records, each JSON, no two with the same key.
+# Check the episode log $1: N records, each JSON, no two with the same key (run with --policy $3).
 check_log() {
-  /usr/bin/python3 - "$1" "$2" << 'EOF'
+  /usr/bin/python3 - "$1" "$2" "${3:-}" << 'EOF'
 import json, sys
-path, expected = sys.argv[1], int(sys.argv[2])
+path, expected, policy = sys.argv[1], int(sys.argv[2]), sys.argv[3]
 keys = []
 with open(path, encoding="utf-8") as f:
     for number, line in enumerate(f, 1):
@@ -130,6 +130,8 @@ with open(path, encoding="utf-8") as f:
             r = json.loads(line)
         except ValueError as e:
             sys.exit(f"{path}:{number}: not a JSON record ({e})")
+        if policy and f"--policy {policy} " not in r["command"] + " ":
+            sys.exit(f"{path}:{number}: command {r['command']!r} has no --policy {policy}")
         keys.append((r["task"], r["variant"], r["deco"], r["eval_seed"], r["episode"]))
 dups = len(keys) - len(set(keys))
 if dups or len(keys) != expected:
@@ -205,5 +207,26 @@ check_log "$work/eval_kill_merged/episodes.jsonl" 12
   --out "$work/single_eval_kill" --tables "$work/tables/single_kill" > "$work/logs/single_eval_kill.out" 2>&1 \
   || { cat "$work/logs/single_eval_kill.out"; fail "single eval (12 episodes)"; }
 same_tables "$work/tables/killed" "$work/tables/single_kill"
+
+# --- 4. a remote policy: each job starts its own server (eval.sbatch, POLICY=remote) ----------
+# The reference server's template policy (scripts/python/policy_server.py); the two shards share
+# the port, as they must (the URL is part of the configuration), so --exclusive runs them one
+# after the other on this one node.
+t=$SECONDS
+port=$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+ev=$(export POLICY=remote SERVER="/usr/bin/python3 scripts/python/policy_server.py" PORT=$port \
+  TASKS=open_drawer EPISODES=2 SEEDS=1 DECO=off WORKERS=1 OUT="$work/eval_remote"
+  submit --array=0-1 --exclusive "$repo/scripts/slurm/eval.sbatch")
+wait_ok "$ev" "remote eval"
+merge=$(IN=$work/eval_remote MERGED=$work/eval_remote_merged TABLES=$work/tables/remote \
+  submit "$repo/scripts/slurm/merge.sbatch")
+wait_ok "$merge" "merge remote eval"
+check_log "$work/eval_remote_merged/episodes.jsonl" 2 "remote:ws://127.0.0.1:$port"
+for i in 0 1; do
+  grep -q "listening on ws://127.0.0.1:$port" "$work/eval_remote/server-$i.log" \
+    || fail "shard $i started no server (eval_remote/server-$i.log)"
+done
+! (exec 3<> "/dev/tcp/127.0.0.1/$port") 2> /dev/null || fail "a policy server still listens on $port"
+echo "slurm_test: 2-shard remote-policy evaluation, one server per job, in $((SECONDS - t)) s"
 
 echo "slurm_test: PASS in $((SECONDS - start)) s"
