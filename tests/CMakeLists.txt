@@ -59,4 +59,4 @@ endforeach()
 # root, slurm-wlm, munge and hdf5-tools, and uses both cores of the cluster it starts).
 add_test(NAME slurm.shards COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh)
 set_tests_properties(slurm.shards PROPERTIES TIMEOUT 300 PROCESSORS 2
-  ENVIRONMENT "DECOBENCH_CLI=$<TARGET_FILE:decobench>;TMPDIR=${test_tmp_dir}")
+  ENVIRONMENT "DECOBENCH_CLI=$<TARGET_FILE:decobench>")

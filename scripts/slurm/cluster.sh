@@ -84,7 +84,8 @@ chmod 400 "$dir/munge/munge.key"
 : > "$dir/plugstack.conf"  # no SPANK plugins (instead of /etc/slurm/plugstack.conf)
 runuser -u munge -- test -r "$dir/munge/munge.key" \
   || die "user munge cannot reach $dir/munge: make every folder above it searchable (chmod o+x)"
-(( ${#dir} <= 80 )) || die "DIR is ${#dir} characters long: the munge socket's path must stay short (<= 108), use a shorter DIR"
+socket=$dir/munge/munge.socket
+(( ${#socket} < 108 )) || die "$socket: longer than a Unix socket's path may be (107): use a shorter DIR"
 
 cat > "$conf" <<EOF
 # Written by scripts/slurm/cluster.sh: a single-node cluster in $dir.
@@ -96,7 +97,7 @@ SlurmUser=root
 SlurmdUser=root
 AuthType=auth/munge
 CredType=cred/munge
-AuthInfo=socket=$dir/munge/munge.socket
+AuthInfo=socket=$socket
 ProctrackType=proctrack/linuxproc
 TaskPlugin=task/none
 JobAcctGatherType=jobacct_gather/none
@@ -144,12 +145,12 @@ record() {  # NAME PIDFILE: append the daemon's process id to DIR/pids
 }
 
 : > "$dir/pids"
-runuser -u munge -- munged --key-file="$dir/munge/munge.key" --socket="$dir/munge/munge.socket" \
+runuser -u munge -- munged --key-file="$dir/munge/munge.key" --socket="$socket" \
   --pid-file="$dir/munge/munged.pid" --log-file="$dir/munge/munged.log" \
   --seed-file="$dir/munge/munged.seed" || { stop_daemons; die "munged failed (log: $dir/munge/munged.log)"; }
 record munged "$dir/munge/munged.pid"
 wait_for "munged" "$dir/munge/munged.log" \
-  bash -c "munge -n -S '$dir/munge/munge.socket' | unmunge -S '$dir/munge/munge.socket' > /dev/null 2>&1"
+  bash -c "munge -n -S '$socket' | unmunge -S '$socket' > /dev/null 2>&1"
 
 slurmctld -f "$conf" || { stop_daemons; die "slurmctld failed (log: $dir/log/slurmctld.log)"; }
 record slurmctld "$dir/slurmctld.pid"

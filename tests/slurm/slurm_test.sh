@@ -160,7 +160,7 @@ same_episodes "$work/gen_merged/open_drawer.hdf5" "$work/single_gen4/open_drawer
 # --- 2. evaluation: 2 shards vs one process ---------------------------------------------------
 eval_env=(POLICY=oracle TASKS=open_drawer,close_drawer EPISODES=2 SEEDS=1 DECO=both WORKERS=1)
 t=$SECONDS
-ev=$(export "${eval_env[@]}" OUT="$work/eval"; submit --array=0-1 "$repo/scripts/slurm/eval.sbatch")
+ev=$(export "${eval_env[@]}" OUT="$work/eval"; submit --array=0-1 -c 1 "$repo/scripts/slurm/eval.sbatch")
 wait_ok "$ev" eval
 merge=$(IN=$work/eval MERGED=$work/eval_merged TABLES=$work/tables/sharded \
   submit "$repo/scripts/slurm/merge.sbatch")
@@ -190,11 +190,11 @@ wait_ok "$merge" "merge killed generation"
 same_episodes "$work/gen_kill_merged/open_drawer.hdf5" "$work/single_gen/open_drawer.hdf5" 12
 
 kill_env=(POLICY=oracle TASKS=open_drawer EPISODES=12 SEEDS=1 DECO=on WORKERS=1)
-ev=$(export "${kill_env[@]}" OUT="$work/eval_kill"; submit --array=0-1 "$repo/scripts/slurm/eval.sbatch")
+ev=$(export "${kill_env[@]}" OUT="$work/eval_kill"; submit --array=0-1 -c 1 "$repo/scripts/slurm/eval.sbatch")
 records() { cat "$work/eval_kill/shard-0-of-2/episodes.jsonl" 2> /dev/null | wc -l; }
 before=$(kill_mid_run "${ev}_0" "$work/eval_kill/shard-0-of-2" records)
 wait_ok "${ev}_1" "eval shard 1"
-again=$(export "${kill_env[@]}" OUT="$work/eval_kill"; submit --array=0 "$repo/scripts/slurm/eval.sbatch")
+again=$(export "${kill_env[@]}" OUT="$work/eval_kill"; submit --array=0 -c 1 "$repo/scripts/slurm/eval.sbatch")
 wait_ok "$again" "eval shard 0 again"
 grep -q "ran $(( $(owned "$work/eval_kill/shard-0-of-2") - before )) episodes, $before already in" "$work"/logs/*-"${again}"_0.out \
   || { tail -n 3 "$work"/logs/*-"${again}"_0.out >&2; fail "the re-submitted shard did not resume the $before records"; }
@@ -216,7 +216,7 @@ t=$SECONDS
 port=$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
 ev=$(export POLICY=remote SERVER="/usr/bin/python3 scripts/python/policy_server.py" PORT=$port \
   TASKS=open_drawer EPISODES=2 SEEDS=1 DECO=off WORKERS=1 OUT="$work/eval_remote"
-  submit --array=0-1 --exclusive "$repo/scripts/slurm/eval.sbatch")
+  submit --array=0-1 -c 1 --exclusive "$repo/scripts/slurm/eval.sbatch")
 wait_ok "$ev" "remote eval"
 merge=$(IN=$work/eval_remote MERGED=$work/eval_remote_merged TABLES=$work/tables/remote \
   submit "$repo/scripts/slurm/merge.sbatch")
