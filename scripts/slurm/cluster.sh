@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # A single-node Slurm cluster on this machine, for trying the templates and for tests/slurm/.
 #
-#   bash scripts/slurm/cluster.sh start DIR   # munged, slurmctld, slurmd; waits until the node is idle
-#   bash scripts/slurm/cluster.sh stop DIR    # cancels its jobs, stops exactly the daemons it started
-#   export SLURM_CONF=DIR/slurm.conf          # what every client (sbatch, squeue, ...) then needs
+#   bash scripts/slurm/cluster.sh start DIR  # munged, slurmctld, slurmd; waits for the idle node
+#   export SLURM_CONF=DIR/slurm.conf         # what every client (sbatch, squeue, ...) needs
+#   bash scripts/slurm/cluster.sh stop DIR   # cancels its jobs, stops exactly its daemons
 #
 # Needs root and Debian's slurm-wlm 22.05 and munge (scripts/setup.sh). Everything lives in DIR:
 # the munge key, socket, log and seed (DIR/munge/), slurm.conf, state, spool, pid and log files;
@@ -58,12 +58,15 @@ fi
 # --- start ---
 [[ $(id -u) == 0 ]] || die "needs root (slurmd runs jobs as root here; CI runs as root)"
 for p in munged slurmctld slurmd sinfo sbatch; do
-  command -v "$p" > /dev/null || die "'$p' not found: install slurm-wlm and munge (bash scripts/setup.sh)"
+  command -v "$p" > /dev/null || die "'$p' not found: install slurm-wlm, munge (scripts/setup.sh)"
 done
 id munge > /dev/null 2>&1 || die "no user 'munge' (the munge package creates it)"
-[[ -f $dir/pids ]] && die "$dir/pids exists: a cluster runs there (stop it first: cluster.sh stop $dir)"
+[[ -f $dir/pids ]] && die "$dir/pids exists: a cluster runs there (cluster.sh stop $dir first)"
 
-free_port() { /usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'; }
+free_port() {
+  /usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0))
+print(s.getsockname()[1])'
+}
 ctld_port=${CTLD_PORT:-$(free_port)}
 slurmd_port=${SLURMD_PORT:-$(free_port)}
 [[ $ctld_port != "$slurmd_port" ]] || slurmd_port=$(free_port)
@@ -85,7 +88,7 @@ chmod 400 "$dir/munge/munge.key"
 runuser -u munge -- test -r "$dir/munge/munge.key" \
   || die "user munge cannot reach $dir/munge: make every folder above it searchable (chmod o+x)"
 socket=$dir/munge/munge.socket
-(( ${#socket} < 108 )) || die "$socket: longer than a Unix socket's path may be (107): use a shorter DIR"
+(( ${#socket} < 108 )) || die "$socket: longer than a Unix socket's path may be: use a shorter DIR"
 
 cat > "$conf" <<EOF
 # Written by scripts/slurm/cluster.sh: a single-node cluster in $dir.
@@ -147,7 +150,8 @@ record() {  # NAME PIDFILE: append the daemon's process id to DIR/pids
 : > "$dir/pids"
 runuser -u munge -- munged --key-file="$dir/munge/munge.key" --socket="$socket" \
   --pid-file="$dir/munge/munged.pid" --log-file="$dir/munge/munged.log" \
-  --seed-file="$dir/munge/munged.seed" || { stop_daemons; die "munged failed (log: $dir/munge/munged.log)"; }
+  --seed-file="$dir/munge/munged.seed" \
+  || { stop_daemons; die "munged failed (log: $dir/munge/munged.log)"; }
 record munged "$dir/munge/munged.pid"
 wait_for "munged" "$dir/munge/munged.log" \
   bash -c "munge -n -S '$socket' | unmunge -S '$socket' > /dev/null 2>&1"

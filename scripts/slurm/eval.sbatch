@@ -31,17 +31,24 @@ if [[ $policy == remote ]]; then
     echo "eval.sbatch: port $port on $(hostname) is taken (another remote shard on this node?)" >&2
     exit 1
   fi
-  server=${SERVER:-/usr/bin/python3 -m rvt2mini.serve --checkpoint ${CHECKPOINT:-out/rvt2mini/last.pt}}
+  checkpoint=${CHECKPOINT:-out/rvt2mini/last.pt}
+  server=${SERVER:-/usr/bin/python3 -m rvt2mini.serve --checkpoint $checkpoint}
   mkdir -p "$out"
   log=$out/server-$SLURM_ARRAY_TASK_ID.log
   # shellcheck disable=SC2086  # SERVER is a command line
   PYTHONPATH=scripts/python${PYTHONPATH:+:$PYTHONPATH} $server --port "$port" > "$log" 2>&1 &
   server_pid=$!
   trap 'kill "$server_pid" 2> /dev/null || true; wait "$server_pid" 2> /dev/null || true' EXIT
-  end=$((SECONDS + ${SERVER_TIMEOUT:-300}))
-  until grep -q "listening on ws://127.0.0.1:$port" "$log"; do
-    kill -0 "$server_pid" 2> /dev/null || { cat "$log" >&2; echo "eval.sbatch: the server exited" >&2; exit 1; }
-    (( SECONDS < end )) || { echo "eval.sbatch: no server on port $port after ${SERVER_TIMEOUT:-300} s (see $log)" >&2; exit 1; }
+  timeout_s=${SERVER_TIMEOUT:-300}
+  end=$((SECONDS + timeout_s))
+  until grep -q "listening on ws://127.0.0.1:$port" "$log"; do  # its listening line
+    if ! kill -0 "$server_pid" 2> /dev/null; then
+      cat "$log" >&2; echo "eval.sbatch: the server exited (log: $log)" >&2; exit 1
+    fi
+    if (( SECONDS >= end )); then
+      echo "eval.sbatch: the server is not listening on $port after $timeout_s s (log: $log)" >&2
+      exit 1
+    fi
     sleep 0.5
   done
   policy=remote:ws://127.0.0.1:$port

@@ -30,8 +30,10 @@ submit() {  # [sbatch options] TEMPLATE: submit, print and return the job id
 }
 
 # The sources of the ten atomic datasets (as scripts/make_training_set.sh, without its top-ups).
-gen=$(TASK=put_item_in_drawer,take_item_out_of_drawer,exchange_boxes,sweep_and_drop_rubbish,box_out_of_opened_drawer,broom_out_of_cupboard \
-  EPISODES=${EPISODES:-50} ARGS=${GEN_ARGS:-} OUT=$out/shards/demos submit --array=0-$last $here/generate.sbatch)
+sources=put_item_in_drawer,take_item_out_of_drawer,exchange_boxes,sweep_and_drop_rubbish
+sources+=,box_out_of_opened_drawer,broom_out_of_cupboard
+gen=$(TASK=$sources EPISODES=${EPISODES:-50} ARGS=${GEN_ARGS:-} OUT=$out/shards/demos \
+  submit --array=0-$last $here/generate.sbatch)
 merge=$(IN=$out/shards/demos MERGED=$out/demos submit --dependency=afterok:$gen $here/merge.sbatch)
 atomic=$(IN=$out/demos OUT=$out/atomic submit --dependency=afterok:$merge $here/decompose.sbatch)
 learned=$(TRAINER=learned DATA=$out/atomic OUT=$out/model.json \
@@ -43,8 +45,8 @@ export TASKS=${EVAL_TASKS:-atomic} EPISODES=${EVAL_EPISODES:-20} SEEDS=${SEEDS:-
 eval_learned=$(POLICY=learned:$out/model.json ARGS=${EVAL_ARGS:-} OUT=$out/shards/eval_learned \
   submit --dependency=afterok:$learned --array=0-$last $here/eval.sbatch)
 # shellcheck disable=SC2086  # GPU is a list of options
-eval_rvt=$(POLICY=remote CHECKPOINT=$out/rvt2mini/last.pt ARGS="--policy-name rvt2-mini ${EVAL_ARGS:-}" \
-  OUT=$out/shards/eval_rvt2mini submit --dependency=afterok:$rvt --array=0-$last \
+eval_rvt=$(POLICY=remote CHECKPOINT=$out/rvt2mini/last.pt OUT=$out/shards/eval_rvt2mini \
+  ARGS="--policy-name rvt2-mini ${EVAL_ARGS:-}" submit --dependency=afterok:$rvt --array=0-$last \
   ${GPU---gres=gpu:1 --exclusive} $here/eval.sbatch)
 IN=$out/shards/eval_learned MERGED=$out/eval_learned TABLES=$out/tables/learned \
   submit --dependency=afterok:$eval_learned $here/merge.sbatch > /dev/null

@@ -19,8 +19,8 @@ case ${TRAINER:-learned} in
     "${DECOBENCH:-build/decobench}" train --data "$data" --out "${OUT:-out/model.json}" ${ARGS:-} ;;
   rvt2mini)
     out=${OUT:-out/rvt2mini}
+    threads=${THREADS:-${SLURM_CPUS_PER_TASK:-1}}
     PYTHONPATH=scripts/python /usr/bin/python3 -m rvt2mini.train --data "$data" --out "$out" \
-      --cache "$out/cache" --steps "${STEPS:-3000}" --threads "${THREADS:-${SLURM_CPUS_PER_TASK:-1}}" \
-      --quiet ${ARGS:-} ;;
+      --cache "$out/cache" --steps "${STEPS:-3000}" --threads "$threads" --quiet ${ARGS:-} ;;
   *) echo "train.sbatch: TRAINER must be learned or rvt2mini, got '$TRAINER'" >&2; exit 2 ;;
 esac

@@ -73,21 +73,21 @@ owned() { /usr/bin/python3 -c 'import json, sys; print(json.load(open(sys.argv[1
 # least 1, kill every process of the task with SIGKILL; require that it had not finished (fewer
 # than the shard owns, and the task not COMPLETED). Prints the count at the kill.
 kill_mid_run() {
-  local task=$1 shard=$2 count=$3 done
+  local task=$1 shard=$2 count=$3 finished
   until [[ -f $shard/shard.json && $($count) -ge 1 ]]; do
     (( SECONDS < deadline )) || { show_logs; fail "task $task: nothing finished in $shard"; }
     sleep 0.05
   done
   scancel --signal=KILL --full "$task"
   wait_gone "$task"
-  done=$($count)
+  finished=$($count)
   local state items
   state=$(job_states "$task")
   items=$(owned "$shard")
-  [[ $state != COMPLETED && $done -lt $items ]] \
-    || fail "task $task finished ($state, $done of $items) before the kill: give it more episodes"
-  echo "slurm_test: killed task $task with SIGKILL while running ($done of $items done, state $state)" >&2
-  echo "$done"
+  [[ $state != COMPLETED && $finished -lt $items ]] \
+    || fail "task $task finished ($state, $finished of $items) before the kill: give it more episodes"
+  echo "slurm_test: killed task $task with SIGKILL while running ($finished of $items done, state $state)" >&2
+  echo "$finished"
 }
 # Compare the datasets $1 and $2 (<task>.hdf5): same episodes, each bit-identical (h5diff, exact).
 same_episodes() {
@@ -140,87 +140,102 @@ print(f"slurm_test: {path}: {len(keys)} records, no duplicates, all JSON")
 EOF
 }
 
+slurm=$repo/scripts/slurm
 gen_args="--width 32 --height 32"
+# Submit generate.sbatch for open_drawer: gen_shards EPISODES OUT [sbatch options] -> job id.
+gen_shards() {
+  local episodes=$1 out=$2; shift 2
+  (export TASK=open_drawer EPISODES=$episodes SEED=0 IMAGES=keyframes ARGS=$gen_args OUT=$out
+   submit -c 1 "$@" "$slurm/generate.sbatch")
+}
+# Submit eval.sbatch: eval_shards ENV_ARRAY OUT [sbatch options] -> job id.
+eval_shards() {
+  local -n vars=$1
+  local out=$2; shift 2
+  (export "${vars[@]}" OUT="$out"; submit -c 1 "$@" "$slurm/eval.sbatch")
+}
+# Merge the shards in $1 into $2 (with the tables of stem $3, if given), and wait.
+merge() {
+  local id
+  id=$(IN=$1 MERGED=$2 TABLES=${3:-} submit "$slurm/merge.sbatch")
+  wait_ok "$id" "merge $1"
+}
+# One process outside Slurm: single NAME ARGS... (its output in logs/NAME.out).
+single() {
+  local name=$1; shift
+  "$cli" "$@" > "$work/logs/$name.out" 2>&1 \
+    || { tail -n 20 "$work/logs/$name.out" >&2; fail "single-process $name: decobench $*"; }
+}
+# Require the text $2 in the output of array task $1 (a resumed run's summary line).
+expect_summary() {
+  grep -qF "$2" "$work"/logs/*-"$1".out \
+    || { tail -n 3 "$work"/logs/*-"$1".out >&2; fail "task $1 printed no '$2': it did not resume"; }
+}
+
 # --- 1. generation: 2 shards vs one process --------------------------------------------------
 t=$SECONDS
-gen=$(TASK=open_drawer EPISODES=4 SEED=0 IMAGES=keyframes ARGS=$gen_args OUT=$work/gen \
-  submit --array=0-1 "$repo/scripts/slurm/generate.sbatch")
-wait_ok "$gen" generate
-merge=$(IN=$work/gen MERGED=$work/gen_merged submit "$repo/scripts/slurm/merge.sbatch")
-wait_ok "$merge" merge
+wait_ok "$(gen_shards 4 "$work/gen" --array=0-1)" generate
+merge "$work/gen" "$work/gen_merged"
 echo "slurm_test: 2-shard generation and merge in $((SECONDS - t)) s"
-# One process, 12 episodes: episode k does not depend on --episodes, so its first 4 are the
-# reference of part 1 and all 12 that of part 3.
-"$cli" generate --task open_drawer --episodes 12 --seed 0 --images keyframes $gen_args \
-  --out "$work/single_gen" > "$work/logs/single_gen.out" 2>&1 || { cat "$work/logs/single_gen.out"; fail "single generate"; }
-"$cli" generate --task open_drawer --episodes 4 --seed 0 --images keyframes $gen_args \
-  --out "$work/single_gen4" > "$work/logs/single_gen4.out" 2>&1 || { cat "$work/logs/single_gen4.out"; fail "single generate 4"; }
+# shellcheck disable=SC2086  # gen_args is a list of options
+single gen4 generate --task open_drawer --episodes 4 --seed 0 --images keyframes $gen_args \
+  --out "$work/single_gen4"
 same_episodes "$work/gen_merged/open_drawer.hdf5" "$work/single_gen4/open_drawer.hdf5" 4
 
 # --- 2. evaluation: 2 shards vs one process ---------------------------------------------------
-eval_env=(POLICY=oracle TASKS=open_drawer,close_drawer EPISODES=2 SEEDS=1 DECO=both WORKERS=1)
 t=$SECONDS
-ev=$(export "${eval_env[@]}" OUT="$work/eval"; submit --array=0-1 -c 1 "$repo/scripts/slurm/eval.sbatch")
-wait_ok "$ev" eval
-merge=$(IN=$work/eval MERGED=$work/eval_merged TABLES=$work/tables/sharded \
-  submit "$repo/scripts/slurm/merge.sbatch")
-wait_ok "$merge" "merge eval"
+eval_env=(POLICY=oracle "TASKS=open_drawer,close_drawer" EPISODES=2 SEEDS=1 DECO=both WORKERS=1)
+wait_ok "$(eval_shards eval_env "$work/eval" --array=0-1)" eval
+merge "$work/eval" "$work/eval_merged" "$work/tables/sharded"
 echo "slurm_test: 2-shard evaluation and merge in $((SECONDS - t)) s"
-"$cli" eval --policy oracle --tasks open_drawer,close_drawer --episodes 2 --seeds 1 --deco both \
-  --workers 1 --out "$work/single_eval" --tables "$work/tables/single" > "$work/logs/single_eval.out" 2>&1 \
-  || { cat "$work/logs/single_eval.out"; fail "single eval"; }
+single eval eval --policy oracle --tasks open_drawer,close_drawer --episodes 2 --seeds 1 \
+  --deco both --workers 1 --out "$work/single_eval" --tables "$work/tables/single"
 check_log "$work/eval_merged/episodes.jsonl" 8
 same_tables "$work/tables/sharded" "$work/tables/single"
 
 # --- 3. a shard killed with SIGKILL and re-submitted -----------------------------------------
 t=$SECONDS
-gen=$(TASK=open_drawer EPISODES=12 SEED=0 IMAGES=keyframes ARGS=$gen_args OUT=$work/gen_kill \
-  submit --array=0-1 "$repo/scripts/slurm/generate.sbatch")
-demos() { find "$work/gen_kill/shard-0-of-2" -name 'demo_*.hdf5' 2> /dev/null | wc -l; }
-before=$(kill_mid_run "${gen}_0" "$work/gen_kill/shard-0-of-2" demos)
-wait_ok "${gen}_1" "generate shard 1"
-again=$(TASK=open_drawer EPISODES=12 SEED=0 IMAGES=keyframes ARGS=$gen_args OUT=$work/gen_kill \
-  submit --array=0 "$repo/scripts/slurm/generate.sbatch")
+shard=$work/gen_kill/shard-0-of-2
+job=$(gen_shards 12 "$work/gen_kill" --array=0-1)
+demos() { find "$shard" -name 'demo_*.hdf5' 2> /dev/null | wc -l; }
+before=$(kill_mid_run "${job}_0" "$shard" demos)
+wait_ok "${job}_1" "generate shard 1"
+again=$(gen_shards 12 "$work/gen_kill" --array=0)
 wait_ok "$again" "generate shard 0 again"
-# The re-run made only what was missing: its summary counts the killed run's episodes as resumed.
-grep -q "($(( $(owned "$work/gen_kill/shard-0-of-2") - before )) generated now, $before resumed, 0 failed)" "$work"/logs/*-"${again}"_0.out \
-  || { tail -n 3 "$work"/logs/*-"${again}"_0.out >&2; fail "the re-submitted shard did not resume the $before episodes"; }
-merge=$(IN=$work/gen_kill MERGED=$work/gen_kill_merged submit "$repo/scripts/slurm/merge.sbatch")
-wait_ok "$merge" "merge killed generation"
-same_episodes "$work/gen_kill_merged/open_drawer.hdf5" "$work/single_gen/open_drawer.hdf5" 12
+expect_summary "${again}_0" "($(( $(owned "$shard") - before )) generated now, $before resumed, 0 failed)"
+merge "$work/gen_kill" "$work/gen_kill_merged"
+# shellcheck disable=SC2086  # gen_args is a list of options
+single gen12 generate --task open_drawer --episodes 12 --seed 0 --images keyframes $gen_args \
+  --out "$work/single_gen12"
+same_episodes "$work/gen_kill_merged/open_drawer.hdf5" "$work/single_gen12/open_drawer.hdf5" 12
 
+shard=$work/eval_kill/shard-0-of-2
 kill_env=(POLICY=oracle TASKS=open_drawer EPISODES=12 SEEDS=1 DECO=on WORKERS=1)
-ev=$(export "${kill_env[@]}" OUT="$work/eval_kill"; submit --array=0-1 -c 1 "$repo/scripts/slurm/eval.sbatch")
-records() { cat "$work/eval_kill/shard-0-of-2/episodes.jsonl" 2> /dev/null | wc -l; }
-before=$(kill_mid_run "${ev}_0" "$work/eval_kill/shard-0-of-2" records)
-wait_ok "${ev}_1" "eval shard 1"
-again=$(export "${kill_env[@]}" OUT="$work/eval_kill"; submit --array=0 -c 1 "$repo/scripts/slurm/eval.sbatch")
+job=$(eval_shards kill_env "$work/eval_kill" --array=0-1)
+records() { cat "$shard/episodes.jsonl" 2> /dev/null | wc -l; }
+before=$(kill_mid_run "${job}_0" "$shard" records)
+wait_ok "${job}_1" "eval shard 1"
+again=$(eval_shards kill_env "$work/eval_kill" --array=0)
 wait_ok "$again" "eval shard 0 again"
-grep -q "ran $(( $(owned "$work/eval_kill/shard-0-of-2") - before )) episodes, $before already in" "$work"/logs/*-"${again}"_0.out \
-  || { tail -n 3 "$work"/logs/*-"${again}"_0.out >&2; fail "the re-submitted shard did not resume the $before records"; }
-merge=$(IN=$work/eval_kill MERGED=$work/eval_kill_merged TABLES=$work/tables/killed \
-  submit "$repo/scripts/slurm/merge.sbatch")
-wait_ok "$merge" "merge killed eval"
-echo "slurm_test: kill, re-submission and merges in $((SECONDS - t)) s"
+expect_summary "${again}_0" "ran $(( $(owned "$shard") - before )) episodes, $before already in"
+merge "$work/eval_kill" "$work/eval_kill_merged" "$work/tables/killed"
+echo "slurm_test: kills, re-submissions and merges in $((SECONDS - t)) s"
 check_log "$work/eval_kill_merged/episodes.jsonl" 12
-"$cli" eval --policy oracle --tasks open_drawer --episodes 12 --seeds 1 --deco on --workers 1 \
-  --out "$work/single_eval_kill" --tables "$work/tables/single_kill" > "$work/logs/single_eval_kill.out" 2>&1 \
-  || { cat "$work/logs/single_eval_kill.out"; fail "single eval (12 episodes)"; }
-same_tables "$work/tables/killed" "$work/tables/single_kill"
+single eval12 eval --policy oracle --tasks open_drawer --episodes 12 --seeds 1 --deco on \
+  --workers 1 --out "$work/single_eval12" --tables "$work/tables/single12"
+same_tables "$work/tables/killed" "$work/tables/single12"
 
 # --- 4. a remote policy: each job starts its own server (eval.sbatch, POLICY=remote) ----------
 # The reference server's template policy (scripts/python/policy_server.py); the two shards share
 # the port, as they must (the URL is part of the configuration), so --exclusive runs them one
 # after the other on this one node.
 t=$SECONDS
-port=$(/usr/bin/python3 -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
-ev=$(export POLICY=remote SERVER="/usr/bin/python3 scripts/python/policy_server.py" PORT=$port \
-  TASKS=open_drawer EPISODES=2 SEEDS=1 DECO=off WORKERS=1 OUT="$work/eval_remote"
-  submit --array=0-1 -c 1 --exclusive "$repo/scripts/slurm/eval.sbatch")
-wait_ok "$ev" "remote eval"
-merge=$(IN=$work/eval_remote MERGED=$work/eval_remote_merged TABLES=$work/tables/remote \
-  submit "$repo/scripts/slurm/merge.sbatch")
-wait_ok "$merge" "merge remote eval"
+port=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0))
+print(s.getsockname()[1])')
+remote_env=(POLICY=remote "SERVER=/usr/bin/python3 scripts/python/policy_server.py" PORT="$port"
+            TASKS=open_drawer EPISODES=2 SEEDS=1 DECO=off WORKERS=1)
+wait_ok "$(eval_shards remote_env "$work/eval_remote" --array=0-1 --exclusive)" "remote eval"
+merge "$work/eval_remote" "$work/eval_remote_merged" "$work/tables/remote"
 check_log "$work/eval_remote_merged/episodes.jsonl" 2 "remote:ws://127.0.0.1:$port"
 for i in 0 1; do
   grep -q "listening on ws://127.0.0.1:$port" "$work/eval_remote/server-$i.log" \
