@@ -56,7 +56,10 @@ foreach(case geometry:GeometryTest cache:CacheTest offline:OfflineEvalTest)
 endforeach()
 
 # Sharded generation and evaluation on a real single-node Slurm (tests/slurm/slurm_test.sh; needs
-# root, slurm-wlm, munge and hdf5-tools, and uses both cores of the cluster it starts).
-add_test(NAME slurm.shards COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh)
-set_tests_properties(slurm.shards PROPERTIES TIMEOUT 300 PROCESSORS 2
-  ENVIRONMENT "DECOBENCH_CLI=$<TARGET_FILE:decobench>")
+# root, slurm-wlm, munge and hdf5-tools, and uses both cores of the cluster it starts). Not in a
+# chosen part (the sanitizer's fast part: decoder tests only).
+if(NOT DECOBENCH_TEST_SOURCES)
+  add_test(NAME slurm.shards COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh)
+  set_tests_properties(slurm.shards PROPERTIES TIMEOUT 300 PROCESSORS 2
+    ENVIRONMENT "DECOBENCH_CLI=$<TARGET_FILE:decobench>")
+endif()
