@@ -10,9 +10,12 @@
 #   2. evaluation (oracle; open_drawer,close_drawer; 2 episodes, 1 seed, DeCo both): the merged
 #      log's tables are byte-identical (cmp of every file the tables stem writes);
 #   3. interruption: one generation shard and one evaluation shard are killed with SIGKILL
-#      (scancel --signal=KILL --full) while running, re-submitted alone, merged: no duplicate or
-#      corrupt record (every line is JSON, one per task/seed/episode/DeCo key, the expected
-#      count), episodes bit-identical and tables byte-identical to single-process runs.
+#      (scancel --signal=KILL --full) after their first episode, re-submitted alone (the re-run
+#      makes only the missing episodes), merged: no duplicate or corrupt record (every line is
+#      JSON, one per task/variant/DeCo/seed/episode key, the expected count), episodes
+#      bit-identical and tables byte-identical to single-process runs;
+#   4. a remote policy: eval.sbatch with POLICY=remote starts the reference policy server inside
+#      each job; the merged log holds both shards' records, and no server is left listening.
 # Needs root (slurmd runs the jobs as root), slurm-wlm, munge and hdf5-tools (scripts/setup.sh);
 # without them it fails with the reason, it never skips. Environment: DECOBENCH_CLI (the
 # program, set by ctest), SLURM_TEST_BUDGET (250 s: every wait shares this bound, below ctest's
@@ -33,7 +36,11 @@ work=$(mktemp -d "${TMPDIR:-/tmp}/slurm_test.XXXXXX")
 cleanup() {
   local rc=$?
   bash "$repo/scripts/slurm/cluster.sh" stop "$work/cluster" > /dev/null 2>&1 || true
-  if [[ ${KEEP:-0} == 1 || $rc != 0 ]]; then echo "slurm_test: files kept in $work" >&2; else rm -rf "$work"; fi
+  if [[ ${KEEP:-0} == 1 || $rc != 0 ]]; then
+    echo "slurm_test: files kept in $work" >&2
+  else
+    rm -rf "$work"
+  fi
 }
 trap cleanup EXIT
 trap 'exit 130' INT TERM
@@ -51,9 +58,10 @@ show_logs() { tail -n 30 "$work"/logs/*.out >&2 2>/dev/null || true; }
 submit() {
   sbatch --parsable --chdir="$work" --output="$work/logs/%x-%A_%a.out" "$@" | cut -d';' -f1
 }
-# Wait (within the budget) until no task of job $1 is queued or running.
+# Wait (within the budget) until squeue answers that no task of job $1 is queued or running.
 wait_gone() {
-  while [[ -n $(squeue -h -j "$1" -o %i 2> /dev/null) ]]; do
+  local queued
+  until queued=$(squeue -h -j "$1" -o %i 2> /dev/null) && [[ -z $queued ]]; do
     (( SECONDS < deadline )) || { show_logs; fail "job $1 still queued or running at the time bound"; }
     sleep 0.2
   done
@@ -65,7 +73,8 @@ wait_ok() {
   wait_gone "$1"
   local states
   states=$(job_states "$1" | sort | uniq -c | tr -s ' ' | tr '\n' ',')
-  [[ $states =~ ^\ ?[0-9]+\ COMPLETED,$ ]] || { show_logs; fail "job $1 ($2): states $states, expected all COMPLETED"; }
+  [[ $states =~ ^\ ?[0-9]+\ COMPLETED,$ ]] \
+    || { show_logs; fail "job $1 ($2): states $states, expected all COMPLETED"; }
 }
 # The number of work items the shard in folder $1 owns (its shard.json).
 owned() { /usr/bin/python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["items"])' "$1/shard.json"; }
