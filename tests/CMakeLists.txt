@@ -60,3 +60,12 @@ endforeach()
 add_test(NAME layering.rooms
          COMMAND /usr/bin/python3 -m unittest -v test_check_layering
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/scripts)
+
+# Sharded generation and evaluation on a real single-node Slurm (tests/slurm/slurm_test.sh; needs
+# root, slurm-wlm, munge and hdf5-tools, and uses both cores of the cluster it starts). Not in a
+# chosen part (the sanitizer's fast part: decoder tests only).
+if(NOT DECOBENCH_TEST_SOURCES)
+  add_test(NAME slurm.shards COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh)
+  set_tests_properties(slurm.shards PROPERTIES TIMEOUT 300 PROCESSORS 2
+    ENVIRONMENT "DECOBENCH_CLI=$<TARGET_FILE:decobench>")
+endif()
