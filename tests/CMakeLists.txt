@@ -54,3 +54,8 @@ foreach(case geometry:GeometryTest cache:CacheTest offline:OfflineEvalTest)
   set_tests_properties(python.rvt2mini_${name} PROPERTIES TIMEOUT 300
     ENVIRONMENT "OMP_NUM_THREADS=1")
 endforeach()
+# decobench export --format rlbench read back through stand-ins of RLBench's classes.
+add_test(NAME python.rlbench_export COMMAND /usr/bin/python3 -m unittest -v test_rlbench_export
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+set_tests_properties(python.rlbench_export PROPERTIES TIMEOUT 300
+  ENVIRONMENT "DECOBENCH_CLI=$<TARGET_FILE:decobench>")

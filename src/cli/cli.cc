@@ -1,6 +1,7 @@
 #include <decobench/cli/cli.h>
 #include <decobench/cli/decompose_command.h>
 #include <decobench/cli/eval_command.h>
+#include <decobench/cli/export_command.h>
 #include <decobench/cli/generate_command.h>
 #include <decobench/cli/plan_command.h>
 #include <decobench/cli/render_command.h>
@@ -26,6 +27,7 @@ int Run(int argc, char** argv) {
   AddEvalCommand(app, exit_code);
   AddTrainCommand(app, exit_code);
   AddPlanCommand(app, exit_code);
+  AddExportCommand(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
