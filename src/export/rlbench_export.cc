@@ -130,6 +130,9 @@ bool WritePngBuffer(std::string* out, std::string* error, png_bytep* rows, int w
   }
   png_set_write_fn(png, out, PngAppend, PngFlush);
   png_set_compression_level(png, level);
+  // No row filters: on rendered RGB, 24-bit depth and coded masks this gave smaller files than
+  // libpng's adaptive choice (27.0 vs 28.5 MB for 6 open_drawer episodes) in half the time.
+  png_set_filter(png, 0, PNG_FILTER_NONE);
   png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8,
                color_type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
                PNG_FILTER_TYPE_DEFAULT);

@@ -7,7 +7,8 @@ and an independent decoder of RLBench's 24-bit depth encoding. Checks against th
 read with h5py: depth within 1 mm, RGB and masks exact, gripper poses, gripper states, joint
 positions and velocities, finger joints, camera parameters (the point cloud RLBench's
 unprojection makes from them), instructions, and the keyframes that RLBench's / PerAct's keyframe
-rule recomputes from the exported observations.
+rule recomputes from the exported observations; and (AtomicExportTest) the atomic datasets of
+`decobench decompose`, whose atomic instructions become the variation descriptions.
 
 DECOBENCH_CLI names the decobench binary (ctest sets it).
 """
@@ -273,6 +274,42 @@ class RlbenchExportTest(unittest.TestCase):
                 self.assertIn(ep["data"]["instruction"], descriptions)
                 self.assertEqual(number, ep["data"]["variation"])
                 self.assertEqual(number, ep["variation"])
+
+
+class AtomicExportTest(unittest.TestCase):
+    """The atomic datasets of `decobench decompose`: the atomic instruction is the description."""
+
+    def test_atomic_datasets_export_with_their_instructions(self) -> None:
+        with tempfile.TemporaryDirectory(prefix="rlbench_atomic_") as tmp:
+            demos, atomic, out = (os.path.join(tmp, d) for d in ["demos", "atomic", "rlbench"])
+            for args in (["generate", "--task", "put_item_in_drawer", "--episodes", "1",
+                          "--seed", "0", "--width", "32", "--height", "32", "--workers", "1",
+                          "--out", demos],
+                         ["decompose", "--in", demos, "--out", atomic, "--granularity", "full"],
+                         ["export", "--format", "rlbench", "--in", atomic, "--out", out]):
+                result = run(args)
+                self.assertEqual(result.returncode, 0, result.stdout + result.stderr)
+            datasets = sorted(n[:-len(".hdf5")] for n in os.listdir(atomic) if n.endswith(".hdf5"))
+            self.assertGreaterEqual(len(datasets), 2)
+            self.assertEqual(sorted(os.listdir(out)), datasets)
+            for task in datasets:
+                with h5py.File(os.path.join(atomic, task + ".hdf5"), "r") as f:
+                    for name in f["data"]:
+                        group = f["data"][name]
+                        var_dir = os.path.join(out, task, "variation%d" % group.attrs["variation"])
+                        with open(os.path.join(var_dir, "variation_descriptions.pkl"), "rb") as p:
+                            self.assertIn(group.attrs["instruction"], pickle.load(p))
+                        episodes = os.path.join(var_dir, "episodes")
+                        matched = []
+                        for episode in os.listdir(episodes):
+                            with open(os.path.join(episodes, episode, "low_dim_obs.pkl"), "rb") as p:
+                                demo = pickle.load(p)
+                            if demo.decobench_episode_index == int(name[len("demo_"):]):
+                                matched.append(demo)
+                        self.assertEqual(len(matched), 1, name)
+                        np.testing.assert_array_equal(
+                            np.stack([o.gripper_pose for o in matched[0]]),
+                            group["obs/tcp_pose"][()])
 
 
 if __name__ == "__main__":
