@@ -108,7 +108,7 @@ decobench_room(policy DEPS decobench_deco decobench_demo decobench_render decobe
 decobench_room(learn DEPS decobench_policy decobench_dataset decobench_render decobench_sim nlohmann_json::nlohmann_json)
 decobench_room(eval DEPS decobench_provenance decobench_parallel decobench_learn decobench_decompose decobench_policy decobench_deco decobench_demo decobench_task nlohmann_json::nlohmann_json)
 # Export of the datasets into other layouts (RLBench's folders: pickles written in C++, PNGs).
-decobench_room(export DEPS decobench_dataset PNG::PNG fmt::fmt Eigen3::Eigen)
+decobench_room(export DEPS decobench_dataset decobench_task PNG::PNG fmt::fmt Eigen3::Eigen)
 decobench_room(cli DEPS decobench_export decobench_provenance decobench_parallel decobench_eval decobench_learn decobench_policy decobench_decompose decobench_deco decobench_demo decobench_motion decobench_render decobench_dataset decobench_task CLI11::CLI11 nlohmann_json::nlohmann_json)
 
 add_executable(decobench src/cli_main/main.cc)

@@ -1,6 +1,8 @@
 #include <decobench/cli/bounded_option.h>
 #include <decobench/cli/export_command.h>
+#include <decobench/config.h>
 #include <decobench/export/rlbench_export.h>
+#include <decobench/task/task_spec.h>
 #include <fmt/format.h>
 
 #include <chrono>
@@ -19,6 +21,9 @@ int RunExport(const ExportArgs& args) {
   options.inputs = args.inputs;
   options.out_dir = args.out_dir;
   options.png_level = args.png_level;
+  const task::TaskRegistry registry = task::TaskRegistry::Load(
+      args.task_dir.empty() ? std::filesystem::path(kTaskDir) : args.task_dir);
+  options.registry = &registry;
   const auto t0 = std::chrono::steady_clock::now();
   const exporter::RlbenchExportSummary s = exporter::ExportRlbench(
       options, [](const std::string& line) { std::cout << "export: " << line << std::endl; });
@@ -48,6 +53,9 @@ void AddExportCommand(CLI::App& app, int& exit_code) {
       ->required();
   AddBounded(sub, "--png-level", args->png_level,
              "zlib level of the PNGs (6 = PIL's default, as RLBench saves)", {0, 9, true, ""});
+  sub->add_option("--tasks-dir", args->task_dir,
+                  "Task folder whose instructions describe the variations (default: the shipped "
+                  "tasks/)");
   sub->callback([args, &exit_code] { exit_code = RunExport(*args); });
 }
 

@@ -1,6 +1,7 @@
 #include <decobench/dataset/dataset_reader.h>
 #include <decobench/export/pickle_writer.h>
 #include <decobench/export/rlbench_export.h>
+#include <decobench/task/task_spec.h>
 #include <fmt/format.h>
 #include <png.h>
 #include <unistd.h>
@@ -434,6 +435,17 @@ RlbenchExportSummary ExportRlbench(const RlbenchExportOptions& options,
             std::find(texts.begin(), texts.end(), low.instruction) == texts.end()) {
           texts.push_back(low.instruction);
         }
+      }
+      // The task's own instruction list, when the episodes' instructions all come from it.
+      const task::TaskSpec* spec =
+          options.registry ? options.registry->Find(info.task_id) : nullptr;
+      for (auto& [variation, texts] : descriptions) {
+        if (!spec || variation < 0 || variation >= spec->num_variations()) continue;
+        const std::vector<std::string> listed = spec->Instructions(variation);
+        const bool all_listed = std::all_of(texts.begin(), texts.end(), [&](const std::string& t) {
+          return std::find(listed.begin(), listed.end(), t) != listed.end();
+        });
+        if (all_listed && !listed.empty()) texts = listed;
       }
       ++summary.tasks;
       const fs::path task_dir = tmp / info.task_id;

@@ -2,12 +2,14 @@
 // camera conventions, the folder layout of a synthetic dataset, and every bad input refused with
 // nothing written.
 #include <decobench/cli/export_command.h>
+#include <decobench/config.h>
 #include <decobench/dataset/dataset_reader.h>
 #include <decobench/dataset/dataset_writer.h>
 #include <decobench/dataset/synthetic.h>
 #include <decobench/export/pickle_writer.h>
 #include <decobench/export/rlbench_export.h>
 #include <decobench/render/png_io.h>
+#include <decobench/task/task_spec.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -185,9 +187,9 @@ TEST(RlbenchEncodingTest, PoseMatrix) {
 }
 
 // A two-variation synthetic dataset of `frames` frames per episode, written under `dir`.
-fs::path WriteSynthetic(const fs::path& dir, bool keyframes_only = false) {
-  const dataset::DatasetInfo info =
-      dataset::SyntheticInfo("synthetic_task", 4, 16, 12, keyframes_only);
+fs::path WriteSynthetic(const fs::path& dir, bool keyframes_only = false,
+                        const std::string& task_id = "synthetic_task") {
+  const dataset::DatasetInfo info = dataset::SyntheticInfo(task_id, 4, 16, 12, keyframes_only);
   {
     dataset::DatasetWriter writer(dir, info);
     for (int i = 0; i < 3; ++i) {
@@ -200,7 +202,7 @@ fs::path WriteSynthetic(const fs::path& dir, bool keyframes_only = false) {
     }
     writer.Finalize(/*remove_episode_files=*/true);
   }
-  return dir / "synthetic_task.hdf5";
+  return dir / (task_id + ".hdf5");
 }
 
 TEST(RlbenchExportTest, WritesRlbenchsLayout) {
@@ -249,6 +251,44 @@ TEST(RlbenchExportTest, WritesRlbenchsLayout) {
   for (const auto& entry : fs::directory_iterator(root)) {
     EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
   }
+}
+
+// With the task files, a variation is described by every instruction the task lists for it,
+// when the episodes' instructions are among them; otherwise by the episodes' own.
+TEST(RlbenchExportTest, VariationsAreDescribedByTheTasksInstructions) {
+  const fs::path root = FreshDir("registry");
+  WriteSynthetic(root / "demos", false, "open_drawer");
+  const task::TaskRegistry registry = task::TaskRegistry::Load(fs::path(kTaskDir));
+  RlbenchExportOptions options;
+  options.inputs = {root / "demos"};
+  options.out_dir = root / "out";
+  options.registry = &registry;
+  ExportRlbench(options);
+  const fs::path task = root / "out" / "open_drawer";
+  // Variation 1's only episode says "open the top drawer": not one of the middle drawer's.
+  EXPECT_EQ(test::ReadFile(task / "variation1" / "variation_descriptions.pkl"),
+            DescriptionsPickle({"open the top drawer"}));
+  // Variation 0's episodes' "open the drawer" is not listed either; "pull the drawer open" too.
+  EXPECT_EQ(test::ReadFile(task / "variation0" / "variation_descriptions.pkl"),
+            DescriptionsPickle({"pull the drawer open", "open the drawer"}));
+
+  const fs::path root2 = FreshDir("registry_listed");
+  {
+    const dataset::DatasetInfo info = dataset::SyntheticInfo("open_drawer", 4, 16, 12);
+    dataset::DatasetWriter writer(root2 / "demos", info);
+    dataset::Episode ep = dataset::SyntheticEpisode(info, 0, 10, 3, 8);
+    ep.success = true;
+    ep.variation = 0;
+    ep.instruction = registry.Get("open_drawer").Instructions(0).at(1);
+    writer.WriteEpisode(ep);
+    writer.Finalize(true);
+  }
+  options.inputs = {root2 / "demos"};
+  options.out_dir = root2 / "out";
+  ExportRlbench(options);
+  EXPECT_EQ(
+      test::ReadFile(root2 / "out" / "open_drawer" / "variation0" / "variation_descriptions.pkl"),
+      DescriptionsPickle(registry.Get("open_drawer").Instructions(0)));
 }
 
 TEST(RlbenchExportTest, AnEmptyExistingOutputFolderIsUsed) {

@@ -272,6 +272,8 @@ class RlbenchExportTest(unittest.TestCase):
                     number = pickle.load(f)
                 self.assertIsInstance(descriptions, list)
                 self.assertIn(ep["data"]["instruction"], descriptions)
+                # Every paraphrase of the task's variation (tasks/), not only the one used.
+                self.assertGreaterEqual(len(descriptions), 2, descriptions)
                 self.assertEqual(number, ep["data"]["variation"])
                 self.assertEqual(number, ep["variation"])
 

@@ -15,6 +15,10 @@
 #include <string>
 #include <vector>
 
+namespace decobench::task {
+class TaskRegistry;
+}
+
 namespace decobench::exporter {
 
 // RLBench's DEPTH_SCALE: normalised depth is stored as round(d * (2^24 - 1)) in 24-bit RGB.
@@ -64,6 +68,10 @@ struct RlbenchExportOptions {
   std::filesystem::path out_dir;
   // zlib level of the PNGs (RLBench saves with PIL's default, 6).
   int png_level = 6;
+  // When set and it has the dataset's task: a variation's descriptions are the task's
+  // instructions of that variation (every paraphrase, as RLBench lists them), provided every
+  // episode's instruction is one of them; otherwise the distinct instructions of its episodes.
+  const task::TaskRegistry* registry = nullptr;
 };
 
 struct RlbenchExportSummary {
