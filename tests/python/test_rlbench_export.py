@@ -43,7 +43,7 @@ def run(args: List[str]) -> subprocess.CompletedProcess:
 
 
 def decode_depth_png(path: str, near: float, far: float) -> np.ndarray:
-    """RLBench's depth PNG → metres: 24-bit R (high) G B (low), normalised between near and far."""
+    """RLBench depth PNG → metres: 24 bits, R high and B low, normalised between near and far."""
     rgb = np.asarray(Image.open(path).convert("RGB")).astype(np.int64)
     code = (rgb[..., 0] << 16) | (rgb[..., 1] << 8) | rgb[..., 2]
     return near + (code / DEPTH_SCALE) * (far - near)
@@ -175,7 +175,8 @@ class RlbenchExportTest(unittest.TestCase):
     def test_pickles_name_rlbench_classes_and_numpy_arrays(self) -> None:
         for ep in self.episodes():
             demo = ep["demo"]
-            self.assertEqual(type(demo).__module__ + "." + type(demo).__name__, "rlbench.demo.Demo")
+            self.assertEqual(type(demo).__module__ + "." + type(demo).__name__,
+                             "rlbench.demo.Demo")
             self.assertEqual(len(demo), len(ep["data"]["tcp_pose"]))
             obs = demo[0]
             self.assertEqual(type(obs).__module__ + "." + type(obs).__name__,
@@ -226,7 +227,8 @@ class RlbenchExportTest(unittest.TestCase):
                     stored = data[c + "_depth"][t].astype(np.float64) * data[c + "_depth_scale"]
                     stored[data[c + "_depth"][t] == 0] = far  # 0 = no surface
                     stored = np.minimum(stored, far)
-                    depth = decode_depth_png(os.path.join(ep["path"], c + "_depth", png), near, far)
+                    depth = decode_depth_png(os.path.join(ep["path"], c + "_depth", png),
+                                             near, far)
                     worst = max(worst, float(np.max(np.abs(depth - stored))))
                     mask = decode_mask_png(os.path.join(ep["path"], c + "_mask", png))
                     np.testing.assert_array_equal(mask - 1, data[c + "_mask"][t])
@@ -277,6 +279,30 @@ class RlbenchExportTest(unittest.TestCase):
                 self.assertEqual(number, ep["data"]["variation"])
                 self.assertEqual(number, ep["variation"])
 
+    def test_a_corrupt_image_chunk_stops_the_export_and_leaves_nothing(self) -> None:
+        folder = os.path.join(self.tmp, "corrupt")
+        os.makedirs(folder)
+        path = os.path.join(folder, "open_drawer.hdf5")
+        shutil.copy(os.path.join(self.demos, "open_drawer.hdf5"), path)
+        # One byte inside the last episode's first RGB chunk: the file opens, and the first
+        # episode exports, before the read of that chunk fails.
+        with h5py.File(path, "r") as f:
+            last = sorted(f["data"].keys())[-1]
+            chunk = f["data/%s/obs/front_rgb" % last].id.get_chunk_info(0)
+            offset = chunk.byte_offset + chunk.size // 2
+        with open(path, "r+b") as f:
+            f.seek(offset)
+            byte = f.read(1)
+            f.seek(offset)
+            f.write(bytes([byte[0] ^ 0xFF]))
+        out = os.path.join(folder, "rlbench")
+        result = run(["export", "--format", "rlbench", "--in", path, "--out", out])
+        self.assertNotEqual(result.returncode, 0, result.stdout)
+        self.assertIn(path, result.stderr)
+        self.assertIn("nothing was written", result.stderr)
+        self.assertFalse(os.path.exists(out))
+        self.assertEqual(os.listdir(folder), ["open_drawer.hdf5"])  # no temporary folder left
+
 
 class AtomicExportTest(unittest.TestCase):
     """The atomic datasets of `decobench decompose`: the atomic instruction is the description."""
@@ -304,7 +330,8 @@ class AtomicExportTest(unittest.TestCase):
                         episodes = os.path.join(var_dir, "episodes")
                         matched = []
                         for episode in os.listdir(episodes):
-                            with open(os.path.join(episodes, episode, "low_dim_obs.pkl"), "rb") as p:
+                            pkl = os.path.join(episodes, episode, "low_dim_obs.pkl")
+                            with open(pkl, "rb") as p:
                                 demo = pickle.load(p)
                             if demo.decobench_episode_index == int(name[len("demo_"):]):
                                 matched.append(demo)
