@@ -356,8 +356,12 @@ void WritePngFile(const fs::path& path, const std::uint8_t* pixels, int width, i
 
 RlbenchExportSummary ExportRlbench(const RlbenchExportOptions& options,
                                    const std::function<void(const std::string&)>& progress) {
-  const fs::path out = options.out_dir;
-  if (out.empty()) throw std::invalid_argument("export: no output folder given (--out DIR)");
+  if (options.out_dir.empty()) {
+    throw std::invalid_argument("export: no output folder given (--out DIR)");
+  }
+  // "out/" and "out" are the same folder; its temporary sibling must be outside it.
+  fs::path out = fs::absolute(options.out_dir).lexically_normal();
+  if (!out.has_filename()) out = out.parent_path();
   if (options.png_level < 0 || options.png_level > 9) {
     throw std::invalid_argument(fmt::format("export: PNG level {} is not 0-9", options.png_level));
   }

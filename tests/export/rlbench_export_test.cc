@@ -297,8 +297,9 @@ TEST(RlbenchExportTest, AnEmptyExistingOutputFolderIsUsed) {
   fs::create_directories(root / "out");
   RlbenchExportOptions options;
   options.inputs = {root / "demos" / "synthetic_task.hdf5"};
-  options.out_dir = root / "out";
+  options.out_dir = (root / "out").string() + "/";  // a trailing slash names the same folder
   EXPECT_EQ(ExportRlbench(options).episodes, 3);
+  EXPECT_TRUE(fs::exists(root / "out" / "synthetic_task" / "variation1" / "variation_number.pkl"));
 }
 
 TEST(RlbenchExportTest, AFolderWithOtherContentIsRefusedAndKept) {
