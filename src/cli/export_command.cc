@@ -21,6 +21,7 @@ int RunExport(const ExportArgs& args) {
   options.inputs = args.inputs;
   options.out_dir = args.out_dir;
   options.png_level = args.png_level;
+  options.all_variations = args.variations == "all";
   const task::TaskRegistry registry = task::TaskRegistry::Load(
       args.task_dir.empty() ? std::filesystem::path(kTaskDir) : args.task_dir);
   options.registry = &registry;
@@ -53,6 +54,10 @@ void AddExportCommand(CLI::App& app, int& exit_code) {
       ->required();
   AddBounded(sub, "--png-level", args->png_level,
              "zlib level of the PNGs (6 = PIL's default, as RLBench saves)", {0, 9, true, ""});
+  sub->add_option("--variations", args->variations,
+                  "separate: <task>/variation<N>/episodes (RLBench's generator); all: "
+                  "<task>/all_variations/episodes (PerAct's pre-generated data, read by RVT-2)")
+      ->check(CLI::IsMember({"separate", "all"}));
   sub->add_option("--tasks-dir", args->task_dir,
                   "Task folder whose instructions describe the variations (default: the shipped "
                   "tasks/)");

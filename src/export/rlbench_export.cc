@@ -453,57 +453,74 @@ RlbenchExportSummary ExportRlbench(const RlbenchExportOptions& options,
       }
       ++summary.tasks;
       const fs::path task_dir = tmp / info.task_id;
-      for (const auto& [variation, indices] : by_variation) {
-        ++summary.variations;
-        const fs::path var_dir = task_dir / fmt::format("variation{}", variation);
-        fs::create_directories(var_dir / "episodes");
-        const std::string descriptions_pkl = DescriptionsPickle(descriptions[variation]);
-        const std::string number_pkl = IntPickle(variation);
-        summary.bytes += WriteFile(var_dir / "variation_descriptions.pkl", descriptions_pkl);
-        summary.bytes += WriteFile(var_dir / "variation_number.pkl", number_pkl);
-        for (size_t k = 0; k < indices.size(); ++k) {
-          const dataset::Episode episode = reader.ReadEpisode(indices[k]);
-          const fs::path ep_dir = var_dir / "episodes" / fmt::format("episode{}", k);
+      // One episode folder: the PNGs of every frame, low_dim_obs.pkl and, as PerAct's fork of
+      // RLBench writes them (read by RVT, 3D Diffuser Actor, ARP), the two variation pickles.
+      auto export_episode = [&](int index, int variation, const fs::path& ep_dir,
+                                const std::string& folder_name) {
+        const dataset::Episode episode = reader.ReadEpisode(index);
+        for (size_t c = 0; c < info.cameras.size(); ++c) {
+          for (const char* kind : {"rgb", "depth", "mask"}) {
+            fs::create_directories(ep_dir / (info.cameras[c].name + "_" + kind));
+          }
+        }
+        for (size_t t = 0; t < episode.frames.size(); ++t) {
+          const dataset::Frame& frame = episode.frames[t];
+          if (frame.cameras.size() != info.cameras.size()) {
+            throw std::runtime_error(fmt::format(
+                "{}: episode {} frame {} has no images; RLBench's layout needs images at every "
+                "frame: regenerate with `decobench generate --images all`",
+                reader.path().string(), episode.index, t));
+          }
+          const std::string png = fmt::format("{}.png", t);
           for (size_t c = 0; c < info.cameras.size(); ++c) {
             const dataset::CameraSpec& spec = info.cameras[c];
-            for (const char* kind : {"rgb", "depth", "mask"}) {
-              fs::create_directories(ep_dir / (spec.name + "_" + kind));
-            }
+            const dataset::CameraFrame& images = frame.cameras[c];
+            const int w = spec.width, h = spec.height;
+            summary.bytes += WritePng(ep_dir / (spec.name + "_rgb") / png, images.rgb.data(), w, h,
+                                      3, options.png_level);
+            const std::vector<std::uint8_t> depth =
+                EncodeDepthRgb(images.depth, spec.near, spec.far);
+            summary.bytes += WritePng(ep_dir / (spec.name + "_depth") / png, depth.data(), w, h, 3,
+                                      options.png_level);
+            const std::vector<std::uint8_t> mask = EncodeMaskRgb(images.mask);
+            summary.bytes += WritePng(ep_dir / (spec.name + "_mask") / png, mask.data(), w, h, 3,
+                                      options.png_level);
           }
-          for (size_t t = 0; t < episode.frames.size(); ++t) {
-            const dataset::Frame& frame = episode.frames[t];
-            if (frame.cameras.size() != info.cameras.size()) {
-              throw std::runtime_error(fmt::format(
-                  "{}: episode {} frame {} has no images; RLBench's layout needs images at every "
-                  "frame: regenerate with `decobench generate --images all`",
-                  reader.path().string(), episode.index, t));
-            }
-            const std::string png = fmt::format("{}.png", t);
-            for (size_t c = 0; c < info.cameras.size(); ++c) {
-              const dataset::CameraSpec& spec = info.cameras[c];
-              const dataset::CameraFrame& images = frame.cameras[c];
-              const int w = spec.width, h = spec.height;
-              summary.bytes += WritePng(ep_dir / (spec.name + "_rgb") / png, images.rgb.data(), w,
-                                        h, 3, options.png_level);
-              const std::vector<std::uint8_t> depth =
-                  EncodeDepthRgb(images.depth, spec.near, spec.far);
-              summary.bytes += WritePng(ep_dir / (spec.name + "_depth") / png, depth.data(), w, h,
-                                        3, options.png_level);
-              const std::vector<std::uint8_t> mask = EncodeMaskRgb(images.mask);
-              summary.bytes += WritePng(ep_dir / (spec.name + "_mask") / png, mask.data(), w, h, 3,
-                                        options.png_level);
-            }
-          }
-          summary.bytes +=
-              WriteFile(ep_dir / "low_dim_obs.pkl", LowDimPickle(info, episode, variation));
-          // PerAct's fork (read by RVT, 3D Diffuser Actor, ARP) keeps both pickles per episode.
-          summary.bytes += WriteFile(ep_dir / "variation_descriptions.pkl", descriptions_pkl);
-          summary.bytes += WriteFile(ep_dir / "variation_number.pkl", number_pkl);
-          ++summary.episodes;
-          summary.frames += static_cast<std::int64_t>(episode.frames.size());
-          if (progress) {
-            progress(fmt::format("{} variation{} episode{} <- demo_{} ({} frames)", info.task_id,
-                                 variation, k, episode.index, episode.frames.size()));
+        }
+        summary.bytes +=
+            WriteFile(ep_dir / "low_dim_obs.pkl", LowDimPickle(info, episode, variation));
+        summary.bytes += WriteFile(ep_dir / "variation_descriptions.pkl",
+                                   DescriptionsPickle(descriptions[variation]));
+        summary.bytes += WriteFile(ep_dir / "variation_number.pkl", IntPickle(variation));
+        ++summary.episodes;
+        summary.frames += static_cast<std::int64_t>(episode.frames.size());
+        if (progress) {
+          progress(fmt::format("{} {} <- demo_{} (variation {}, {} frames)", info.task_id,
+                               folder_name, episode.index, variation, episode.frames.size()));
+        }
+      };
+      summary.variations += static_cast<int>(by_variation.size());
+      if (options.all_variations) {
+        // PerAct's pre-generated layout: one folder, episodes in dataset order.
+        std::vector<std::pair<int, int>> all;  // (dataset index, variation)
+        for (const auto& [variation, indices] : by_variation) {
+          for (int index : indices) all.emplace_back(index, variation);
+        }
+        std::sort(all.begin(), all.end());
+        for (size_t k = 0; k < all.size(); ++k) {
+          const std::string name = fmt::format("all_variations/episodes/episode{}", k);
+          export_episode(all[k].first, all[k].second, task_dir / name, name);
+        }
+      } else {
+        for (const auto& [variation, indices] : by_variation) {
+          const fs::path var_dir = task_dir / fmt::format("variation{}", variation);
+          fs::create_directories(var_dir / "episodes");
+          summary.bytes += WriteFile(var_dir / "variation_descriptions.pkl",
+                                     DescriptionsPickle(descriptions[variation]));
+          summary.bytes += WriteFile(var_dir / "variation_number.pkl", IntPickle(variation));
+          for (size_t k = 0; k < indices.size(); ++k) {
+            const std::string name = fmt::format("variation{}/episodes/episode{}", variation, k);
+            export_episode(indices[k], variation, task_dir / name, name);
           }
         }
       }

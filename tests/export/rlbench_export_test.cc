@@ -291,6 +291,31 @@ TEST(RlbenchExportTest, VariationsAreDescribedByTheTasksInstructions) {
       DescriptionsPickle(registry.Get("open_drawer").Instructions(0)));
 }
 
+TEST(RlbenchExportTest, AllVariationsIsPerActsLayout) {
+  const fs::path root = FreshDir("all_variations");
+  const fs::path file = WriteSynthetic(root / "demos");
+  RlbenchExportOptions options;
+  options.inputs = {file};
+  options.out_dir = root / "out";
+  options.all_variations = true;
+  const RlbenchExportSummary s = ExportRlbench(options);
+  EXPECT_EQ(s.episodes, 3);
+  EXPECT_EQ(s.variations, 2);
+  const fs::path task = root / "out" / "synthetic_task";
+  EXPECT_EQ(std::distance(fs::directory_iterator(task), fs::directory_iterator()), 1);
+  dataset::DatasetReader reader(file);
+  for (int k = 0; k < 3; ++k) {  // episode k is demo k, with its own variation's pickles
+    const fs::path ep = task / "all_variations" / "episodes" / ("episode" + std::to_string(k));
+    const int variation = k == 1 ? 1 : 0;
+    EXPECT_EQ(test::ReadFile(ep / "variation_number.pkl"), IntPickle(variation)) << k;
+    EXPECT_EQ(test::ReadFile(ep / "low_dim_obs.pkl"),
+              LowDimPickle(reader.info(), reader.ReadEpisode(k), variation));
+  }
+  EXPECT_EQ(test::ReadFile(task / "all_variations" / "episodes" / "episode1" /
+                           "variation_descriptions.pkl"),
+            DescriptionsPickle({"open the top drawer"}));
+}
+
 TEST(RlbenchExportTest, AnEmptyExistingOutputFolderIsUsed) {
   const fs::path root = FreshDir("empty_out");
   WriteSynthetic(root / "demos");

@@ -120,6 +120,7 @@ class RlbenchExportTest(unittest.TestCase):
     tmp = ""
     demos = ""
     out = ""
+    out_all = ""
 
     @classmethod
     def setUpClass(cls) -> None:
@@ -131,6 +132,11 @@ class RlbenchExportTest(unittest.TestCase):
         if gen.returncode != 0:
             raise RuntimeError("decobench generate failed:\n" + gen.stdout + gen.stderr)
         exp = run(["export", "--format", "rlbench", "--in", cls.demos, "--out", cls.out])
+        if exp.returncode != 0:
+            raise RuntimeError("decobench export failed:\n" + exp.stdout + exp.stderr)
+        cls.out_all = os.path.join(cls.tmp, "rlbench_all")
+        exp = run(["export", "--format", "rlbench", "--variations", "all", "--in", cls.demos,
+                   "--out", cls.out_all])
         if exp.returncode != 0:
             raise RuntimeError("decobench export failed:\n" + exp.stdout + exp.stderr)
 
@@ -278,6 +284,21 @@ class RlbenchExportTest(unittest.TestCase):
                 self.assertGreaterEqual(len(descriptions), 2, descriptions)
                 self.assertEqual(number, ep["data"]["variation"])
                 self.assertEqual(number, ep["variation"])
+
+    def test_all_variations_layout_holds_the_same_episodes(self) -> None:
+        root = os.path.join(self.out_all, "open_drawer")
+        self.assertEqual(os.listdir(root), ["all_variations"])
+        by_index = {ep["demo"].decobench_episode_index: ep for ep in self.episodes()}
+        episodes = os.path.join(root, "all_variations", "episodes")
+        self.assertEqual(sorted(os.listdir(episodes)), ["episode0", "episode1"])
+        for k in range(2):  # episode k is demo k, as in PerAct's pre-generated data
+            path = os.path.join(episodes, "episode%d" % k)
+            with open(os.path.join(path, "variation_number.pkl"), "rb") as f:
+                self.assertEqual(pickle.load(f), by_index[k]["variation"])
+            for name in ["low_dim_obs.pkl", "variation_descriptions.pkl", "front_depth/5.png"]:
+                with open(os.path.join(path, name), "rb") as a, \
+                        open(os.path.join(by_index[k]["path"], name), "rb") as b:
+                    self.assertEqual(a.read(), b.read(), name)
 
     def test_a_corrupt_image_chunk_stops_the_export_and_leaves_nothing(self) -> None:
         folder = os.path.join(self.tmp, "corrupt")

@@ -13,7 +13,8 @@ struct ExportArgs {
   std::vector<std::filesystem::path> inputs;  // dataset files or folders
   std::filesystem::path out_dir;
   int png_level = 6;
-  std::filesystem::path task_dir;  // task files for the instructions (default: shipped tasks/)
+  std::string variations = "separate";  // or "all": PerAct's all_variations folder
+  std::filesystem::path task_dir;       // task files for the instructions (default: shipped tasks/)
 };
 
 // Runs the export, prints one line per episode and a summary; returns the process exit code.

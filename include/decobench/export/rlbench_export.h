@@ -3,6 +3,7 @@
 //   <out>/<task>/variation<N>/variation_descriptions.pkl, variation_number.pkl,
 //   episodes/episode<K>/low_dim_obs.pkl (+ the two variation pickles, as PerAct's fork writes),
 //   episodes/episode<K>/<camera>_{rgb,depth,mask}/<i>.png
+// or, with all_variations, PerAct's <out>/<task>/all_variations/episodes/episode<K>/.
 #pragma once
 
 #include <decobench/dataset/episode.h>
@@ -66,6 +67,10 @@ struct RlbenchExportOptions {
   std::vector<std::filesystem::path> inputs;
   // The export folder: must not exist or be empty. Written whole or not at all.
   std::filesystem::path out_dir;
+  // PerAct's pre-generated layout instead of one folder per variation:
+  // <task>/all_variations/episodes/episode<K>/ (K over all variations, in dataset episode order),
+  // each episode with its variation_number.pkl and variation_descriptions.pkl.
+  bool all_variations = false;
   // zlib level of the PNGs (RLBench saves with PIL's default, 6).
   int png_level = 6;
   // When set and it has the dataset's task: a variation's descriptions are the task's
