@@ -69,3 +69,9 @@ if(NOT DECOBENCH_TEST_SOURCES)
   set_tests_properties(slurm.shards PROPERTIES TIMEOUT 300 PROCESSORS 2
     ENVIRONMENT "DECOBENCH_CLI=$<TARGET_FILE:decobench>")
 endif()
+
+# decobench export --format rlbench read back through stand-ins of RLBench's classes.
+add_test(NAME python.rlbench_export COMMAND /usr/bin/python3 -m unittest -v test_rlbench_export
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+set_tests_properties(python.rlbench_export PROPERTIES TIMEOUT 300
+  ENVIRONMENT "DECOBENCH_CLI=$<TARGET_FILE:decobench>")

@@ -1,6 +1,7 @@
 #include <decobench/cli/cli.h>
 #include <decobench/cli/decompose_command.h>
 #include <decobench/cli/eval_command.h>
+#include <decobench/cli/export_command.h>
 #include <decobench/cli/generate_command.h>
 #include <decobench/cli/merge_command.h>
 #include <decobench/cli/plan_command.h>
@@ -27,6 +28,7 @@ int Run(int argc, char** argv) {
   AddMergeCommand(app, exit_code);
   AddTrainCommand(app, exit_code);
   AddPlanCommand(app, exit_code);
+  AddExportCommand(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
