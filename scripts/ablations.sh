@@ -43,7 +43,7 @@ evaluate() {
   echo "ablations.sh: $study: $variant"
   "$bin" eval --policy "learned:$model_file" --policy-name learned --deco on \
     --tasks long_horizon --episodes "$episodes" --seeds "$seeds" --variant "$variant" \
-    --out "$work/$study" --tables "results/ablation_$study" "$@" > "$work/$study.$variant.log" 2>&1
+    --out "$work/$study" --tables "${RESULTS_DIR:-results}/ablation_$study" "$@" > "$work/$study.$variant.log" 2>&1
 }
 
 for study in $studies; do
@@ -71,5 +71,5 @@ for study in $studies; do
       echo "ablations.sh: unknown study '$study' (demos, chaining, granularity)" >&2
       exit 2 ;;
   esac
-  grep -h '^| \*\*Average' "results/ablation_${study}_long_horizon.md"
+  grep -h '^| \*\*Average' "${RESULTS_DIR:-results}/ablation_${study}_long_horizon.md"
 done

@@ -44,7 +44,7 @@ done
 ./build/decobench eval --policy "remote:$url" --policy-name rvt2-mini --deco "${DECO:-both}" \
   --tasks "${TASKS:-atomic}" --episodes "${EPISODES:-1}" --seeds "${SEEDS:-1}" "${first_seed[@]}" \
   --workers "${WORKERS:-2}" --out "out/eval_${name}_rvt2mini" \
-  --tables "results/eval_${name}_rvt2mini"
+  --tables "${RESULTS_DIR:-results}/eval_${name}_rvt2mini"
 end=$(date +%s)
 echo "neural_policy.sh: training $((trained - start)) s, evaluation $((end - trained)) s;" \
-  "checkpoint $ckpt/last.pt, curve $ckpt/loss.png, tables results/eval_${name}_rvt2mini_*"
+  "checkpoint $ckpt/last.pt, curve $ckpt/loss.png, tables ${RESULTS_DIR:-results}/eval_${name}_rvt2mini_*"

@@ -31,11 +31,12 @@ if command -v ccache > /dev/null; then
 fi
 
 # The rooms that decode outside input, and the tests of their decoders.
-fast_rooms="task;dataset;policy;eval;learn"
+fast_rooms="task;provenance;parallel;dataset;policy;eval;learn"
 fast_tests="task/spec_test.cc;task/registry_test.cc;dataset/io_test.cc;dataset/resume_test.cc"
 fast_tests+=";policy/remote_codec_test.cc;policy/remote_websocket_test.cc;policy/remote_policy_test.cc"
-fast_tests+=";eval/results_test.cc;learn/model_test.cc;*/fuzz_regression_test.cc"
-prebuilt_rooms=(sim provenance parallel render robot motion demo decompose deco cli)
+fast_tests+=";eval/results_test.cc;eval/shard_merge_test.cc;parallel/shard_test.cc;learn/model_test.cc"
+fast_tests+=";*/fuzz_regression_test.cc"
+prebuilt_rooms=(sim render robot motion demo decompose export deco cli)
 
 start=$(date +%s)
 if [ "$mode" = fast ]; then

@@ -1,11 +1,17 @@
 #include <decobench/dataset/hdf5_util.h>
 #include <fmt/format.h>
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
-#include <fstream>
 #include <iterator>
 #include <numeric>
+#include <string_view>
 
 namespace decobench::dataset::h5 {
 
@@ -57,8 +63,8 @@ namespace {
 // Throws unless `bytes` start with an HDF5 superblock of version 2 or later: the versions whose
 // metadata (superblock, object headers, B-trees, heaps of links) carry checksums that HDF5
 // verifies before it decodes them.
-void CheckSuperblock(const std::string& file, const std::string& bytes) {
-  static const std::string kSignature = "\x89HDF\r\n\x1a\n";
+void CheckSuperblock(const std::string& file, std::string_view bytes) {
+  static constexpr std::string_view kSignature = "\x89HDF\r\n\x1a\n";
   if (bytes.compare(0, kSignature.size(), kSignature) != 0 || bytes.size() <= kSignature.size()) {
     throw Error(file, "",
                 "not an HDF5 file written by DeCoBench (no HDF5 signature at byte 0; corrupt, "
@@ -78,7 +84,7 @@ void CheckSuperblock(const std::string& file, const std::string& bytes) {
 }
 
 // Throws when a global heap collection's object walk does not end at the collection's end.
-void CheckGlobalHeaps(const std::string& file, const std::string& bytes) {
+void CheckGlobalHeaps(const std::string& file, std::string_view bytes) {
   auto u64 = [&](std::size_t at) {
     std::uint64_t v = 0;
     for (int i = 7; i >= 0; --i) v = (v << 8) | static_cast<std::uint8_t>(bytes[at + i]);
@@ -86,7 +92,7 @@ void CheckGlobalHeaps(const std::string& file, const std::string& bytes) {
   };
   constexpr std::size_t kHeader = 16;        // "GCOL", version 1, 3 reserved bytes, 8-byte size
   constexpr std::size_t kObjectHeader = 16;  // index, references, reserved, 8-byte size
-  for (std::size_t at = bytes.find("GCOL"); at != std::string::npos;
+  for (std::size_t at = bytes.find("GCOL"); at != std::string_view::npos;
        at = bytes.find("GCOL", at + 4)) {
     // A collection header: version 1, reserved zeros, at least 4 KiB inside the file. Image bytes
     // that merely contain "GCOL" do not pass this.
@@ -118,12 +124,53 @@ void CheckGlobalHeaps(const std::string& file, const std::string& bytes) {
 
 }  // namespace
 
+namespace {
+
+// A file mapped read-only into memory: the checks read it where it lies (the page cache), without
+// a copy the size of the file.
+class MappedFile {
+ public:
+  explicit MappedFile(const std::string& file) {
+    const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) throw Error(file, "", fmt::format("cannot open ({})", std::strerror(errno)));
+    struct stat st {};
+    if (::fstat(fd, &st) != 0) {
+      const int error = errno;
+      ::close(fd);
+      throw Error(file, "", fmt::format("cannot stat ({})", std::strerror(error)));
+    }
+    size_ = static_cast<std::size_t>(st.st_size);
+    if (size_ > 0) {
+      data_ = ::mmap(nullptr, size_, PROT_READ, MAP_PRIVATE, fd, 0);
+      if (data_ == MAP_FAILED) {
+        const int error = errno;
+        ::close(fd);
+        throw Error(file, "", fmt::format("cannot map ({})", std::strerror(error)));
+      }
+      ::madvise(data_, size_, MADV_SEQUENTIAL);
+    }
+    ::close(fd);  // the mapping stays valid
+  }
+  ~MappedFile() {
+    if (size_ > 0) ::munmap(data_, size_);
+  }
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  std::string_view bytes() const {
+    return size_ > 0 ? std::string_view(static_cast<const char*>(data_), size_) : std::string_view();
+  }
+
+ private:
+  void* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+}  // namespace
+
 void CheckBeforeOpen(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error(file, "", "cannot open");
-  const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  CheckSuperblock(file, bytes);
-  CheckGlobalHeaps(file, bytes);
+  const MappedFile mapped(file);
+  CheckSuperblock(file, mapped.bytes());
+  CheckGlobalHeaps(file, mapped.bytes());
 }
 
 Error::Error(const std::string& file, const std::string& path, const std::string& what)

@@ -156,7 +156,12 @@ PooledAverage PooledOver(const ConfigAnalysis& c, const std::vector<std::string>
     groups.push_back(t->outcomes);
   }
   if (a.tasks > 0) a.mean /= a.tasks;
-  a.interval = BootstrapMeanOfRates(groups, bootstrap);
+  auto key = std::make_tuple(rows, bootstrap.resamples, bootstrap.seed, bootstrap.level);
+  auto cached = c.bootstrap_cache.find(key);
+  if (cached == c.bootstrap_cache.end()) {
+    cached = c.bootstrap_cache.emplace(std::move(key), BootstrapMeanOfRates(groups, bootstrap)).first;
+  }
+  a.interval = cached->second;
   return a;
 }
 

@@ -60,8 +60,9 @@ void SkipLibraryCloseAtExit();
 // The innermost messages of the current HDF5 error stack ("" when empty), then clears it.
 std::string TakeErrorStack();
 
-// Checks what HDF5 1.10.8 would decode without checking, before it opens `file` (reads the whole
-// file once; fuzz/dataset_reader_fuzzer.cc found both). Throws Error when
+// Checks what HDF5 1.10.8 would decode without checking, before it opens `file` (scans the file
+// once through a read-only mapping, no copy; fuzz/dataset_reader_fuzzer.cc found both). Throws
+// Error when
 //  * the superblock is older than version 2: then no metadata is checksummed, and a corrupt
 //    attribute name makes HDF5 read past a heap buffer ("HDF5 superblock version N: ...");
 //  * a global heap collection (the storage of variable-length strings, never checksummed) has an

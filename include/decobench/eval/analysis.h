@@ -10,8 +10,10 @@
 #include <decobench/eval/statistics.h>
 
 #include <filesystem>
+#include <cstdint>
 #include <map>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace decobench::eval {
@@ -35,6 +37,10 @@ struct TaskAnalysis {
 struct ConfigAnalysis {
   ConfigSummary summary;  // Aggregate's: label, mean ± std per task and seeds
   std::map<std::string, TaskAnalysis> tasks;
+  // Bootstrap intervals of averages already computed, by (tasks averaged, resamples, seed, level):
+  // the Markdown, LaTeX and CSV writers state the same intervals and draw them once.
+  mutable std::map<std::tuple<std::vector<std::string>, int, std::uint64_t, double>, Interval>
+      bootstrap_cache;
 };
 
 // Outcomes of matched episode pairs (first = the policy alone, second = with DeCo).
