@@ -310,6 +310,23 @@ void CheckEncodedLevel(const Episode& episode, int compression_level) {
   }
 }
 
+// Writes a dataset file at `path` (not atomic): `info`'s header, then a /data group that `fill`
+// fills, then /data's attributes with the frame total that `fill` returns.
+void WriteDatasetFile(const fs::path& path, const DatasetInfo& info,
+                      const std::function<std::int64_t(const Loc& data)>& fill) {
+  h5::QuietErrors quiet;
+  const std::string file_name = Name(path);
+  Handle file = CreateFile(path);
+  {
+    Loc root{file.get(), file_name, "/"};
+    WriteFileHeader(root, info);
+    Handle data = h5::CreateGroup(root, "data");
+    const Loc data_loc{data.get(), file_name, "/data"};
+    WriteDataAttrs(data_loc, info, fill(data_loc));
+  }
+  CloseFile(file, file_name);
+}
+
 // Writes `build(tmp)` to "<final_path>.<tag>.tmp", fsyncs it (when durable), calls the hook,
 // and renames it to `final_path`; a failed build removes the temporary file.
 void CommitFile(const fs::path& final_path, const std::string& tag, bool durable,
@@ -338,30 +355,16 @@ void WriteEpisodeFile(const fs::path& path, const DatasetInfo& info, const Episo
   ValidateEpisode(info, episode);
   CheckCompression(compression_level);
   CheckEncodedLevel(episode, compression_level);
-  h5::QuietErrors quiet;
-  const std::string file_name = Name(path);
-  Handle file = CreateFile(path);
-  {
-    Loc root{file.get(), file_name, "/"};
-    WriteFileHeader(root, info);
-    Handle data = h5::CreateGroup(root, "data");
-    Loc data_loc{data.get(), file_name, "/data"};
-    WriteDataAttrs(data_loc, info, static_cast<std::int64_t>(episode.frames.size()));
-    WriteEpisodeGroup(data_loc, info, episode, compression_level);
-  }
-  CloseFile(file, file_name);
+  WriteDatasetFile(path, info, [&](const Loc& data) {
+    WriteEpisodeGroup(data, info, episode, compression_level);
+    return static_cast<std::int64_t>(episode.frames.size());
+  });
 }
 
 void WriteMergedFile(const fs::path& path, const DatasetInfo& info,
                      const std::vector<EpisodeSource>& sources) {
-  h5::QuietErrors quiet;
-  const std::string file_name = Name(path);
-  Handle file = CreateFile(path);
-  {
-    Loc root{file.get(), file_name, "/"};
-    WriteFileHeader(root, info);
-    Handle data = h5::CreateGroup(root, "data");
-    Loc data_loc{data.get(), file_name, "/data"};
+  WriteDatasetFile(path, info, [&](const Loc& data) {
+    const std::string& file_name = data.file;
     Handle copy_props = h5::CheckId(H5Pcreate(H5P_OBJECT_COPY), file_name, "", "H5Pcreate failed");
     std::map<fs::path, Handle> open_sources;  // each source file opened once
     std::int64_t total = 0;
@@ -369,8 +372,8 @@ void WriteMergedFile(const fs::path& path, const DatasetInfo& info,
       const std::string source_name = Name(source.file);
       Handle& handle = open_sources[source.file];
       if (!handle.valid()) {
-        handle = h5::CheckId(H5Fopen(source.file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), source_name,
-                             "", "cannot open the episode's file");
+        handle = h5::CheckId(H5Fopen(source.file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT),
+                             source_name, "", "cannot open the episode's file");
       }
       const std::string group = "/data/" + h5::DemoGroupName(source.index);
       {
@@ -378,13 +381,12 @@ void WriteMergedFile(const fs::path& path, const DatasetInfo& info,
                                   group, "cannot open episode group");
         total += h5::ReadIntAttr(Loc{demo.get(), source_name, group}, "num_samples");
       }
-      h5::Check(H5Ocopy(handle.get(), group.c_str(), data.get(),
+      h5::Check(H5Ocopy(handle.get(), group.c_str(), data.id,
                         h5::DemoGroupName(source.index).c_str(), copy_props.get(), H5P_DEFAULT),
                 file_name, group, fmt::format("cannot copy the episode from {}", source_name));
     }
-    WriteDataAttrs(data_loc, info, total);
-  }
-  CloseFile(file, file_name);
+    return total;
+  });
 }
 
 void MergeDatasetFiles(const std::vector<fs::path>& inputs, const fs::path& out_file) {

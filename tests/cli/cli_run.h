@@ -1,7 +1,9 @@
 // Runs the decobench CLI as a separate process, as a user would; shared by the CLI tests.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -26,6 +28,15 @@ inline CliRun Decobench(const std::string& args, const std::string& env = "") {
   while (size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
   const int status = pclose(pipe);
   return {WEXITSTATUS(status), out};
+}
+
+// An absent folder <TempDir()>/<name>_<pid> (removed if a previous run left it): a test's own
+// output folder, never shared with a concurrent test process.
+inline std::filesystem::path FreshDir(const std::string& name) {
+  const std::filesystem::path dir =
+      std::filesystem::path(testing::TempDir()) / (name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  return dir;
 }
 
 // The whole content of `path` ("" when it cannot be read).

@@ -31,11 +31,7 @@ using decobench::test::ReadFile;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-fs::path FreshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("decobench_eval_provenance_" + name);
-  fs::remove_all(dir);
-  return dir;
-}
+using decobench::test::FreshDir;
 
 int Lines(const fs::path& file) {
   std::ifstream in(file);

@@ -29,11 +29,7 @@ using ::testing::Not;
 using decobench::test::CliRun;
 using decobench::test::Decobench;
 
-fs::path FreshDir(const std::string& name) {
-  auto dir = fs::path(testing::TempDir()) / ("generate_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  return dir;
-}
+using decobench::test::FreshDir;
 
 std::string ReadBytes(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);

@@ -15,11 +15,7 @@ namespace {
 using decobench::test::CliRun;
 using decobench::test::Decobench;
 
-std::filesystem::path FreshDir(const std::string& name) {
-  auto dir = std::filesystem::path(testing::TempDir()) / name;
-  std::filesystem::remove_all(dir);
-  return dir;
-}
+using decobench::test::FreshDir;
 
 TEST(RenderCommandTest, WritesEveryCameraChannel) {
   auto dir = FreshDir("render_ok");

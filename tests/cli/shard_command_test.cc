@@ -25,11 +25,7 @@ using decobench::test::ReadFile;
 using ::testing::HasSubstr;
 using ::testing::Not;
 
-fs::path FreshDir(const std::string& name) {
-  auto dir = fs::path(testing::TempDir()) / ("shard_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  return dir;
-}
+using decobench::test::FreshDir;
 
 std::set<std::string> Keys(const fs::path& log) {
   std::set<std::string> keys;
