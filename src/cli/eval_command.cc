@@ -33,8 +33,7 @@ struct EvalArgs {
 // Options that do not change an episode's result, left out of its configuration (provenance):
 // how fast (--workers), where (--out, --tables), which episodes of the grid (--tasks,
 // --episodes, --seeds, --first-seed, --deco: every record names its own; --shard), pictures
-// (--frames,
-// --frames-episodes), what to do (--tables-only, --retry-infrastructure); --tasks-dir and
+// and videos (--frames, --frames-episodes, --video, --video-episodes), what to do (--tables-only, --retry-infrastructure); --tasks-dir and
 // --goal-library stand for the content hashes of their files, which the evaluator adds.
 const std::set<std::string> kNotResults = {"--workers",
                                            "--out",
@@ -47,6 +46,8 @@ const std::set<std::string> kNotResults = {"--workers",
                                            "--deco",
                                            "--frames",
                                            "--frames-episodes",
+                                           "--video",
+                                           "--video-episodes",
                                            "--retry-infrastructure",
                                            "--tasks-dir",
                                            "--goal-library",
@@ -76,6 +77,8 @@ const std::set<std::string> kReproduced = {"--policy",
                                            "--tables-only",
                                            "--frames",
                                            "--frames-episodes",
+                                           "--video",
+                                           "--video-episodes",
                                            "--retry-infrastructure",
                                            "--facts",
                                            "--closed-loop",
@@ -177,6 +180,12 @@ void AddEvalCommand(CLI::App& app, int& exit_code) {
                   "here");
   AddBounded(cmd, "--frames-episodes", args->options.frames_episodes,
              "With --frames: the first N episodes of the first seed of each task (default 1)",
+             {0, 10000, true, "episodes"});
+  cmd->add_option("--video", args->options.video_dir,
+                  "Write an MP4 (four cameras, instruction, skill, keyframe, verdict; needs "
+                  "ffmpeg) of chosen episodes here: <dir>/<task>/<deco|alone>/seed<S>_ep<K>.mp4");
+  AddBounded(cmd, "--video-episodes", args->options.video_episodes,
+             "With --video: the first N episodes of the first seed of each task (default 1)",
              {0, 10000, true, "episodes"});
   cmd->add_option("--out", args->out_dir, "Folder of the episode log (episodes.jsonl)");
   cmd->add_option("--tables", args->options.tables_stem,

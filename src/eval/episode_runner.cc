@@ -4,6 +4,7 @@
 #include <decobench/deco/scene_perception.h>
 #include <decobench/decompose/atomic_checks.h>
 #include <decobench/eval/episode_runner.h>
+#include <decobench/eval/episode_video.h>
 #include <decobench/eval/perturbation.h>
 #include <decobench/policy/observation.h>
 #include <decobench/render/png_io.h>
@@ -102,6 +103,10 @@ struct EpisodeRunner::Impl {
   deco::ScenePerception perception;  // the episode's perceived facts (FactsMode::kPerceived)
   std::unique_ptr<decompose::AtomicChecks> goal_frames;  // made when a library goal is needed
   std::filesystem::path frames_dir;                     // "" = no pictures
+  std::filesystem::path video_path;                     // "" = no video
+  VideoOptions video_options;
+  std::unique_ptr<EpisodeVideo> video;  // this episode's video, while it runs
+  robot::StepObserver step_observer;    // the video's per-step hook; null without a video
   bool infrastructure = false;  // the episode ended because a server could not be used
   std::vector<std::vector<std::uint8_t>> frames;        // front camera at each keyframe
   int frame_width = 0, frame_height = 0;
@@ -171,6 +176,24 @@ struct EpisodeRunner::Impl {
     frames.clear();
   }
 
+  // Opens this episode's video when one is asked for (SetVideo) and records its first frame; the
+  // video's hook then sees every physics step of the episode's moves.
+  void StartVideo(int variation, const std::string& instruction) {
+    video.reset();
+    step_observer = nullptr;
+    if (video_path.empty()) return;
+    VideoOptions o = video_options;
+    o.image_size = options.image_size;
+    video = std::make_unique<EpisodeVideo>(video_path, model, o);
+    VideoOverlay& overlay = video->overlay();
+    overlay.title = fmt::format("{} v{}  {}{}", spec.id, variation, policy->Name(),
+                                options.deco ? " + DeCo" : " alone");
+    overlay.instruction = instruction;
+    overlay.skill = options.deco ? "planning" : instruction;
+    video->Start(sim);
+    step_observer = [this](const sim::Simulation& s) { video->Observe(s); };
+  }
+
   // The monitor's goal from the decomposition library for `step`, in the current state; nullopt
   // when there is no library or it has no goal for the step's task (or this scene lacks the frame).
   std::optional<Pose> LibraryGoalPose(const deco::PlannedStep& step, MonitorOptions& tolerances) {
@@ -213,7 +236,8 @@ struct EpisodeRunner::Impl {
 
   // Executes one policy action; false (with `why`) when the executor refused or failed it.
   bool Execute(const policy::PolicyAction& action, std::string& why) {
-    const motion::ExecutionResult r = executor.Execute(policy::ToKeyframeAction(action));
+    const motion::ExecutionResult r =
+        executor.Execute(policy::ToKeyframeAction(action), step_observer);
     if (r.ok()) return true;
     why = fmt::format("execution_failed: {}: {}", motion::ExecutionStatusName(r.status), r.message);
     return false;
@@ -297,6 +321,11 @@ struct EpisodeRunner::Impl {
       if (options.half_interactions) tolerances.required_gripper_changes = 1;
       std::optional<Pose> library_goal = LibraryGoalPose(steps[i], tolerances);
       SkillMonitor monitor(tolerances, executor.GripperOpen());
+      if (video) {
+        video->overlay().skill = steps[i].instruction;
+        video->overlay().skill_index = static_cast<int>(i);
+        video->overlay().skills = static_cast<int>(steps.size());
+      }
       while (outcome.keyframes < options.skill_keyframe_budget && why.empty()) {
         // Chained from the previous skill's end: also the first skill of a re-plan.
         const bool chaining = (i > 0 || skills_completed > 0) && outcome.keyframes == 0 &&
@@ -315,9 +344,10 @@ struct EpisodeRunner::Impl {
         if (chaining) {
           const deco::ChainingResult chained =
               perceiving ? chainer.ChainHolding(executor, obs.cameras, PerceivedHeldBodies(),
-                                                executor.TcpPose(), reply.action.tcp_pose)
+                                                executor.TcpPose(), reply.action.tcp_pose,
+                                                step_observer)
                          : chainer.Chain(executor, obs.cameras, executor.TcpPose(),
-                                         reply.action.tcp_pose);
+                                         reply.action.tcp_pose, step_observer);
           if (!chained.ok()) {
             why = fmt::format("chaining_failed: {}", chained.message);
             break;
@@ -328,6 +358,7 @@ struct EpisodeRunner::Impl {
           outcome.goal_source = "policy";
         }
         ++outcome.keyframes;
+        if (video) video->overlay().keyframe = record.keyframes + outcome.keyframes;
         if (!Execute(reply.action, why)) break;
         if (library_goal && outcome.goal_source != "policy") {
           // Relative to the object as it is now (a drawer handle moves with the drawer).
@@ -381,6 +412,7 @@ struct EpisodeRunner::Impl {
     const int chain = std::max<size_t>(1, registry.Steps(spec, variation).size());
     const int budget = chain * options.keyframes_per_chain_step;
     std::string why = Reset([&] { policy->ResetSkill(instruction); });
+    if (video) video->overlay().skill = instruction;
     while (why.empty() && outcome.keyframes < budget && !bound.Succeeded(sim, variation)) {
       FirePerturbations(record);  // at_time ones (no skills are counted without DeCo)
       const policy::PolicyReply reply = Act(Capture());
@@ -391,6 +423,7 @@ struct EpisodeRunner::Impl {
         break;
       }
       ++outcome.keyframes;
+      if (video) video->overlay().keyframe = outcome.keyframes;
       if (!Execute(reply.action, why)) break;
     }
     outcome.status = why.empty() ? "ended" : why.substr(0, why.find(':'));
@@ -429,6 +462,7 @@ struct EpisodeRunner::Impl {
     episode_seed = init_seed;
     episode_variation = variation;
     const std::string reset_error = Reset([&] { policy->ResetEpisode(); });
+    StartVideo(variation, instruction);
 
     if (!reset_error.empty()) {
       record.failure_reason = reset_error;
@@ -498,6 +532,11 @@ struct EpisodeRunner::Impl {
     record.status = record.success   ? kStatusSuccess
                     : infrastructure ? kStatusInfrastructure
                                      : kStatusFailure;
+    if (video) {
+      video->Finish(sim, record.success, record.failure_reason);
+      video.reset();
+      step_observer = nullptr;
+    }
     record.sim_seconds = sim.time() - sim_start;
     record.wall_seconds = Since(t0);
     return record;
@@ -522,6 +561,11 @@ const sim::Simulation& EpisodeRunner::simulation() const { return impl_->sim; }
 
 void EpisodeRunner::SetSkillObserver(SkillObserver observer) {
   impl_->skill_observer = std::move(observer);
+}
+
+void EpisodeRunner::SetVideo(const std::filesystem::path& path, const VideoOptions& options) {
+  impl_->video_path = path;
+  impl_->video_options = options;
 }
 
 void EpisodeRunner::SetFramesDirectory(const std::filesystem::path& directory) {

@@ -10,6 +10,7 @@
 #include <decobench/provenance/output_lock.h>
 #include <decobench/provenance/provenance.h>
 #include <decobench/provenance/shard_manifest.h>
+#include <decobench/render/video_writer.h>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -226,6 +227,8 @@ EvalSummary RunEvaluation(const task::TaskRegistry& registry, const EvalOptions&
     throw std::invalid_argument(
         fmt::format("--planner '{}': unknown planner; known: symbolic, vlm", options.planner));
   }
+  // Checked before anything is simulated: a missing ffmpeg is named at once, not mid-run.
+  if (!options.video_dir.empty()) render::RequireFfmpeg();
   // One run per log folder at a time; released when this process ends, however it ends.
   const std::filesystem::path folder =
       options.log.has_parent_path() ? options.log.parent_path() : std::filesystem::path(".");
@@ -336,6 +339,11 @@ EvalSummary RunEvaluation(const task::TaskRegistry& registry, const EvalOptions&
         pictures ? options.frames_dir / spec.id / (job.deco ? "deco" : "alone") /
                        fmt::format("seed{}_ep{}", job.seed, job.episode)
                  : std::filesystem::path());
+    const bool video = !options.video_dir.empty() && job.seed == options.first_seed &&
+                       job.episode < options.video_episodes;
+    runner->SetVideo(video ? options.video_dir / spec.id / (job.deco ? "deco" : "alone") /
+                                 fmt::format("seed{}_ep{}.mp4", job.seed, job.episode)
+                           : std::filesystem::path());
     EpisodeRecord record =
         runner->Run(plan.variation, plan.init_seed, instructions.at(plan.instruction_index));
     record.policy = label;
