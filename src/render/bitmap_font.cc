@@ -166,6 +166,7 @@ std::vector<std::string> WrapText(std::string_view text, int max_chars, int max_
     while (pos < text.size() && text[pos] == ' ') ++pos;
     if (static_cast<int>(lines.size()) == max_lines - 1 && pos < text.size()) {
       if (static_cast<int>(line.size()) > max_chars - 3) line.resize(std::max(0, max_chars - 3));
+      while (!line.empty() && line.back() == ' ') line.pop_back();
       line += "...";
       lines.push_back(line);
       break;
