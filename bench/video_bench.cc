@@ -81,7 +81,7 @@ int main(int argc, char** argv) {
   };
   std::vector<Sample> plain, video;
   eval::EpisodeRecord record_plain, record_video;
-  eval::VideoOptions video_options;
+  render::VideoOptions video_options;
   video_options.rate_hz = rate;
   auto run = [&](bool with_video, eval::EpisodeRecord& record) {
     runner.SetVideo(with_video ? dir / "episode.mp4" : std::filesystem::path(), video_options);
@@ -123,7 +123,7 @@ int main(int argc, char** argv) {
       "planned skills, {} keyframes, {:.1f} s simulated, {}), cameras 128 x 128, in this process: "
       "after one warm-up episode, {} runs without a video and {} with one, alternating. The video "
       "is a {} Hz mosaic of the four cameras with the text band (about {} frames, "
-      "ffmpeg libx264 `-preset veryfast`, one encoder thread). Same outcome with and without the "
+      "ffmpeg libx264 `-preset ultrafast`, one encoder thread). Same outcome with and without the "
       "video: {}.\n\n"
       "| | wall s (median) | CPU s of this process | CPU s of ffmpeg |\n|---|---|---|---|\n"
       "| without video | {:.2f} | {:.2f} | - |\n| with video | {:.2f} | {:.2f} | {:.2f} |\n\n"

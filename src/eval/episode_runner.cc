@@ -4,7 +4,7 @@
 #include <decobench/deco/scene_perception.h>
 #include <decobench/decompose/atomic_checks.h>
 #include <decobench/eval/episode_runner.h>
-#include <decobench/eval/episode_video.h>
+#include <decobench/render/episode_video.h>
 #include <decobench/eval/perturbation.h>
 #include <decobench/policy/observation.h>
 #include <decobench/render/png_io.h>
@@ -104,8 +104,8 @@ struct EpisodeRunner::Impl {
   std::unique_ptr<decompose::AtomicChecks> goal_frames;  // made when a library goal is needed
   std::filesystem::path frames_dir;                     // "" = no pictures
   std::filesystem::path video_path;                     // "" = no video
-  VideoOptions video_options;
-  std::unique_ptr<EpisodeVideo> video;  // this episode's video, while it runs
+  render::VideoOptions video_options;
+  std::unique_ptr<render::EpisodeVideo> video;  // this episode's video, while it runs
   robot::StepObserver step_observer;    // the video's per-step hook; null without a video
   bool infrastructure = false;  // the episode ended because a server could not be used
   std::vector<std::vector<std::uint8_t>> frames;        // front camera at each keyframe
@@ -182,10 +182,10 @@ struct EpisodeRunner::Impl {
     video.reset();
     step_observer = nullptr;
     if (video_path.empty()) return;
-    VideoOptions o = video_options;
+    render::VideoOptions o = video_options;
     o.image_size = options.image_size;
-    video = std::make_unique<EpisodeVideo>(video_path, model, o);
-    VideoOverlay& overlay = video->overlay();
+    video = std::make_unique<render::EpisodeVideo>(video_path, model, o);
+    render::VideoOverlay& overlay = video->overlay();
     overlay.title = fmt::format("{} v{}  {}{}", spec.id, variation, policy->Name(),
                                 options.deco ? " + DeCo" : " alone");
     overlay.instruction = instruction;
@@ -563,7 +563,8 @@ void EpisodeRunner::SetSkillObserver(SkillObserver observer) {
   impl_->skill_observer = std::move(observer);
 }
 
-void EpisodeRunner::SetVideo(const std::filesystem::path& path, const VideoOptions& options) {
+void EpisodeRunner::SetVideo(const std::filesystem::path& path,
+                             const render::VideoOptions& options) {
   impl_->video_path = path;
   impl_->video_options = options;
 }

@@ -17,6 +17,9 @@ extern char** environ;
 namespace decobench::render {
 namespace {
 
+// libx264's fastest preset: the frames are small and encoding competes with the episode for CPU.
+constexpr const char* kPreset = "ultrafast";
+
 // Writes all of `data` to `fd` with SIGPIPE blocked on this thread, so that an ffmpeg that died
 // gives EPIPE here instead of killing the process; a SIGPIPE raised meanwhile is consumed.
 bool WriteAll(int fd, const std::uint8_t* data, size_t size) {
@@ -91,12 +94,13 @@ VideoWriter::VideoWriter(std::filesystem::path path, int width, int height, doub
   const std::string size = fmt::format("{}x{}", width, height);
   const std::string rate = fmt::format("{}", fps);
   // One encoder thread: evaluation and generation already use every core through processes.
+  // clang-format off
   std::vector<std::string> args = {
-      "ffmpeg",  "-nostdin",  "-hide_banner", "-loglevel", "error", "-y",
-      "-f",      "rawvideo",  "-pix_fmt",     "rgb24",     "-s",    size,
-      "-r",      rate,        "-i",           "-",         "-an",   "-c:v",
-      "libx264", "-preset",   "veryfast",     "-threads",  "1",     "-pix_fmt",
-      "yuv420p", "-movflags", "+faststart",   "-f",        "mp4",   temp_path_.string()};
+      "ffmpeg", "-nostdin", "-hide_banner", "-loglevel", "error", "-y",
+      "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", size, "-r", rate, "-i", "-",
+      "-an", "-c:v", "libx264", "-preset", kPreset, "-threads", "1", "-pix_fmt", "yuv420p",
+      "-movflags", "+faststart", "-f", "mp4", temp_path_.string()};
+  // clang-format on
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

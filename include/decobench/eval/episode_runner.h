@@ -7,7 +7,7 @@
 #include <decobench/deco/chaining.h>
 #include <decobench/deco/planner.h>
 #include <decobench/decompose/instruction_library.h>
-#include <decobench/eval/episode_video.h>
+#include <decobench/render/episode_video.h>
 #include <decobench/eval/results.h>
 #include <decobench/eval/skill_monitor.h>
 #include <decobench/motion/keyframe_executor.h>
@@ -93,11 +93,11 @@ class EpisodeRunner {
   // sheet (sheet.png), into `directory`; an empty path stops saving.
   void SetFramesDirectory(const std::filesystem::path& directory);
 
-  // Records an MP4 of each following episode at `path` (eval/episode_video.h: the four cameras at
+  // Records an MP4 of each following episode at `path` (render/episode_video.h: the four cameras at
   // options.rate_hz of simulated time, rendered at RunnerOptions::image_size, with the
   // instruction, skill, keyframe and verdict); an empty path stops. Changes no episode outcome.
   // Run() throws render::RenderError when ffmpeg is missing or encoding fails.
-  void SetVideo(const std::filesystem::path& path, const VideoOptions& options = {});
+  void SetVideo(const std::filesystem::path& path, const render::VideoOptions& options = {});
 
   // After every completed skill of the following DeCo episodes, captures an observation, updates
   // the episode's perception with it and calls `observer`; null stops. The extra observations

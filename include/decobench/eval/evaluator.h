@@ -40,7 +40,7 @@ struct EvalOptions {
   // <frames_dir>/<task>/<deco|alone>/seed<S>_ep<K>/ (empty: none).
   std::filesystem::path frames_dir;
   int frames_episodes = 1;
-  // Rollout videos (eval/episode_video.h: the four cameras, instruction, skill, keyframe and
+  // Rollout videos (render/episode_video.h: the four cameras, instruction, skill, keyframe and
   // verdict, H.264 through ffmpeg) of the first `video_episodes` episodes of the first seed of
   // every task and configuration, as <video_dir>/<task>/<deco|alone>/seed<S>_ep<K>.mp4 (empty:
   // none). They change no record.

@@ -1,22 +1,22 @@
-#include <decobench/eval/episode_video.h>
 #include <decobench/render/bitmap_font.h>
+#include <decobench/render/episode_video.h>
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-namespace decobench::eval {
+namespace decobench::render {
 namespace {
 
 constexpr int kBandLines = 8;  // title, instruction (2), skill (2), keyframe, verdict (2)
-constexpr render::Rgb kBand{24, 24, 24};
-constexpr render::Rgb kWhite{240, 240, 240};
-constexpr render::Rgb kGrey{200, 200, 200};
-constexpr render::Rgb kYellow{250, 215, 80};
-constexpr render::Rgb kCyan{120, 210, 240};
-constexpr render::Rgb kGreen{90, 220, 110};
-constexpr render::Rgb kRed{245, 90, 80};
+constexpr Rgb kBand{24, 24, 24};
+constexpr Rgb kWhite{240, 240, 240};
+constexpr Rgb kGrey{200, 200, 200};
+constexpr Rgb kYellow{250, 215, 80};
+constexpr Rgb kCyan{120, 210, 240};
+constexpr Rgb kGreen{90, 220, 110};
+constexpr Rgb kRed{245, 90, 80};
 // A frame time counts as reached a nanosecond early (steps of 2 ms add up with rounding).
 constexpr double kTimeSlack = 1e-9;
 // States copied for the video's thread and not yet rendered, at most.
@@ -24,18 +24,16 @@ constexpr int kStateBuffers = 3;
 
 }  // namespace
 
-std::vector<render::CameraSpec> VideoCameras(int size) {
-  return render::RlbenchCameras(size, size);
-}
+std::vector<CameraSpec> VideoCameras(int size) { return RlbenchCameras(size, size); }
 
-std::vector<std::uint8_t> ComposeVideoFrame(const std::vector<render::CameraFrame>& cameras,
+std::vector<std::uint8_t> ComposeVideoFrame(const std::vector<CameraFrame>& cameras,
                                             const VideoOverlay& overlay, int& width, int& height) {
   if (cameras.size() != 4) {
     throw std::invalid_argument(
         fmt::format("ComposeVideoFrame: {} camera frames, expected 4", cameras.size()));
   }
   const int tw = cameras[0].width, th = cameras[0].height;
-  for (const render::CameraFrame& c : cameras) {
+  for (const CameraFrame& c : cameras) {
     if (c.width != tw || c.height != th || c.rgb.size() != static_cast<size_t>(tw) * th * 3) {
       throw std::invalid_argument(fmt::format(
           "ComposeVideoFrame: camera '{}' is {} x {} with {} RGB bytes; every camera must be "
@@ -45,7 +43,7 @@ std::vector<std::uint8_t> ComposeVideoFrame(const std::vector<render::CameraFram
   }
   const int scale = std::max(1, std::min(tw, th) / 128);
   width = 2 * tw + (2 * tw) % 2;
-  const int band = (kBandLines * render::kLineHeight + 3) * scale;
+  const int band = (kBandLines * kLineHeight + 3) * scale;
   height = 2 * th + band;
   height += height % 2;
   std::vector<std::uint8_t> frame(static_cast<size_t>(width) * height * 3, 0);
@@ -56,18 +54,17 @@ std::vector<std::uint8_t> ComposeVideoFrame(const std::vector<render::CameraFram
                   &frame[(static_cast<size_t>(y0 + y) * width + x0) * 3]);
     }
     // The camera's name in its tile's corner, on a dark box.
-    render::FillRect(frame, width, height, x0, y0,
-                     render::TextWidth(cameras[i].name, scale) + 2 * scale,
-                     (render::kGlyphHeight + 2) * scale, {0, 0, 0});
-    render::DrawText(frame, width, height, x0 + scale, y0 + scale, cameras[i].name, kWhite, scale);
+    FillRect(frame, width, height, x0, y0, TextWidth(cameras[i].name, scale) + 2 * scale,
+             (kGlyphHeight + 2) * scale, {0, 0, 0});
+    DrawText(frame, width, height, x0 + scale, y0 + scale, cameras[i].name, kWhite, scale);
   }
-  render::FillRect(frame, width, height, 0, 2 * th, width, height - 2 * th, kBand);
-  const int chars = (width - 2 * scale) / (render::kGlyphAdvance * scale);
+  FillRect(frame, width, height, 0, 2 * th, width, height - 2 * th, kBand);
+  const int chars = (width - 2 * scale) / (kGlyphAdvance * scale);
   int line = 0;
-  auto put = [&](const std::string& text, render::Rgb color, int max_lines) {
-    for (const std::string& l : render::WrapText(text, chars, max_lines)) {
-      render::DrawText(frame, width, height, 2 * scale,
-                       2 * th + (2 + line * render::kLineHeight) * scale, l, color, scale);
+  auto put = [&](const std::string& text, Rgb color, int max_lines) {
+    for (const std::string& l : WrapText(text, chars, max_lines)) {
+      DrawText(frame, width, height, 2 * scale, 2 * th + (2 + line * kLineHeight) * scale, l, color,
+               scale);
       ++line;
     }
   };
@@ -92,7 +89,7 @@ EpisodeVideo::EpisodeVideo(const std::filesystem::path& path, sim::ModelPtr mode
                            VideoOptions options)
     : path_(path), model_(std::move(model)), options_(options) {
   if (!(options_.rate_hz > 0.0)) throw std::invalid_argument("EpisodeVideo: rate_hz must be > 0");
-  render::RequireFfmpeg();
+  RequireFfmpeg();
   for (int k = 0; k < kStateBuffers; ++k) {
     slots_.push_back(mj_makeData(model_->get()));
     if (slots_.back() == nullptr) throw std::runtime_error("EpisodeVideo: mj_makeData failed");
@@ -144,11 +141,11 @@ void EpisodeVideo::Submit(const sim::Simulation& sim, int copies, bool last) {
 
 void EpisodeVideo::Work() {
   try {
-    // Created, used and destroyed on this thread (render::Renderer's contract).
-    render::Renderer renderer(model_);
-    const std::vector<render::CameraSpec> cameras = VideoCameras(options_.image_size);
-    std::vector<render::CameraFrame> images;
-    std::unique_ptr<render::VideoWriter> writer;
+    // Created, used and destroyed on this thread (Renderer's contract).
+    Renderer renderer(model_);
+    const std::vector<CameraSpec> cameras = VideoCameras(options_.image_size);
+    std::vector<CameraFrame> images;
+    std::unique_ptr<VideoWriter> writer;
     for (;;) {
       Job job;
       {
@@ -158,8 +155,7 @@ void EpisodeVideo::Work() {
         job = std::move(jobs_.front());
         jobs_.pop_front();
       }
-      renderer.RenderAllInto(slots_[job.slot], cameras, render::Channels{true, false, false},
-                             images);
+      renderer.RenderAllInto(slots_[job.slot], cameras, Channels{true, false, false}, images);
       {
         std::lock_guard<std::mutex> lock(mutex_);
         free_slots_.push_back(job.slot);
@@ -168,7 +164,7 @@ void EpisodeVideo::Work() {
       int width = 0, height = 0;
       const std::vector<std::uint8_t> frame = ComposeVideoFrame(images, job.overlay, width, height);
       if (!writer) {
-        writer = std::make_unique<render::VideoWriter>(path_, width, height, options_.rate_hz);
+        writer = std::make_unique<VideoWriter>(path_, width, height, options_.rate_hz);
       }
       for (int i = 0; i < job.copies; ++i) writer->Write(frame);
       {
@@ -217,7 +213,7 @@ void EpisodeVideo::Finish(const sim::Simulation& sim, bool success, const std::s
   thread_.join();
   std::lock_guard<std::mutex> lock(mutex_);
   ThrowIfFailed();
-  if (!done_) throw render::RenderError("video " + path_.string() + ": not completed");
+  if (!done_) throw RenderError("video " + path_.string() + ": not completed");
 }
 
-}  // namespace decobench::eval
+}  // namespace decobench::render

@@ -1,7 +1,7 @@
 // Rollout videos of episodes: every frame is a 2 x 2 mosaic of the four cameras (front,
 // left_shoulder, right_shoulder, wrist) at a fixed rate of simulated time, above a text band
 // with the instruction, the current atomic skill, the keyframe index and, at the end, the
-// verdict, held for about a second. Encoded to H.264 MP4 by render::VideoWriter (ffmpeg).
+// verdict, held for about a second. Encoded to H.264 MP4 by VideoWriter (ffmpeg).
 #pragma once
 
 #include <decobench/render/camera_frame.h>
@@ -20,7 +20,7 @@
 #include <thread>
 #include <vector>
 
-namespace decobench::eval {
+namespace decobench::render {
 
 struct VideoOptions {
   double rate_hz = 10.0;         // frames per second of simulated time (and of the video)
@@ -43,12 +43,12 @@ struct VideoOverlay {
 
 // The cameras of a video frame, in mosaic order (row-major): front, left_shoulder,
 // right_shoulder, wrist, each `size` x `size`.
-std::vector<render::CameraSpec> VideoCameras(int size);
+std::vector<CameraSpec> VideoCameras(int size);
 
 // One video frame: `cameras` (4 RGB frames of one size, row-major 2 x 2) above the band with
 // `overlay`. Sets `width` and `height` (both even). Throws std::invalid_argument unless there
 // are 4 RGB frames of equal size.
-std::vector<std::uint8_t> ComposeVideoFrame(const std::vector<render::CameraFrame>& cameras,
+std::vector<std::uint8_t> ComposeVideoFrame(const std::vector<CameraFrame>& cameras,
                                             const VideoOverlay& overlay, int& width, int& height);
 
 // Records one episode's video. Frames are made only when Observe() sees simulated time pass the
@@ -60,7 +60,7 @@ std::vector<std::uint8_t> ComposeVideoFrame(const std::vector<render::CameraFram
 class EpisodeVideo {
  public:
   // Starts the video's thread and renderer for `model` (the episode's) and, on the first frame,
-  // ffmpeg writing `path`. Throws render::RenderError when ffmpeg is missing.
+  // ffmpeg writing `path`. Throws RenderError when ffmpeg is missing.
   EpisodeVideo(const std::filesystem::path& path, sim::ModelPtr model, VideoOptions options = {});
   // Stops the thread; a video not finished is dropped.
   ~EpisodeVideo();
@@ -73,11 +73,11 @@ class EpisodeVideo {
   VideoOverlay& overlay() { return overlay_; }
   // The per-physics-step hook: when the simulation's time has passed the next frame time, hands
   // the state to the video's thread, which writes its frame for every frame time passed (steps
-  // this hook did not see show the last picture until the next one). Throws render::RenderError
+  // this hook did not see show the last picture until the next one). Throws RenderError
   // when the video's thread failed (ffmpeg stopped, the renderer could not start).
   void Observe(const sim::Simulation& sim);
   // Records the final state with the verdict ("SUCCESS", or "FAILED: <reason>"), holds it for
-  // verdict_seconds, waits for the thread and closes the file. Throws render::RenderError when
+  // verdict_seconds, waits for the thread and closes the file. Throws RenderError when
   // rendering or encoding failed.
   void Finish(const sim::Simulation& sim, bool success, const std::string& reason);
 
@@ -118,4 +118,4 @@ class EpisodeVideo {
   std::thread thread_;
 };
 
-}  // namespace decobench::eval
+}  // namespace decobench::render

@@ -1,12 +1,12 @@
-// Rollout videos: the frame layout, a recorded episode decoded back and compared with frames
-// rendered the same way, the same episode records with and without a video, and a missing
+// Rollout videos of evaluation episodes: a recorded episode decoded back and compared with
+// frames rendered the same way, the same episode records with and without a video, and a missing
 // ffmpeg named before anything runs.
 #include <decobench/config.h>
 #include <decobench/deco/symbolic_planner.h>
 #include <decobench/eval/episode_runner.h>
-#include <decobench/eval/episode_video.h>
 #include <decobench/eval/evaluator.h>
 #include <decobench/motion/keyframe_executor.h>
+#include <decobench/render/episode_video.h>
 #include <decobench/render/renderer.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -23,56 +23,13 @@
 namespace decobench::eval {
 namespace {
 
+using render::ComposeVideoFrame;
+using render::VideoCameras;
+using render::VideoOptions;
+using render::VideoOverlay;
+
 const task::TaskRegistry& Registry() { return test::ShippedRegistry(); }
 const deco::InstructionLibrary& Library() { return test::ShippedLibrary(); }
-
-render::CameraFrame Solid(const std::string& name, int size, std::uint8_t r, std::uint8_t g,
-                          std::uint8_t b) {
-  render::CameraFrame f;
-  f.name = name;
-  f.width = f.height = size;
-  f.rgb.resize(static_cast<size_t>(size) * size * 3);
-  for (size_t i = 0; i < f.rgb.size(); i += 3) {
-    f.rgb[i] = r;
-    f.rgb[i + 1] = g;
-    f.rgb[i + 2] = b;
-  }
-  return f;
-}
-
-TEST(EpisodeVideoTest, FrameIsAMosaicOfTheFourCamerasAboveTheTextBand) {
-  const std::vector<render::CameraFrame> cameras = {
-      Solid("front", 128, 200, 0, 0), Solid("left_shoulder", 128, 0, 200, 0),
-      Solid("right_shoulder", 128, 0, 0, 200), Solid("wrist", 128, 200, 200, 0)};
-  VideoOverlay overlay;
-  overlay.title = "task";
-  overlay.verdict = "SUCCESS";
-  overlay.success = true;
-  int width = 0, height = 0;
-  const std::vector<std::uint8_t> frame = ComposeVideoFrame(cameras, overlay, width, height);
-  EXPECT_EQ(width, 256);
-  EXPECT_EQ(height % 2, 0);
-  EXPECT_GT(height, 256 + 7 * 9);  // room for the band's lines
-  ASSERT_EQ(frame.size(), static_cast<size_t>(width) * height * 3);
-  auto pixel = [&](int x, int y) {
-    const std::uint8_t* p = &frame[(static_cast<size_t>(y) * width + x) * 3];
-    return std::vector<int>{p[0], p[1], p[2]};
-  };
-  // Each tile shows its camera (away from the name label in its top-left corner).
-  EXPECT_EQ(pixel(100, 100), (std::vector<int>{200, 0, 0}));
-  EXPECT_EQ(pixel(228, 100), (std::vector<int>{0, 200, 0}));
-  EXPECT_EQ(pixel(100, 228), (std::vector<int>{0, 0, 200}));
-  EXPECT_EQ(pixel(228, 228), (std::vector<int>{200, 200, 0}));
-  // The camera name is written into its tile: the label box is not the camera's colour.
-  EXPECT_NE(pixel(1, 1), (std::vector<int>{200, 0, 0}));
-  // The verdict is drawn in green in the band's last lines.
-  int green = 0;
-  for (int y = 256 + 6 * 9; y < height; ++y) {
-    for (int x = 0; x < width; ++x) green += pixel(x, y) == std::vector<int>{90, 220, 110};
-  }
-  EXPECT_GT(green, 20);
-  EXPECT_THROW(ComposeVideoFrame({cameras[0]}, overlay, width, height), std::invalid_argument);
-}
 
 // Renders `sim` the way the video does and composes it with `overlay`.
 std::vector<std::uint8_t> RenderLikeTheVideo(const sim::Simulation& sim,
@@ -90,7 +47,7 @@ EpisodeRecord WithoutWallTimes(EpisodeRecord r) {
   return r;
 }
 
-TEST(EpisodeVideoTest, RecordedEpisodeDecodesToTheRenderedFramesAndChangesNoRecord) {
+TEST(VideoTest, RecordedEpisodeDecodesToTheRenderedFramesAndChangesNoRecord) {
   const auto path = std::filesystem::path(testing::TempDir()) / "episode_video" / "ep.mp4";
   std::filesystem::remove_all(path.parent_path());
   const task::TaskSpec& spec = Registry().Get("open_drawer");
@@ -156,7 +113,7 @@ TEST(EpisodeVideoTest, RecordedEpisodeDecodesToTheRenderedFramesAndChangesNoReco
   EXPECT_GT(test::MeanAbsoluteDifference(frames.front(), final_frame), 3 * 3.0);
 }
 
-TEST(EpisodeVideoTest, EvalWithVideoWritesChosenEpisodesAndKeepsTheRecords) {
+TEST(VideoTest, EvalWithVideoWritesChosenEpisodesAndKeepsTheRecords) {
   const auto root = std::filesystem::path(testing::TempDir()) / "eval_video";
   std::filesystem::remove_all(root);
   auto options = [&](const std::string& name, bool video) {
@@ -186,7 +143,7 @@ TEST(EpisodeVideoTest, EvalWithVideoWritesChosenEpisodesAndKeepsTheRecords) {
       std::filesystem::exists(root / "video" / "video" / "open_drawer" / "deco" / "seed1_ep1.mp4"));
 }
 
-TEST(EpisodeVideoTest, CommandWithoutFfmpegNamesThePackageBeforeRunning) {
+TEST(VideoTest, CommandWithoutFfmpegNamesThePackageBeforeRunning) {
   const auto root = std::filesystem::path(testing::TempDir()) / "eval_video_no_ffmpeg";
   std::filesystem::remove_all(root);
   std::filesystem::create_directories(root / "bin");
