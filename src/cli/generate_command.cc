@@ -9,6 +9,7 @@
 #include <decobench/provenance/atomic_file.h>
 #include <decobench/provenance/output_lock.h>
 #include <decobench/provenance/shard_manifest.h>
+#include <decobench/render/video_writer.h>
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -88,6 +89,12 @@ Result ResultOf(const demo::EpisodeOutcome& o) {
   return {o.index, o.success, o.sim_seconds, o.wall_seconds, o.cpu_seconds, o.failure};
 }
 
+// Where episode k's video goes (--video, --video-episodes); empty when it gets none.
+std::filesystem::path VideoPath(const GenerateArgs& args, const task::TaskSpec& spec, int k) {
+  if (args.video_dir.empty() || k >= args.video_episodes) return {};
+  return args.video_dir / spec.id / fmt::format("ep{}.mp4", k);
+}
+
 // Makes episodes `jobs` of `spec` in this process, writing each through `writer` (null: only run
 // and judge); `report` gets every result.
 void MakeEpisodes(const GenerateArgs& args, const task::TaskRegistry& registry,
@@ -95,6 +102,7 @@ void MakeEpisodes(const GenerateArgs& args, const task::TaskRegistry& registry,
                   const std::vector<int>& jobs, const std::function<void(const Result&)>& report) {
   demo::DemoGenerator gen(registry, spec, Options(args));
   for (int k : jobs) {
+    gen.SetVideo(VideoPath(args, spec, k));
     dataset::Episode episode;
     demo::EpisodeOutcome o = gen.Run(k, args.seed, writer ? &episode : nullptr);
     if (writer) writer->WriteEpisode(episode);
@@ -127,6 +135,7 @@ std::vector<WorkerFailure> MakeJobs(const GenerateArgs& args, const task::TaskRe
     if (info) own_writer.emplace(args.out_dir, *info, WriterOptionsOf(args));
   };
   body.run = [&](int k) {
+    gen->SetVideo(VideoPath(args, spec, k));
     dataset::Episode episode;
     const demo::EpisodeOutcome o = gen->Run(k, args.seed, own_writer ? &episode : nullptr);
     if (own_writer) own_writer->WriteEpisode(episode);
@@ -295,6 +304,7 @@ int RunGenerate(const GenerateArgs& args) {
   std::vector<std::string> selected = registry.Select(args.tasks, "--task");
   demo::ParseImageMode(args.images);  // fail before any work on a bad value
   parallel::ResolveWorkers(args.workers, 1);
+  if (!args.video_dir.empty()) render::RequireFfmpeg();  // named before any work
   return args.check ? RunCheck(args, registry, selected) : RunDatasets(args, registry, selected);
 }
 
@@ -320,6 +330,12 @@ void AddGenerateCommands(CLI::App& app, int& exit_code) {
   AddBounded(gen, "--workers", args->workers,
              "Worker processes (default 1; 0 = one per core); episodes are the same for any number",
              {0, 256, true, "processes"});
+  gen->add_option("--video", args->video_dir,
+                  "Write an MP4 (four cameras, instruction, skill, keyframe, verdict; needs "
+                  "ffmpeg) of the first --video-episodes episodes here: <dir>/<task>/ep<K>.mp4");
+  AddBounded(gen, "--video-episodes", args->video_episodes,
+             "With --video: the first N episodes of each task (default 1)",
+             {0, 100000, true, "episodes"});
   gen->add_flag("--check", args->check, "Only run and judge; print a success-rate table");
   gen->add_option("--report", args->report, "With --check: write the table to this file");
   gen->add_option("--tasks-dir", args->task_dir, "Task folder (default: the shipped tasks/)");
@@ -339,12 +355,13 @@ void AddGenerateCommands(CLI::App& app, int& exit_code) {
     }
     // --workers and --shard change how fast, not what: they are left out so that datasets are
     // identical.
-    args->command_line = GivenCommandLine("generate", *gen, {"--workers", "--shard"});
+    args->command_line = GivenCommandLine(
+        "generate", *gen, {"--workers", "--shard", "--video", "--video-episodes"});
     // Provenance: what changes the episodes (not how many, which task, where, how fast); the
     // task folder stands for its files' content hashes.
     provenance::Config config =
         OptionsConfig(*gen, {"--workers", "--out", "--episodes", "--task", "--check", "--report",
-                             "--tasks-dir", "--shard"});
+                             "--tasks-dir", "--shard", "--video", "--video-episodes"});
     AddTaskFileHashes(config, LoadRegistry(*args));
     AddCodeVersion(config);
     args->provenance = config.dump();

@@ -91,6 +91,12 @@ dataset::DatasetInfo DescribeDataset(const task::TaskSpec& spec, const Generator
   return InfoFor(*task::LoadSceneModel(spec, kAssetDir), spec, options, created_by);
 }
 
+void DemoGenerator::SetVideo(const std::filesystem::path& path,
+                             const render::VideoOptions& options) {
+  video_path_ = path;
+  video_options_ = options;
+}
+
 dataset::DatasetInfo DemoGenerator::Info(const std::string& created_by) {
   return InfoFor(sim_->model(), spec_, options_, created_by);
 }
@@ -121,21 +127,40 @@ EpisodeOutcome DemoGenerator::Run(int k, std::uint64_t seed, dataset::Episode* e
   // follows a skill's start or a finished keyframe holds the skill's logic and the executor's IK
   // and planning for the next keyframe; every other interval is one controller step.
   bool planning = true;
+  // The episode's video (SetVideo), fed from the same per-step observer as the recorder.
+  std::unique_ptr<render::EpisodeVideo> video;
+  if (!video_path_.empty()) {
+    render::VideoOptions o = video_options_;
+    video = std::make_unique<render::EpisodeVideo>(video_path_, sim_->model_ptr(), o);
+    const auto instructions = spec_.Instructions(plan.variation);
+    video->overlay().title = fmt::format("{} v{}  demonstration", spec_.id, plan.variation);
+    video->overlay().instruction =
+        instructions.empty() ? "" : instructions[plan.instruction_index % instructions.size()];
+    video->Start(*sim_);
+  }
+  int video_keyframes = 0;
   auto observer = [&](const sim::Simulation& s) {
     const auto now = Clock::now();
     (planning ? plan_seconds : step_seconds) +=
         std::chrono::duration<double>(now - last_step_end).count();
     planning = false;
     recorder_->OnStep(s);
+    if (video) video->Observe(s);
     last_step_end = Clock::now();
   };
   recorder_->Start();
   int skill_index = 0;
   for (const DemoStep& step : steps) {
     recorder_->SetSkillIndex(skill_index);
+    if (video) {
+      video->overlay().skill = step.instruction;
+      video->overlay().skill_index = skill_index;
+      video->overlay().skills = static_cast<int>(steps.size());
+    }
     SkillContext ctx{*sim_, *executor_, step.fields, observer,
                      [&](const motion::KeyframeAction& a, const std::string&) {
                        recorder_->OnKeyframe(a, skill_index);
+                       if (video) video->overlay().keyframe = ++video_keyframes;
                        last_step_end = Clock::now();
                        planning = true;
                      },
@@ -156,6 +181,7 @@ EpisodeOutcome DemoGenerator::Run(int k, std::uint64_t seed, dataset::Episode* e
     out.success = bound_->Succeeded(*sim_, plan.variation);
     if (!out.success) out.failure = "predicates false: " + bound_->ExplainSuccess(*sim_, plan.variation);
   }
+  if (video) video->Finish(*sim_, out.success, out.failure);
   out.sim_seconds = sim_->time() - sim_start;
   out.step_seconds = step_seconds;
   out.plan_seconds = plan_seconds;

@@ -28,6 +28,10 @@ struct GenerateArgs {
   bool check = false;              // only run and judge; print a success table
   std::filesystem::path report;    // --check: also write the table here (Markdown)
   std::filesystem::path task_dir;  // defaults to the shipped tasks/
+  // Rollout videos of the first `video_episodes` episodes of every task made now, as
+  // <video_dir>/<task>/ep<K>.mp4 (render/episode_video.h; empty: none). They change no episode.
+  std::filesystem::path video_dir;
+  int video_episodes = 1;
   // The command line recorded in the datasets (created_by), without --workers: how many
   // processes made a dataset does not change its content.
   std::string command_line;

@@ -2,6 +2,7 @@
 // success judged by the task's own predicates, recorded into a dataset episode.
 #pragma once
 
+#include <decobench/render/episode_video.h>
 #include <decobench/dataset/episode.h>
 #include <decobench/demo/recorder.h>
 #include <decobench/demo/skill.h>
@@ -75,6 +76,10 @@ class DemoGenerator {
 
   // Runs episode k of `seed`; fills `episode` (when non-null and recording) and returns the outcome.
   EpisodeOutcome Run(int k, std::uint64_t seed, dataset::Episode* episode);
+  // Records an MP4 of each following episode at `path` (render/episode_video.h: the four
+  // cameras, the instruction, the skill being run, the keyframe and the verdict); an empty path
+  // stops. Changes no episode. Run() throws render::RenderError when ffmpeg is missing.
+  void SetVideo(const std::filesystem::path& path, const render::VideoOptions& options = {});
   // The dataset description (scene XML, cameras, rate) for this task.
   dataset::DatasetInfo Info(const std::string& created_by);
 
@@ -90,6 +95,8 @@ class DemoGenerator {
   std::unique_ptr<render::Renderer> renderer_;
   std::unique_ptr<motion::KeyframeExecutor> executor_;
   std::unique_ptr<Recorder> recorder_;
+  std::filesystem::path video_path_;  // "" = no video
+  render::VideoOptions video_options_;
 };
 
 }  // namespace decobench::demo
