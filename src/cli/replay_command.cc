@@ -16,6 +16,9 @@ int RunReplay(const ReplayArgs& args) {
       task::TaskRegistry::Load(args.task_dir.empty() ? std::filesystem::path(kTaskDir) : args.task_dir);
   decompose::ReplayOptions options;
   options.max_episodes = args.episodes;
+  options.video_dir = args.video_dir;
+  options.video_episodes = args.video_episodes;
+  if (!options.video_dir.empty()) render::RequireFfmpeg();  // named before any work
   const auto files = decompose::ListAtomicDatasets(args.in_dir, args.task);
   int n = 0;
   const decompose::ReplayReport report =
@@ -42,6 +45,13 @@ void AddReplayCommand(CLI::App& app, int& exit_code) {
   AddBounded(sub, "--episodes", args->episodes, "At most this many episodes per dataset",
              {1, 100000, true, "episodes"});
   sub->add_option("--report", args->report, "Also write the Markdown table to this file");
+  sub->add_option("--video", args->video_dir,
+                  "Write an MP4 (four cameras, instruction, skill, keyframe, verdict; needs "
+                  "ffmpeg) of the first --video-episodes episodes of each dataset here: "
+                  "<dir>/<dataset>/ep<K>.mp4");
+  AddBounded(sub, "--video-episodes", args->video_episodes,
+             "With --video: the first N episodes of each dataset (default 1)",
+             {0, 100000, true, "episodes"});
   sub->add_option("--tasks-dir", args->task_dir, "Task folder (default: the shipped tasks/)");
   sub->callback([args, sub, &exit_code] {
     args->command_line = "decobench replay";

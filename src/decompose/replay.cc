@@ -76,9 +76,12 @@ ReplayOutcome Replayer::Replay(const dataset::Episode& episode) {
   if (auto it = episode.extra_attributes.find("source"); it != episode.extra_attributes.end()) {
     out.source = it->second;
   }
+  std::unique_ptr<render::EpisodeVideo> video;  // SetVideo's, from the restored start state
+  robot::StepObserver observer;
   auto finish = [&](std::string failure) {
     out.failure = std::move(failure);
     out.success = out.failure.empty();
+    if (video) video->Finish(impl_->sim, out.success, out.failure);
     out.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     return out;
   };
@@ -90,6 +93,16 @@ ReplayOutcome Replayer::Replay(const dataset::Episode& episode) {
     sim.Forward();
     impl_->executor.ResetToSimulation();
     const double start = sim.time();
+    if (!video_path_.empty()) {
+      video = std::make_unique<render::EpisodeVideo>(video_path_, impl_->model);
+      video->overlay().title = fmt::format("{} ep{}  replay", episode.task_id, episode.index);
+      video->overlay().instruction = episode.instruction;
+      video->overlay().skill =
+          target.atomic_task +
+          (target.half < 0 ? std::string() : fmt::format(" (half {})", target.half + 1));
+      video->Start(sim);
+      observer = [&](const sim::Simulation& s) { video->Observe(s); };
+    }
     for (size_t i = 0; i < episode.keyframes.size(); ++i) {
       const dataset::KeyframeAction& k = episode.keyframes[i];
       motion::KeyframeAction action;
@@ -98,7 +111,8 @@ ReplayOutcome Replayer::Replay(const dataset::Episode& episode) {
       action.ignore_collisions = k.ignore_collisions != 0;
       // Contact moves (collisions ignored) are the demonstrator's Cartesian lines.
       action.mode = action.ignore_collisions ? motion::MotionMode::kLinear : motion::MotionMode::kAuto;
-      const motion::ExecutionResult r = impl_->executor.Execute(action);
+      if (video) video->overlay().keyframe = static_cast<int>(i) + 1;
+      const motion::ExecutionResult r = impl_->executor.Execute(action, observer);
       ++out.keyframes;
       if (!r.ok()) {
         out.sim_seconds = sim.time() - start;
@@ -106,7 +120,7 @@ ReplayOutcome Replayer::Replay(const dataset::Episode& episode) {
                                   k.frame_index, motion::ExecutionStatusName(r.status), r.message));
       }
     }
-    impl_->executor.Idle(options_.settle_steps);
+    impl_->executor.Idle(options_.settle_steps, observer);
     out.sim_seconds = sim.time() - start;
     std::string explain;
     const bool done = impl_->checks.Succeeded(sim, target.atomic_task, target.fields, &explain);
@@ -119,9 +133,12 @@ ReplayOutcome Replayer::Replay(const dataset::Episode& episode) {
     if (!done) return finish("predicates false: " + explain);
     return finish("");
   } catch (const std::exception& e) {
+    video.reset();  // an unfinished video is dropped
     return finish(fmt::format("cannot replay: {}", e.what()));
   }
 }
+
+void Replayer::SetVideo(const std::filesystem::path& path) { video_path_ = path; }
 
 std::map<std::string, std::pair<int, int>> ReplayReport::PerTask() const {
   std::map<std::string, std::pair<int, int>> per;
@@ -217,6 +234,9 @@ ReplayReport ReplayDatasets(const std::vector<fs::path>& files, const task::Task
       } catch (const std::exception& e) {
         throw std::runtime_error(fmt::format("{}: episode {}: {}", file.string(), index, e.what()));
       }
+      replayer.SetVideo(!options.video_dir.empty() && done < options.video_episodes
+                            ? options.video_dir / file.stem() / fmt::format("ep{}.mp4", index)
+                            : fs::path());
       report.outcomes.push_back(replayer.Replay(episode));
       if (progress) progress(report.outcomes.back());
       ++done;

@@ -14,6 +14,8 @@ struct ReplayArgs {
   int episodes = -1;               // per dataset (-1 = all)
   std::filesystem::path report;    // also write the Markdown table here
   std::filesystem::path task_dir;  // defaults to the shipped tasks/
+  std::filesystem::path video_dir;  // rollout videos of the first video_episodes per dataset
+  int video_episodes = 1;
   std::string command_line = "decobench replay";
 };
 

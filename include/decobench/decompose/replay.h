@@ -5,6 +5,7 @@
 #include <decobench/dataset/episode.h>
 #include <decobench/decompose/atomic_checks.h>
 #include <decobench/motion/keyframe_executor.h>
+#include <decobench/render/episode_video.h>
 #include <decobench/task/task_spec.h>
 
 #include <filesystem>
@@ -20,6 +21,10 @@ struct ReplayOptions {
   int max_episodes = -1;   // per dataset file; -1 = all
   int settle_steps = 100;  // physics steps after the last keyframe, before judging
   motion::ExecutorOptions executor;
+  // Rollout videos (render/episode_video.h) of the first `video_episodes` replayed episodes of
+  // every dataset, as <video_dir>/<dataset>/ep<K>.mp4 (K: the episode's index); empty: none.
+  std::filesystem::path video_dir;
+  int video_episodes = 1;
 };
 
 // The outcome of replaying one episode.
@@ -57,10 +62,13 @@ class Replayer {
   // a closing half must end with the target engaged and the task not yet done; a full
   // interaction or an opening half must end with the task's predicates true.
   ReplayOutcome Replay(const dataset::Episode& episode);
+  // Records an MP4 of each following replay at `path`; an empty path stops. Changes no outcome.
+  void SetVideo(const std::filesystem::path& path);
 
  private:
   const task::TaskRegistry& registry_;
   ReplayOptions options_;
+  std::filesystem::path video_path_;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
