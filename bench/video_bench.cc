@@ -129,9 +129,11 @@ int main(int argc, char** argv) {
       "| without video | {:.2f} | {:.2f} | - |\n| with video | {:.2f} | {:.2f} | {:.2f} |\n\n"
       "Wall time added by the video: **{:+.1f} %** (each run: without {}; with {}).\n\n"
       "Target (issue 17): a video adds <= 30 % to the episode's wall time at 128 x 128: **{}**. "
-      "ffmpeg encodes in a process of its own, so on a machine with a free core its CPU time "
-      "overlaps the episode; what the episode waits for is mostly the rendering of the four "
-      "cameras at every frame.\n",
+      "The video adds {:.2f} CPU s in this process (its thread renders the four cameras at every "
+      "frame, {:.1f} ms per frame, and composes the frame; the episode's thread only copies the "
+      "state) and {:.2f} CPU s in ffmpeg: {:.0f} % of the episode's own CPU time. The episode's "
+      "thread waits for neither while a core is free; on a machine whose cores are busy (see the "
+      "load above) the added CPU time shows in the wall time.\n",
       task, repeats, rate, bench::MachineDescription(start_load), task, plan.variation,
       record_video.plan.size(), record_video.keyframes, record_video.sim_seconds,
       record_video.success ? "success" : "failure", repeats, repeats, rate, frames,
@@ -146,7 +148,8 @@ int main(int argc, char** argv) {
         for (const Sample& x : video) s += fmt::format("{}{:.2f}", s.empty() ? "" : ", ", x.wall);
         return s;
       }(),
-      overhead <= 30.0 ? "met" : "NOT met");
+      overhead <= 30.0 ? "met" : "NOT met", cpu1 - cpu0, 1000.0 * (cpu1 - cpu0) / frames, child1,
+      100.0 * (cpu1 - cpu0 + child1) / cpu0);
   std::filesystem::create_directories(out.parent_path().empty() ? "." : out.parent_path());
   std::filesystem::path tmp = out;
   tmp += ".tmp";

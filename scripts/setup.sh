@@ -17,6 +17,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libhdf5-dev
   libpng-dev zlib1g-dev
+  ffmpeg  # rollout videos (--video of eval, generate, replay): H.264 encoding, ffprobe in tests
   nlohmann-json3-dev libcli11-dev libfmt-dev
   libmsgpack-cxx-dev libboost-dev libcurl4-openssl-dev libssl-dev
   python3 python3-numpy python3-h5py python3-msgpack python3-websockets
