@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -141,6 +142,41 @@ TEST(VideoTest, EvalWithVideoWritesChosenEpisodesAndKeepsTheRecords) {
       std::filesystem::exists(root / "video" / "video" / "open_drawer" / "deco" / "seed1_ep0.mp4"));
   EXPECT_FALSE(
       std::filesystem::exists(root / "video" / "video" / "open_drawer" / "deco" / "seed1_ep1.mp4"));
+}
+
+// Runs a shell command; its exit status.
+int Shell(const std::string& command) { return std::system(command.c_str()); }
+
+TEST(VideoTest, VideoOptionsAreNeitherConfigurationNorReproducedCommand) {
+  const auto root = std::filesystem::path(testing::TempDir()) / "eval_video_cli";
+  std::filesystem::remove_all(root);
+  const std::string base = fmt::format(
+      "'{}' eval --policy oracle --deco on --tasks open_drawer --episodes 1 --seeds 1 --workers 1",
+      DECOBENCH_CLI_PATH);
+  ASSERT_EQ(Shell(fmt::format("{} --out '{}' --tables '{}' > /dev/null 2>&1", base,
+                              (root / "plain").string(), (root / "plain" / "t").string())),
+            0);
+  ASSERT_EQ(Shell(fmt::format("{} --out '{}' --tables '{}' --video '{}' --video-episodes 1 > "
+                              "/dev/null 2>&1",
+                              base, (root / "video").string(), (root / "video" / "t").string(),
+                              (root / "mp4").string())),
+            0);
+  EXPECT_TRUE(std::filesystem::exists(root / "mp4" / "open_drawer" / "deco" / "seed1_ep0.mp4"));
+  const auto plain = LoadJsonl(root / "plain" / "episodes.jsonl").records;
+  const auto filmed = LoadJsonl(root / "video" / "episodes.jsonl").records;
+  ASSERT_EQ(plain.size(), 1u);
+  ASSERT_EQ(filmed.size(), 1u);
+  // The same record, configuration id and stated command included.
+  EXPECT_EQ(WithoutWallTimes(filmed[0]), WithoutWallTimes(plain[0]));
+  EXPECT_EQ(filmed[0].config, plain[0].config);
+  EXPECT_EQ(filmed[0].command, plain[0].command);
+  EXPECT_EQ(filmed[0].command.find("--video"), std::string::npos) << filmed[0].command;
+  // So a run with --video resumes the log of a run without it.
+  ASSERT_EQ(Shell(fmt::format("{} --out '{}' --tables '{}' --video '{}' > /dev/null 2>&1", base,
+                              (root / "plain").string(), (root / "plain" / "t").string(),
+                              (root / "mp4b").string())),
+            0);
+  EXPECT_EQ(LoadJsonl(root / "plain" / "episodes.jsonl").records.size(), 1u);
 }
 
 TEST(VideoTest, CommandWithoutFfmpegNamesThePackageBeforeRunning) {
