@@ -33,8 +33,9 @@ struct EvalArgs {
 // Options that do not change an episode's result, left out of its configuration (provenance):
 // how fast (--workers), where (--out, --tables), which episodes of the grid (--tasks,
 // --episodes, --seeds, --first-seed, --deco: every record names its own; --shard), pictures
-// and videos (--frames, --frames-episodes, --video, --video-episodes), what to do (--tables-only, --retry-infrastructure); --tasks-dir and
-// --goal-library stand for the content hashes of their files, which the evaluator adds.
+// and videos (--frames, --frames-episodes, --video, --video-episodes), what to do
+// (--tables-only, --retry-infrastructure); --tasks-dir and --goal-library stand for the content
+// hashes of their files, which the evaluator adds.
 const std::set<std::string> kNotResults = {"--workers",
                                            "--out",
                                            "--tables",
