@@ -25,6 +25,7 @@ decobench_fuzzer(websocket SOURCES policy/remote_websocket.cc
                  LIBS Boost::headers fmt::fmt Threads::Threads)
 decobench_fuzzer(task_yaml LIBS decobench_task)
 decobench_fuzzer(episode_log SOURCES eval/results.cc eval/chart.cc eval/table_format.cc
+                 provenance/atomic_file.cc
                  LIBS decobench_sim nlohmann_json::nlohmann_json)
 decobench_fuzzer(learned_model SOURCES learn/model.cc learn/features.cc render/camera_frame.cc
                  policy/instruction_tokens.cc
