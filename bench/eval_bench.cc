@@ -7,6 +7,7 @@
 //   build/bench/eval_bench [--episodes 1] [--out results/perf_eval.md]
 #include <decobench/config.h>
 #include <decobench/eval/evaluator.h>
+#include <decobench/provenance/atomic_file.h>
 
 #include <fmt/format.h>
 
@@ -14,7 +15,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <thread>
@@ -129,11 +129,7 @@ int main(int argc, char** argv) {
       n, fast.ok, base.ok, per_episode, base.cpu / n, fast.cpu / base.cpu, fast.wall, fast.cpu,
       base.wall, base.cpu, cores, per_episode, cores, full_minutes,
       full_minutes <= 10.0 ? "met" : "NOT met", full_minutes, 600.0 * 2 / 720);
-  std::filesystem::create_directories(out.parent_path().empty() ? "." : out.parent_path());
-  std::filesystem::path tmp = out;
-  tmp += ".tmp";
-  std::ofstream(tmp) << md;
-  std::filesystem::rename(tmp, out);
+  provenance::WriteFileAtomically(out, md);
   std::cout << md;
   std::filesystem::remove_all(dir);
   return 0;

@@ -9,13 +9,13 @@
 #include <decobench/config.h>
 #include <decobench/demo/generator.h>
 #include <decobench/eval/evaluator.h>
+#include <decobench/provenance/atomic_file.h>
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <vector>
 
@@ -150,11 +150,7 @@ int main(int argc, char** argv) {
       }(),
       overhead <= 30.0 ? "met" : "NOT met", cpu1 - cpu0, 1000.0 * (cpu1 - cpu0) / frames, child1,
       100.0 * (cpu1 - cpu0 + child1) / cpu0);
-  std::filesystem::create_directories(out.parent_path().empty() ? "." : out.parent_path());
-  std::filesystem::path tmp = out;
-  tmp += ".tmp";
-  std::ofstream(tmp) << md;
-  std::filesystem::rename(tmp, out);
+  provenance::WriteFileAtomically(out, md);
   std::cout << md;
   std::filesystem::remove_all(dir);
   return same ? 0 : 1;

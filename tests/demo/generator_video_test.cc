@@ -38,8 +38,7 @@ TEST(GeneratorVideoTest, VideoOfADemonstrationChangesNoEpisode) {
   EXPECT_EQ(probed.codec, "h264");
   EXPECT_EQ(probed.width, 256);
   EXPECT_EQ(probed.frames,
-            static_cast<int>(std::floor(filmed.sim_seconds * video.rate_hz + 1e-9)) + 1 +
-                static_cast<int>(std::lround(video.verdict_seconds * video.rate_hz)));
+            test::ExpectedVideoFrames(filmed.sim_seconds, video.rate_hz, video.verdict_seconds));
 }
 
 }  // namespace

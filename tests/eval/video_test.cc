@@ -67,8 +67,8 @@ TEST(VideoTest, RecordedEpisodeDecodesToTheRenderedFramesAndChangesNoRecord) {
 
   // 10 Hz of simulated time from the episode's start, plus one second holding the verdict.
   const VideoOptions video;
-  const int expected = static_cast<int>(std::floor(filmed.sim_seconds * video.rate_hz + 1e-9)) + 1 +
-                       static_cast<int>(std::lround(video.verdict_seconds * video.rate_hz));
+  const int expected =
+      test::ExpectedVideoFrames(filmed.sim_seconds, video.rate_hz, video.verdict_seconds);
   const test::ProbedVideo probed = test::ProbeVideo(path);
   EXPECT_EQ(probed.codec, "h264");
   EXPECT_EQ(probed.width, 256);

@@ -31,6 +31,13 @@ inline std::string CommandOutput(const std::string& command) {
   return out;
 }
 
+// The frames a video of `sim_seconds` should have, computed independently of the writer: one
+// per 1/rate of simulated time from the start (both ends), plus the verdict's hold.
+inline int ExpectedVideoFrames(double sim_seconds, double rate_hz, double verdict_seconds) {
+  return static_cast<int>(std::floor(sim_seconds * rate_hz + 1e-9)) + 1 +
+         static_cast<int>(std::lround(verdict_seconds * rate_hz));
+}
+
 inline ProbedVideo ProbeVideo(const std::filesystem::path& path) {
   const std::string out =
       CommandOutput(fmt::format("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
