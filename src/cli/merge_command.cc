@@ -38,28 +38,15 @@ std::map<std::string, fs::path> ShardDatasets(const fs::path& folder) {
 
 int MergeGenerateShards(const MergeArgs& args, const std::vector<fs::path>& folders) {
   std::vector<std::unique_ptr<provenance::OutputLock>> locks;  // no shard runs while read
-  std::vector<provenance::ShardManifest> manifests;
   for (const fs::path& folder : folders) {
     locks.push_back(std::make_unique<provenance::OutputLock>(folder, "decobench merge"));
-    manifests.push_back(provenance::ReadShardManifest(folder));
-    const provenance::ShardManifest& m = manifests.back();
-    if (m.kind != "generate") {
-      throw std::runtime_error(fmt::format(
-          "{}: holds a '{}' shard among generate shards; merge the shards of one command at a time",
-          (folder / provenance::kShardManifestName).string(), m.kind));
-    }
-    if (parallel::Shard{m.index, m.count}.FolderName() != Name(folder)) {
-      throw std::runtime_error(fmt::format(
-          "{}: says shard {}/{}, but the folder is {}; shard folders must not be renamed",
-          (folder / provenance::kShardManifestName).string(), m.index, m.count, Name(folder)));
-    }
-    const provenance::ShardManifest& first = manifests.front();
-    if (m.command != first.command) {
-      throw std::runtime_error(fmt::format(
-          "{} ran `{}` but {} ran `{}`: the shards of one merge run the same command (only "
-          "--shard differs)",
-          Name(folder), m.command, Name(folders.front()), first.command));
-    }
+  }
+  const std::vector<provenance::ShardManifest> manifests =
+      provenance::ReadShardSet(folders, "generate");
+  const provenance::ShardManifest& first = manifests.front();
+  for (size_t s = 0; s < folders.size(); ++s) {
+    const fs::path& folder = folders[s];
+    const provenance::ShardManifest& m = manifests[s];
     if (m.config != first.config) {
       std::string why = "their configurations differ";
       try {

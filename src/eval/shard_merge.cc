@@ -60,41 +60,23 @@ EvalMergeSummary MergeEvalShards(const fs::path& dir, const fs::path& out, bool 
   summary.shards = static_cast<int>(folders.size());
   // Held to the end: no shard may be written (or the output touched) while it is read.
   std::vector<std::unique_ptr<provenance::OutputLock>> locks;
-  std::vector<ShardLog> shards;
   for (const fs::path& folder : folders) {
-    ShardLog shard;
-    shard.folder = folder;
     locks.push_back(std::make_unique<provenance::OutputLock>(folder, "decobench merge"));
-    shard.manifest = provenance::ReadShardManifest(folder);
-    if (shard.manifest.kind != "eval") {
-      throw std::runtime_error(fmt::format(
-          "{}: holds a '{}' shard, not an evaluation's; merge the shards of one command at a time",
-          (folder / provenance::kShardManifestName).string(), shard.manifest.kind));
-    }
-    if (shard.manifest.count != summary.shards ||
-        parallel::Shard{shard.manifest.index, shard.manifest.count}.FolderName() != Name(folder)) {
-      throw std::runtime_error(fmt::format(
-          "{}: says shard {}/{}, but the folder is {}; shard folders must not be renamed or moved "
-          "between runs",
-          (folder / provenance::kShardManifestName).string(), shard.manifest.index,
-          shard.manifest.count, Name(folder)));
-    }
-    const fs::path log = folder / "episodes.jsonl";
-    LoadedLog loaded = LoadJsonl(log);
-    for (const std::string& w : loaded.warnings) summary.warnings.push_back(w);
-    shard.records = std::move(loaded.records);
-    shard.config_lines = ConfigLines(folder);
-    shards.push_back(std::move(shard));
   }
   // One command for all shards: the same grid, cut the same way.
-  summary.command = shards.front().manifest.command;
-  for (const ShardLog& s : shards) {
-    if (s.manifest.command != summary.command) {
-      throw std::runtime_error(fmt::format(
-          "{} ran `{}` but {} ran `{}`: the shards of one merge run the same command (only "
-          "--shard differs); re-run the odd shard with the others' command, or merge it apart",
-          Name(s.folder), s.manifest.command, Name(shards.front().folder), summary.command));
-    }
+  const std::vector<provenance::ShardManifest> manifests =
+      provenance::ReadShardSet(folders, "eval");
+  summary.command = manifests.front().command;
+  std::vector<ShardLog> shards;
+  for (size_t i = 0; i < folders.size(); ++i) {
+    ShardLog shard;
+    shard.folder = folders[i];
+    shard.manifest = manifests[i];
+    LoadedLog loaded = LoadJsonl(folders[i] / "episodes.jsonl");
+    for (const std::string& w : loaded.warnings) summary.warnings.push_back(w);
+    shard.records = std::move(loaded.records);
+    shard.config_lines = ConfigLines(folders[i]);
+    shards.push_back(std::move(shard));
   }
   // Every record's configuration is known, and one policy setting has one configuration.
   std::map<std::string, std::pair<std::string, const nlohmann::ordered_json*>> group_config;

@@ -73,4 +73,34 @@ ShardManifest ReadShardManifest(const std::filesystem::path& folder) {
   return m;
 }
 
+std::vector<ShardManifest> ReadShardSet(const std::vector<std::filesystem::path>& folders,
+                                        const std::string& kind) {
+  std::vector<ShardManifest> manifests;
+  for (const std::filesystem::path& folder : folders) {
+    const std::string name = folder.filename().string();
+    const std::filesystem::path file = folder / kShardManifestName;
+    manifests.push_back(ReadShardManifest(folder));
+    const ShardManifest& m = manifests.back();
+    if (m.kind != kind) {
+      throw std::runtime_error(fmt::format(
+          "{}: holds a '{}' shard, not a '{}' one; merge the shards of one command at a time",
+          file.string(), m.kind, kind));
+    }
+    if (fmt::format("shard-{}-of-{}", m.index, m.count) != name) {
+      throw std::runtime_error(fmt::format(
+          "{}: says shard {}/{}, but the folder is {}; shard folders must not be renamed or moved "
+          "between runs",
+          file.string(), m.index, m.count, name));
+    }
+    const ShardManifest& first = manifests.front();
+    if (m.command != first.command) {
+      throw std::runtime_error(fmt::format(
+          "{} ran `{}` but {} ran `{}`: the shards of one merge run the same command (only "
+          "--shard differs); re-run the odd shard with the others' command, or merge it apart",
+          name, m.command, folders.front().filename().string(), first.command));
+    }
+  }
+  return manifests;
+}
+
 }  // namespace decobench::provenance

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace decobench::provenance {
 
@@ -27,5 +28,11 @@ void WriteShardManifest(const std::filesystem::path& folder, const ShardManifest
 
 // Reads <folder>/shard.json; throws std::runtime_error naming the file and the field.
 ShardManifest ReadShardManifest(const std::filesystem::path& folder);
+
+// The manifests of the shard folders of one run (shard-I-of-N, in order), each checked to be of
+// `kind`, to say the index and count its folder is named after, and to state the same command as
+// the first; throws std::runtime_error naming the shard and the fix.
+std::vector<ShardManifest> ReadShardSet(const std::vector<std::filesystem::path>& folders,
+                                        const std::string& kind);
 
 }  // namespace decobench::provenance
